@@ -1,0 +1,38 @@
+// Runs a scene's stages: applies each stage's settings, steps until its duration or a stop
+// condition, writes the series and the snapshots, reports progress.
+#pragma once
+
+#include <string>
+
+#include "sable/scene/scene.hpp"
+#include "sable/sim/measure.hpp"
+#include "sable/sim/simulation.hpp"
+
+namespace sable {
+
+struct RunOptions {
+  std::string out_dir;           // "" → results/<scene name>[-N]
+  bool allow_unstable_dt = false;
+  bool progress_bar = false;     // a live bar (on a terminal); else plain log lines
+  bool write_outputs = true;     // false: run in memory only (tests, benchmarks)
+};
+
+struct RunSummary {
+  std::string out_dir;
+  std::int64_t steps = 0;
+  double wall_seconds = 0.0;
+  double particle_steps_per_second = 0.0;
+  Measurement final_state;
+};
+
+// Refuses (InputError) a time step above the stable limit unless allowed.
+void check_time_step(const Scene& scene, bool allow_unstable);
+
+// Applies stage k's interactions, wall motions and gravity to the simulation.
+void apply_stage(const Scene& scene, std::size_t k, Simulation& sim);
+
+RunSummary run_scene(const Scene& scene, const RunOptions& opt);
+// The same on a simulation made from the scene by the caller, who keeps it afterwards.
+RunSummary run_stages(const Scene& scene, Simulation& sim, const RunOptions& opt);
+
+}  // namespace sable

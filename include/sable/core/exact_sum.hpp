@@ -1,0 +1,50 @@
+// Order-independent sums: values are rounded once to a 128-bit fixed-point grid and added as
+// integers, which is exact and associative, so a reduction gives the same bits whatever the
+// thread count, the rank count or the order of the terms (see docs/ARCHITECTURE.md, "Determinism").
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "sable/core/vec3.hpp"
+
+namespace sable {
+
+class ExactSum {
+ public:
+  // 2^-60 ≈ 8.7e-19 resolution, |sum| < 2^66 ≈ 7e19: covers SI forces, energies and works.
+  static constexpr int kFractionBits = 60;
+
+  ExactSum() = default;
+
+  void add(double v) {
+    if (!std::isfinite(v)) {
+      non_finite_ = true;
+      return;
+    }
+    acc_ += static_cast<Int>(std::ldexp(v, kFractionBits));
+  }
+  void add(const ExactSum& o) {
+    acc_ += o.acc_;
+    non_finite_ = non_finite_ || o.non_finite_;
+  }
+  double value() const {
+    if (non_finite_) return std::nan("");
+    return std::ldexp(static_cast<double>(acc_), -kFractionBits);
+  }
+  bool finite() const { return !non_finite_; }
+
+ private:
+  __extension__ using Int = __int128;
+  Int acc_ = 0;
+  bool non_finite_ = false;
+};
+
+struct ExactSum3 {
+  ExactSum x, y, z;
+  void add(const Vec3& v) { x.add(v.x); y.add(v.y); z.add(v.z); }
+  void add(const ExactSum3& o) { x.add(o.x); y.add(o.y); z.add(o.z); }
+  Vec3 value() const { return {x.value(), y.value(), z.value()}; }
+};
+
+}  // namespace sable

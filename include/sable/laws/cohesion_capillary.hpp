@@ -1,0 +1,62 @@
+// COH1: capillary bridge after Soulié et al. (2006), seed eq. 4, with the coefficients as YADE
+// implements them (pkg/dem/ViscoelasticCapillarPM.cpp, Soulie_f; physics.md):
+//   F = π γ √(R1 R2) [C + exp(A D/R2 + B)],  R2 the larger radius, D ≥ 0 the gap,
+//   A = −1.1 (V/R2³)^−0.53,
+//   B = (−0.148 ln(V/R2³) − 0.96) θ² − 0.0082 ln(V/R2³) + 0.48,
+//   C = 0.0018 ln(V/R2³) + 0.078.
+// A bridge forms at contact and lives until the gap exceeds the rupture distance of Lian et al.
+// (1993), D_rupt = (1 + θ/2) V^{1/3}; in contact the force is held at F(D = 0) (seed §3.2).
+// State: the bridge's water volume V (m³); 0 means no bridge.
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+#include "sable/laws/contact_geometry.hpp"
+#include "sable/laws/pair_properties.hpp"
+
+namespace sable {
+
+struct CapillaryBridge {
+  static constexpr const char* name = "capillary";
+  static constexpr int state_size = 1;
+
+  struct Pair {
+    double gamma = 0.0;   // N/m
+    double theta = 0.0;   // rad
+    double volume = 0.0;  // m³, water of a newly formed bridge
+    static Pair from(const PairProperties& p) { return {p.surface_tension, p.contact_angle, p.bridge_volume}; }
+  };
+
+  static double rupture_distance(double volume, double theta) {
+    return (1.0 + 0.5 * theta) * std::cbrt(volume);
+  }
+  static double range(const Pair& p) { return rupture_distance(p.volume, p.theta); }
+
+  // The Soulié force magnitude (attractive, N) of a bridge of volume V at gap D (D < 0 → D = 0).
+  static double soulie_force(double gamma, double theta, double volume, double r_small, double r_large,
+                             double gap) {
+    const double d = gap > 0.0 ? gap : 0.0;
+    const double lv = std::log(volume / (r_large * r_large * r_large));
+    const double a = -1.1 * std::pow(volume / (r_large * r_large * r_large), -0.53);
+    const double b = (-0.148 * lv - 0.96) * theta * theta - 0.0082 * lv + 0.48;
+    const double c = 0.0018 * lv + 0.078;
+    return std::numbers::pi * gamma * std::sqrt(r_small * r_large) * (c + std::exp(a * d / r_large + b));
+  }
+
+  // Updates the bridge (formation at contact, rupture beyond D_rupt) and returns its attraction.
+  static double force(const Pair& p, const ContactGeometry& g, double* state) {
+    double& volume = state[0];
+    if (volume == 0.0) {
+      if (!g.touching() || p.volume <= 0.0) return 0.0;
+      volume = p.volume;
+    } else if (g.gap > rupture_distance(volume, p.theta)) {
+      volume = 0.0;
+      return 0.0;
+    }
+    return soulie_force(p.gamma, p.theta, volume, g.r_small, g.r_large, g.gap);
+  }
+  static void flip(double*) {}
+};
+
+}  // namespace sable

@@ -1,0 +1,42 @@
+// Seed eq. 7, regularized Coulomb friction without history:
+//   F_t = −min(K_t |v_t|, μ (F_n − F_coh)) v_t/|v_t|.
+// With the study's K_t = 0.6e6 N s/m, dt = 1e-6 s and a 3 mm glass bead, K_t dt/m_t ≈ 6e4: the
+// explicit viscous branch is unstable (it would need K_t dt/m_t < 2) and flips v_t every step.
+// We integrate the viscous branch implicitly (backward Euler on the sliding velocity):
+//   v_t⁺ = v_t − dt F/m_t,  F = −K_t v_t⁺   ⇒   F = −K_t v_t / (1 + K_t dt / m_t),
+// with 1/m_t = 1/m1 + 1/m2 + R1²/I1 + R2²/I2 the contact's tangential mobility. The result is
+// unconditionally stable, tends to the explicit law as K_t dt/m_t → 0, and for a stiff K_t removes
+// the sliding velocity within one step (sticking) instead of reversing it. The Coulomb cap μ(F_n − F_coh)
+// is applied after, unchanged. See docs/physics.md, "Regularized friction".
+#pragma once
+
+#include <cmath>
+
+#include "sable/laws/contact_geometry.hpp"
+#include "sable/laws/pair_properties.hpp"
+
+namespace sable {
+
+struct RegularizedCoulomb {
+  static constexpr const char* name = "regularized";
+  static constexpr int state_size = 0;
+  struct Pair {
+    double mu = 0.0;        // -
+    double viscosity = 0.0; // K_t, N s/m
+    static Pair from(const PairProperties& p) { return {p.friction, p.tangential_viscosity}; }
+  };
+
+  // bound = F_n − F_coh (≥ 0), the load that friction can resist.
+  static Vec3 force(const Pair& p, const ContactGeometry& g, double bound, double /*kt*/, double dt, double*) {
+    const double speed = norm(g.tangential_velocity);
+    if (speed == 0.0) return {};
+    const double viscous = p.viscosity / (1.0 + p.viscosity * dt * g.inv_tangential_mass) * speed;
+    const double coulomb = p.mu * bound;
+    const double magnitude = viscous < coulomb ? viscous : coulomb;
+    return (-magnitude / speed) * g.tangential_velocity;
+  }
+  static double elastic_energy(const Pair&, double, const double*) { return 0.0; }
+  static void flip(double*) {}
+};
+
+}  // namespace sable

@@ -1,0 +1,50 @@
+// A scene as read from its file: the initial system, the stages to run and the outputs to write.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sable/sim/system.hpp"
+
+namespace sable {
+
+struct StopCondition {
+  double duration = 0.0;                         // s, the stage ends at this stage time at the latest
+  std::optional<double> kinetic_energy_below;    // J
+  std::optional<double> max_speed_below;         // m/s
+  std::int64_t check_every = 1000;               // steps between checks of the conditions above
+};
+
+struct Stage {
+  std::string name;
+  StopCondition stop;
+  std::optional<PairTable<PairProperties>> interactions;  // replaces the scene's for this stage
+  std::map<std::string, WallMotion> wall_motions;          // by wall name
+  std::optional<Vec3> gravity;
+};
+
+struct OutputSpec {
+  std::int64_t series_every = 1000;    // steps
+  std::int64_t snapshot_every = 0;     // steps; 0: one snapshot at the end of each stage
+};
+
+struct Scene {
+  std::string file;           // path of the scene file
+  std::string text;           // the scene as run, with every --set applied (YAML)
+  std::string name;
+  System system;              // initial state, particles placed
+  PairTable<PairProperties> base_interactions;
+  double skin = 0.0;          // m
+  std::vector<Stage> stages;
+  OutputSpec output;
+};
+
+// Reads, checks and builds a scene; `overrides` are `key.path=value` strings (CLI --set).
+// Throws InputError naming file, line, key and what is allowed.
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+Scene load_scene_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides = {});
+
+}  // namespace sable

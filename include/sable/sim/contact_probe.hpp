@@ -1,0 +1,60 @@
+// Read-only visits of every acting contact, for measurements and snapshots. Each contact is
+// evaluated with the scene's laws on a copy of its history, so probing never changes the run.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "sable/sim/neighbor_search.hpp"
+#include "sable/sim/pair_interaction.hpp"
+#include "sable/sim/system.hpp"
+
+namespace sable {
+
+struct ContactView {
+  std::uint32_t i = 0;
+  std::uint32_t j = 0;       // partner grain, or wall index when is_wall
+  bool is_wall = false;
+  const PairOutcome* outcome = nullptr;
+  const double* history = nullptr;  // the stored history (width doubles)
+  int history_width = 0;
+  double elastic_energy = 0.0;      // J, normal spring + tangential spring
+  double tangential_elastic_energy = 0.0;  // J
+};
+
+// Calls f(const ContactView&) for every grain–grain and grain–wall contact that acts, serially,
+// in storage order.
+template <class F>
+void for_each_contact(const System& sys, const NeighborSearch& nb, F&& f) {
+  const auto& p = sys.particles;
+  with_interaction(sys.laws, sys.dt, [&](const auto& law) {
+    using Law = std::decay_t<decltype(law)>;
+    using N = typename std::decay_t<decltype(law.normal)>::law;
+    using T = typename std::decay_t<decltype(law.tangential)>::law;
+    auto visit_list = [&](const PairList& list, bool walls) {
+      std::vector<double> copy(static_cast<std::size_t>(list.width));
+      for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i) {
+        for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
+          std::copy_n(list.state(k), list.width, copy.data());
+          const std::uint32_t j = list.partner[k];
+          const PairOutcome out = walls ? law.wall(p, i, sys.walls[j], copy.data()) : law.pair(p, i, j, copy.data());
+          if (!out.acting) continue;
+          ContactView v{i, j, walls, &out, list.state(k), list.width, 0.0, 0.0};
+          if (out.g.touching()) {
+            const int mj = walls ? sys.walls[j].material : p.material[j];
+            v.tangential_elastic_energy = T::elastic_energy(law.tangential.table(p.material[i], mj), out.kt, list.state(k));
+            v.elastic_energy = N::elastic_energy(law.normal.table(p.material[i], mj), out.g) + v.tangential_elastic_energy;
+          }
+          f(v);
+        }
+      }
+    };
+    visit_list(nb.pairs(), false);
+    visit_list(nb.walls(), true);
+    (void)sizeof(Law);
+    return 0;
+  });
+}
+
+}  // namespace sable

@@ -1,0 +1,15 @@
+// The force phase: zero the resultants, add gravity, grain–grain contacts over colored cells and
+// grain–wall contacts per grain. Every contribution to a grain is added in an order that depends
+// only on the state, and wall resultants are exact sums: results are bit-identical for any thread count.
+#pragma once
+
+#include "sable/sim/neighbor_search.hpp"
+#include "sable/sim/system.hpp"
+
+namespace sable {
+
+void clear_and_apply_gravity(System& sys);
+void compute_pair_forces(System& sys, NeighborSearch& nb);
+void compute_wall_forces(System& sys, NeighborSearch& nb);
+
+}  // namespace sable

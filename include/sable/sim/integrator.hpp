@@ -1,0 +1,15 @@
+// Velocity Verlet in kick–drift–kick form, for translation and rotation of spheres (no gyroscopic
+// term for a sphere). Velocity-dependent forces (dashpots, friction) see the half-step velocity,
+// as in LAMMPS' fix nve/sphere. Second order for smooth forces.
+#pragma once
+
+#include "sable/sim/system.hpp"
+
+namespace sable {
+
+// v += h F/m and ω += h T/I for every owned grain; walls under load control likewise.
+void kick(System& sys, double h);
+// x += dt v for grains; walls follow their prescribed velocity (at mid-step) or their own velocity.
+void drift(System& sys, double dt, double stage_time);
+
+}  // namespace sable

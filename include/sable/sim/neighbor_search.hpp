@@ -1,0 +1,53 @@
+// Keeps the pair and wall lists valid: decides when a rebuild is due (largest displacement since
+// the last one above half the skin), then sorts the particles by cell, rebuilds both lists and
+// carries every active contact history over by global ids.
+#pragma once
+
+#include <cstdint>
+
+#include "sable/neighbor/cell_binning.hpp"
+#include "sable/neighbor/cell_grid.hpp"
+#include "sable/neighbor/contact_history.hpp"
+#include "sable/neighbor/verlet_list.hpp"
+#include "sable/sim/system.hpp"
+
+namespace sable {
+
+class NeighborSearch {
+ public:
+  NeighborSearch() = default;
+  // skin (m): extra distance in the lists so that they stay valid for several steps.
+  NeighborSearch(const System& sys, double skin);
+
+  bool rebuild_due(const System& sys) const;
+  void rebuild(System& sys);
+
+  const CellGrid& grid() const { return grid_; }
+  const CellBinning& bins() const { return bins_; }
+  PairList& pairs() { return pairs_; }
+  const PairList& pairs() const { return pairs_; }
+  // Wall list: entry k of particle i names wall partner[k]; history is the tangential state.
+  PairList& walls() { return walls_; }
+  const PairList& walls() const { return walls_; }
+  double skin() const { return skin_; }
+  double reach() const { return reach_; }
+  std::int64_t rebuild_count() const { return rebuilds_; }
+
+ private:
+  HistoryArchive archive_pairs(const System& sys) const;
+  HistoryArchive archive_walls(const System& sys) const;
+  void check_domain(const System& sys) const;
+
+  CellGrid grid_;
+  CellBinning bins_;
+  PairList pairs_;
+  PairList walls_;
+  double skin_ = 0.0;
+  double reach_ = 0.0;  // largest interaction gap + skin
+  std::int64_t rebuilds_ = 0;
+};
+
+// Largest particle radius (m), 0 for an empty store.
+double largest_radius(const ParticleStore& p);
+
+}  // namespace sable

@@ -1,0 +1,131 @@
+// One contact between two grains, or a grain and a wall, evaluated with a given combination of
+// laws. This is the only place where the laws are combined; the force loop applies the outcome,
+// the probes (measurements, snapshots) read it on a copy of the history.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <type_traits>
+
+#include "sable/laws/law_registry.hpp"
+#include "sable/particles/particle_store.hpp"
+#include "sable/walls/wall.hpp"
+
+namespace sable {
+
+struct PairOutcome {
+  bool acting = false;    // any force at all
+  ContactGeometry g;
+  NormalForce normal;     // repulsive (N)
+  double cohesion = 0.0;  // attraction magnitude (N)
+  double kt = 0.0;        // tangential stiffness the normal law implies (N/m)
+  Vec3 tangential;        // on body i (N)
+
+  double normal_force() const { return normal.total() - cohesion; }  // along g.normal, on i
+  Vec3 force_on_i() const { return normal_force() * g.normal + tangential; }
+};
+
+template <class N, class T, class C>
+struct Interaction {
+  const Bound<N>& normal;
+  const Bound<T>& tangential;
+  const Bound<C>& cohesion;
+  double dt;
+
+  // Friction and normal force once the geometry is known; the state is [tangential | cohesion].
+  void resolve(PairOutcome& out, int mi, int mj, double* state) const {
+    const ContactGeometry& g = out.g;
+    out.cohesion = C::force(cohesion.table(mi, mj), g, state + T::state_size);
+    if (!g.touching()) {
+      for (int k = 0; k < T::state_size; ++k) state[k] = 0.0;
+      out.acting = out.cohesion != 0.0;
+      return;
+    }
+    out.acting = true;
+    const auto& np = normal.table(mi, mj);
+    out.normal = N::force(np, g);
+    // Friction resists up to μ (F_n − F_coh) with F_coh < 0 the attraction (seed eq. 7).
+    const double bound = (out.normal.total() > 0.0 ? out.normal.total() : 0.0) + out.cohesion;
+    if constexpr (T::state_size > 0) out.kt = N::tangential_stiffness(np, g);
+    out.tangential = T::force(tangential.table(mi, mj), g, bound, out.kt, dt, state);
+  }
+
+  PairOutcome pair(const ParticleStore& p, std::uint32_t i, std::uint32_t j, double* state) const {
+    PairOutcome out;
+    const Vec3 d = p.position[i] - p.position[j];
+    const double dist2 = norm2(d);
+    const double ri = p.radius[i], rj = p.radius[j];
+    const double rsum = ri + rj;
+    if constexpr (std::is_same_v<C, NoCohesion>) {  // dry: nothing acts beyond contact
+      if (dist2 >= rsum * rsum) {
+        for (int k = 0; k < T::state_size; ++k) state[k] = 0.0;
+        return out;
+      }
+    }
+    ContactGeometry& g = out.g;
+    const double dist = std::sqrt(dist2);
+    // Coincident centres have no normal: take +z so that the result is finite and deterministic.
+    g.normal = dist > 0.0 ? (1.0 / dist) * d : Vec3{0.0, 0.0, 1.0};
+    g.gap = dist - rsum;
+    g.r_eff = ri * rj / rsum;
+    g.r_small = ri < rj ? ri : rj;
+    g.r_large = ri < rj ? rj : ri;
+    const double imi = p.inv_mass[i], imj = p.inv_mass[j];
+    g.m_eff = 1.0 / (imi + imj);
+    g.inv_tangential_mass = imi + imj + ri * ri * p.inv_inertia[i] + rj * rj * p.inv_inertia[j];
+    const Vec3 v = p.velocity[i] - p.velocity[j];
+    const double vn = dot(v, g.normal);
+    g.overlap_rate = -vn;
+    // Contact point velocities: v_i + ω_i × (−R_i n) and v_j + ω_j × (R_j n).
+    const Vec3 spin = cross(ri * p.angular_velocity[i] + rj * p.angular_velocity[j], g.normal);
+    g.tangential_velocity = v - vn * g.normal - spin;
+    resolve(out, p.material[i], p.material[j], state);
+    return out;
+  }
+
+  // Grain i against a wall (infinite mass and radius, never cohesive).
+  PairOutcome wall(const ParticleStore& p, std::uint32_t i, const Wall& w, double* state) const {
+    PairOutcome out;
+    const double ri = p.radius[i];
+    const WallContact c = wall_contact(w.shape, w.displacement, p.position[i], ri);
+    if (!c.active || c.gap >= 0.0) {
+      for (int k = 0; k < T::state_size; ++k) state[k] = 0.0;
+      return out;
+    }
+    ContactGeometry& g = out.g;
+    g.normal = c.normal;
+    g.gap = c.gap;
+    g.r_eff = ri;
+    g.r_small = ri;
+    g.r_large = ri;
+    g.m_eff = 1.0 / p.inv_mass[i];
+    g.inv_tangential_mass = p.inv_mass[i] + ri * ri * p.inv_inertia[i];
+    const Vec3 v = p.velocity[i] - w.velocity;
+    const double vn = dot(v, g.normal);
+    g.overlap_rate = -vn;
+    g.tangential_velocity = v - vn * g.normal - cross(ri * p.angular_velocity[i], g.normal);
+    out.acting = true;
+    const int mi = p.material[i], mw = w.material;
+    const auto& np = normal.table(mi, mw);
+    out.normal = N::force(np, g);
+    const double bound = out.normal.total() > 0.0 ? out.normal.total() : 0.0;
+    if constexpr (T::state_size > 0) out.kt = N::tangential_stiffness(np, g);
+    out.tangential = T::force(tangential.table(mi, mw), g, bound, out.kt, dt, state);
+    return out;
+  }
+};
+
+// Calls f(Interaction<N, T, C>) with the scene's laws: the one dispatch, outside any loop.
+template <class F>
+decltype(auto) with_interaction(const LawSet& laws, double dt, F&& f) {
+  return std::visit(
+      [&](const auto& n, const auto& t, const auto& c) {
+        using N = typename std::decay_t<decltype(n)>::law;
+        using T = typename std::decay_t<decltype(t)>::law;
+        using C = typename std::decay_t<decltype(c)>::law;
+        return f(Interaction<N, T, C>{n, t, c, dt});
+      },
+      laws.normal, laws.tangential, laws.cohesion);
+}
+
+}  // namespace sable

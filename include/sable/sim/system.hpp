@@ -1,0 +1,41 @@
+// The state of a simulation: particles, walls, materials, laws, clock. Plain data; the parts
+// that act on it (neighbor search, force kernels, integrator) are separate.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sable/laws/law_registry.hpp"
+#include "sable/particles/material.hpp"
+#include "sable/particles/particle_store.hpp"
+#include "sable/walls/wall.hpp"
+
+namespace sable {
+
+struct LawNames {
+  std::string normal = "linear";
+  std::string tangential = "regularized";
+  std::string cohesion = "none";
+};
+
+struct System {
+  ParticleStore particles;
+  std::vector<Wall> walls;
+  std::vector<Material> materials;
+  PairTable<PairProperties> pair_properties;
+  LawNames law_names;
+  LawSet laws;
+
+  Vec3 gravity;               // m/s²
+  Vec3 domain_lo, domain_hi;  // m, the region particles may occupy
+  double dt = 0.0;            // s
+  double time = 0.0;          // s
+  std::int64_t step = 0;
+
+  // Rebuilds the laws' parameter tables after pair_properties changed (e.g. a stage's friction).
+  void rebind_laws(const std::string& where = "interactions");
+  int material_index(const std::string& name) const;  // −1 if unknown
+};
+
+}  // namespace sable

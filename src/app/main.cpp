@@ -1,0 +1,82 @@
+// sable: the command line. `sable run SCENE`, `sable check SCENE`, --help, --version.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "sable/app/runner.hpp"
+#include "sable/core/error.hpp"
+#include "sable/scene/scene.hpp"
+#include "sable/sim/phase_timer.hpp"
+#include "sable/sim/time_step.hpp"
+
+namespace {
+
+int check_command(const sable::Scene& scene) {
+  const auto& sys = scene.system;
+  const auto r = sable::time_step_report(sys);
+  std::printf("scene            %s (%s)\n", scene.name.c_str(), scene.file.c_str());
+  std::printf("grains           %zu, walls %zu, materials %zu\n", sys.particles.size(), sys.walls.size(),
+              sys.materials.size());
+  std::printf("laws             normal=%s tangential=%s cohesion=%s\n", sys.law_names.normal.c_str(),
+              sys.law_names.tangential.c_str(), sys.law_names.cohesion.c_str());
+  std::printf("time step        %.4g s\n", sys.dt);
+  std::printf("Rayleigh step    %.4g s  (dt = %.3f of it)\n", r.rayleigh, sys.dt / r.rayleigh);
+  std::printf("2 sqrt(m*/k)     %.4g s  (oscillation limit of the stiffest contact, damped)\n", r.oscillation);
+  std::printf("stable limit     %.4g s  -> %s\n", r.stable_limit, sys.dt <= r.stable_limit ? "ok" : "TOO LARGE");
+  std::printf("contact duration %.4g s  (impact speed %.3g m/s), %.1f steps per contact\n", r.contact_duration,
+              r.reference_speed, r.steps_per_contact);
+  for (const auto& n : r.notes) std::printf("note             %s\n", n.c_str());
+  return sys.dt <= r.stable_limit ? 0 : 3;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sable: discrete element simulation of granular materials"};
+  app.set_version_flag("--version", std::string("sable ") + SABLE_VERSION);
+  app.require_subcommand(1);
+
+  std::string scene_file, out_dir;
+  std::vector<std::string> sets;
+  bool allow_unstable = false, no_progress = false;
+  auto* run = app.add_subcommand("run", "run a scene file");
+  run->add_option("scene", scene_file, "scene file (YAML)")->required();
+  run->add_option("--set", sets, "override a key of the scene: key.path=value (repeatable)");
+  run->add_option("--out", out_dir, "results folder (must be new or empty; default results/<name>[-N])");
+  run->add_flag("--allow-unstable-dt", allow_unstable, "run even if the time step exceeds the stable limit");
+  run->add_flag("--no-progress", no_progress, "plain log lines instead of a progress bar");
+
+  auto* check = app.add_subcommand("check", "report the time-step criteria of a scene without running it");
+  check->add_option("scene", scene_file, "scene file (YAML)")->required();
+  check->add_option("--set", sets, "override a key of the scene: key.path=value (repeatable)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    sable::Scene scene = sable::load_scene(scene_file, sets);
+    if (check->parsed()) return check_command(scene);
+    sable::RunOptions opt;
+    opt.out_dir = out_dir;
+    opt.allow_unstable_dt = allow_unstable;
+    opt.progress_bar = !no_progress && isatty(STDERR_FILENO);
+    const auto s = sable::run_scene(scene, opt);
+    std::printf("done: %lld steps in %.2f s, %.3g particle-steps/s, %zu grains\n", static_cast<long long>(s.steps),
+                s.wall_seconds, s.particle_steps_per_second, scene.system.particles.size());
+    std::printf("results: %s (series.csv, snapshots/, scene.yaml)\n", s.out_dir.c_str());
+    return 0;
+  } catch (const sable::InputError& e) {
+    std::fprintf(stderr, "sable: error: %s\n", e.what());
+    return 2;
+  } catch (const sable::RunError& e) {
+    std::fprintf(stderr, "sable: run failed: %s\n", e.what());
+    return 4;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sable: unexpected error: %s\n", e.what());
+    return 5;
+  }
+}

@@ -1,0 +1,49 @@
+#include "sable/io/output_dir.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include "sable/core/error.hpp"
+
+namespace sable {
+
+namespace fs = std::filesystem;
+
+std::string prepare_output_dir(const std::string& explicit_dir, const std::string& scene_name) {
+  std::error_code ec;
+  if (!explicit_dir.empty()) {
+    const fs::path d(explicit_dir);
+    if (fs::exists(d, ec)) {
+      if (!fs::is_directory(d, ec)) throw InputError("--out " + explicit_dir + ": exists and is not a folder");
+      if (!fs::is_empty(d, ec))
+        throw InputError("--out " + explicit_dir +
+                         ": the folder holds files of an earlier run; sable never overwrites results: choose a new folder");
+    }
+    fs::create_directories(d, ec);
+    if (ec) throw InputError("--out " + explicit_dir + ": cannot create the folder: " + ec.message());
+    const fs::path probe = d / ".sable-write-test";
+    std::ofstream t(probe);
+    if (!t) throw InputError("--out " + explicit_dir + ": the folder cannot be written");
+    t.close();
+    fs::remove(probe, ec);
+    return d.string();
+  }
+  const fs::path base = fs::path("results") / scene_name;
+  fs::path d = base;
+  for (int k = 2; fs::exists(d, ec); ++k) d = base.string() + "-" + std::to_string(k);
+  fs::create_directories(d, ec);
+  if (ec) throw InputError(d.string() + ": cannot create the results folder: " + ec.message());
+  return d.string();
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    if (!out) throw RunError(tmp + ": write failed");
+  }
+  fs::rename(tmp, path);
+}
+
+}  // namespace sable

@@ -1,0 +1,33 @@
+#include "sable/neighbor/cell_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sable {
+
+namespace {
+int cells_along(double length, double min_cell) {
+  // Cap the count so that a tiny cutoff in a huge domain cannot exhaust memory.
+  const double n = std::floor(length / min_cell);
+  return static_cast<int>(std::clamp(n, 1.0, 2048.0));
+}
+}  // namespace
+
+CellGrid::CellGrid(const Vec3& lo, const Vec3& hi, double min_cell) : lo_(lo) {
+  const Vec3 len = hi - lo;
+  nx_ = cells_along(len.x, min_cell);
+  ny_ = cells_along(len.y, min_cell);
+  nz_ = cells_along(len.z, min_cell);
+  size_ = {len.x / nx_, len.y / ny_, len.z / nz_};
+}
+
+std::array<int, 3> CellGrid::coords(const Vec3& x) const {
+  auto one = [](double v, double lo, double h, int n) {
+    const double f = std::floor((v - lo) / h);
+    if (!(f >= 0.0)) return 0;  // also catches NaN
+    return f >= n - 1 ? n - 1 : static_cast<int>(f);
+  };
+  return {one(x.x, lo_.x, size_.x, nx_), one(x.y, lo_.y, size_.y, ny_), one(x.z, lo_.z, size_.z, nz_)};
+}
+
+}  // namespace sable

@@ -1,0 +1,38 @@
+#include "sable/particles/particle_store.hpp"
+
+#include <numbers>
+
+namespace sable {
+
+std::size_t ParticleStore::add(std::int64_t gid, std::int32_t mat, double r, double density,
+                               const Vec3& x, const Vec3& v, const Vec3& w) {
+  const std::size_t i = size();
+  resize(i + 1);
+  const double m = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  id[i] = gid;
+  material[i] = mat;
+  radius[i] = r;
+  inv_mass[i] = 1.0 / m;
+  inv_inertia[i] = 1.0 / (0.4 * m * r * r);
+  position[i] = x;
+  position_at_build[i] = x;
+  velocity[i] = v;
+  angular_velocity[i] = w;
+  n_owned_ = size();
+  return i;
+}
+
+void ParticleStore::resize(std::size_t n) {
+  for_each_field([n](const FieldInfo&, auto& field) { field.resize(n); });
+  if (n_owned_ > n) n_owned_ = n;
+}
+
+void ParticleStore::permute(std::span<const std::uint32_t> order) {
+  for_each_field([order](const FieldInfo&, auto& field) {
+    auto old = field;
+    field.resize(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) field[k] = old[order[k]];
+  });
+}
+
+}  // namespace sable

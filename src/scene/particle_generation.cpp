@@ -1,0 +1,116 @@
+#include "sable/scene/particle_generation.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <unordered_map>
+
+#include "sable/core/error.hpp"
+#include "sable/core/random.hpp"
+
+namespace sable {
+
+double region_volume(const Region& region) {
+  if (const auto* b = std::get_if<BoxRegion>(&region)) {
+    const Vec3 l = b->hi - b->lo;
+    return l.x * l.y * l.z;
+  }
+  const auto& c = std::get<CylinderRegion>(region);
+  return std::numbers::pi * c.radius * c.radius * c.height;
+}
+
+namespace {
+
+// A uniform point in the region shrunk by r (so the sphere fits), or false if it cannot fit.
+bool sample(const Region& region, double r, RandomStream& rng, Vec3& x) {
+  if (const auto* b = std::get_if<BoxRegion>(&region)) {
+    const Vec3 lo = b->lo + Vec3{r, r, r}, hi = b->hi - Vec3{r, r, r};
+    if (lo.x > hi.x || lo.y > hi.y || lo.z > hi.z) return false;
+    x = {rng.uniform(lo.x, hi.x), rng.uniform(lo.y, hi.y), rng.uniform(lo.z, hi.z)};
+    return true;
+  }
+  const auto& c = std::get<CylinderRegion>(region);
+  const double rr = c.radius - r;
+  if (rr < 0.0 || c.height < 2.0 * r) return false;
+  // Rejection sampling in the square keeps the stream simple and uniform in the disc.
+  for (;;) {
+    const double u = rng.uniform(-rr, rr), v = rng.uniform(-rr, rr);
+    if (u * u + v * v <= rr * rr) {
+      x = {c.base.x + u, c.base.y + v, c.base.z + rng.uniform(r, c.height - r)};
+      return true;
+    }
+  }
+}
+
+struct HashGrid {
+  double h;
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells;
+  static std::int64_t key(std::int64_t i, std::int64_t j, std::int64_t k) {
+    return (i & 0x1FFFFF) | ((j & 0x1FFFFF) << 21) | ((k & 0x1FFFFF) << 42);
+  }
+  std::array<std::int64_t, 3> at(const Vec3& x) const {
+    return {static_cast<std::int64_t>(std::floor(x.x / h)), static_cast<std::int64_t>(std::floor(x.y / h)),
+            static_cast<std::int64_t>(std::floor(x.z / h))};
+  }
+};
+
+}  // namespace
+
+std::vector<PlacedSphere> generate_spheres(const Region& region, const SizeDistribution& sizes, std::int64_t count,
+                                           std::uint64_t seed, int attempts, const std::string& where) {
+  RandomStream rng(seed);
+  std::vector<double> radii(static_cast<std::size_t>(count));
+  for (auto& r : radii) r = 0.5 * rng.uniform(sizes.min_diameter, sizes.max_diameter);
+  // Largest first: small grains fill the gaps the large ones leave.
+  std::vector<std::size_t> order(radii.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return radii[a] > radii[b]; });
+
+  HashGrid grid{sizes.max_diameter > 0.0 ? sizes.max_diameter : 1.0, {}};
+  std::vector<PlacedSphere> placed;
+  placed.reserve(radii.size());
+  std::vector<PlacedSphere> result(radii.size());
+  for (std::size_t n = 0; n < order.size(); ++n) {
+    const double r = radii[order[n]];
+    bool ok = false;
+    for (int a = 0; a < attempts && !ok; ++a) {
+      Vec3 x;
+      if (!sample(region, r, rng, x)) break;
+      const auto c = grid.at(x);
+      ok = true;
+      for (std::int64_t di = -1; di <= 1 && ok; ++di)
+        for (std::int64_t dj = -1; dj <= 1 && ok; ++dj)
+          for (std::int64_t dk = -1; dk <= 1 && ok; ++dk) {
+            const auto it = grid.cells.find(HashGrid::key(c[0] + di, c[1] + dj, c[2] + dk));
+            if (it == grid.cells.end()) continue;
+            for (const auto q : it->second) {
+              const double s = placed[q].radius + r;
+              if (norm2(placed[q].position - x) < s * s) {
+                ok = false;
+                break;
+              }
+            }
+          }
+      if (ok) {
+        grid.cells[HashGrid::key(c[0], c[1], c[2])].push_back(static_cast<std::uint32_t>(placed.size()));
+        placed.push_back({x, r});
+        result[order[n]] = {x, r};
+      }
+    }
+    if (!ok) {
+      double vol = 0.0;
+      for (const auto& s : placed) vol += 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius;
+      std::ostringstream m;
+      m.precision(3);
+      m << where << ": could place only " << placed.size() << " of " << count << " grains without overlap in the region"
+        << " (solid fraction reached " << vol / region_volume(region)
+        << "); enlarge the region or lower the count (random insertion stops near 0.3)";
+      throw InputError(m.str());
+    }
+  }
+  return result;
+}
+
+}  // namespace sable

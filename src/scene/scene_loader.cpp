@@ -1,0 +1,382 @@
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "sable/scene/particle_generation.hpp"
+#include "sable/scene/scene.hpp"
+#include "sable/scene/yaml_reader.hpp"
+
+namespace sable {
+
+namespace {
+
+Material read_material(const YamlNode& n, const std::string& name) {
+  n.allow_keys({"density", "young", "poisson"});
+  Material m;
+  m.name = name;
+  m.density = n.number("density", Range::positive());
+  m.young = n.number("young", Range::positive());
+  m.poisson = n.number("poisson", Range{-1.0, 0.5, true, true});
+  return m;
+}
+
+// Applies the keys of one interactions entry to a pair record.
+void read_pair_keys(const YamlNode& n, PairProperties& p) {
+  p.friction = n.number("friction", p.friction, Range::non_negative());
+  p.restitution = n.number("restitution", p.restitution, Range{0.0, 1.0, true, false});
+  p.normal_stiffness = n.number("normal_stiffness", p.normal_stiffness, Range::positive());
+  p.tangential_viscosity = n.number("tangential_viscosity", p.tangential_viscosity, Range::non_negative());
+  p.tangential_stiffness_ratio = n.number("tangential_stiffness_ratio", p.tangential_stiffness_ratio, Range::positive());
+  p.limit_damping = n.boolean("limit_damping", p.limit_damping);
+  p.surface_tension = n.number("surface_tension", p.surface_tension, Range::positive());
+  p.contact_angle = n.number("contact_angle", p.contact_angle, Range{0.0, std::numbers::pi / 2, false, false});
+  p.bridge_volume = n.number("bridge_volume", p.bridge_volume, Range::non_negative());
+  p.cohesion_force = n.number("cohesion_force", p.cohesion_force, Range::non_negative());
+  p.cohesion_distance = n.number("cohesion_distance", p.cohesion_distance, Range::non_negative());
+}
+
+// Reads a list of interactions entries on top of `table` (materials: [a, b] or materials: all).
+void read_interactions(const YamlNode& list, const System& sys, std::vector<PairProperties>& table) {
+  list.expect_sequence();
+  const std::size_t nm = sys.materials.size();
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const YamlNode e = list.at(k);
+    e.allow_keys({"materials", "friction", "restitution", "normal_stiffness", "tangential_viscosity",
+                  "tangential_stiffness_ratio", "limit_damping", "surface_tension", "contact_angle", "bridge_volume",
+                  "cohesion_force", "cohesion_distance"});
+    const YamlNode mats = e.child("materials");
+    std::vector<std::pair<std::size_t, std::size_t>> pairs;
+    if (mats.is_scalar() && mats.as_string() == "all") {
+      for (std::size_t a = 0; a < nm; ++a)
+        for (std::size_t b = 0; b < nm; ++b) pairs.emplace_back(a, b);
+    } else {
+      if (!mats.is_sequence() || mats.size() != 2) mats.fail("expected [material, material] or 'all'");
+      int idx[2];
+      for (std::size_t s = 0; s < 2; ++s) {
+        const auto name = mats.at(s).as_string();
+        idx[s] = sys.material_index(name);
+        if (idx[s] < 0) {
+          std::vector<std::string> names;
+          for (const auto& m : sys.materials) names.push_back(m.name);
+          mats.at(s).fail("unknown material '" + name + "'; did you mean '" + nearest(name, names) + "'?");
+        }
+      }
+      pairs.emplace_back(idx[0], idx[1]);
+      pairs.emplace_back(idx[1], idx[0]);
+    }
+    for (const auto& [a, b] : pairs) read_pair_keys(e, table[a * nm + b]);
+  }
+}
+
+int material_of(const YamlNode& n, const System& sys, const std::string& key) {
+  const YamlNode m = n.child(key);
+  const auto name = m.as_string();
+  const int idx = sys.material_index(name);
+  if (idx < 0) {
+    std::vector<std::string> names;
+    for (const auto& mat : sys.materials) names.push_back(mat.name);
+    m.fail("unknown material '" + name + "'; did you mean '" + nearest(name, names) + "'?");
+  }
+  return idx;
+}
+
+Vec3 unit(const YamlNode& n, const std::string& key) {
+  const Vec3 v = n.vec3(key);
+  const double l = norm(v);
+  if (!(l > 0.0)) n.child(key).fail("expected a non-zero direction");
+  return (1.0 / l) * v;
+}
+
+WallMotion read_motion(const YamlNode& n) {
+  if (n.is_scalar()) {
+    if (n.as_string() == "fixed") return VelocityProfile::constant({});
+    n.fail("expected 'fixed' or a mapping with one of velocity, profile, load");
+  }
+  n.allow_keys({"velocity", "profile", "load"});
+  if (n.keys().size() != 1) n.fail("give exactly one of velocity, profile, load");
+  if (n.has("velocity")) return VelocityProfile::constant(n.vec3("velocity"));
+  if (n.has("profile")) {
+    const YamlNode prof = n.child("profile");
+    prof.expect_sequence();
+    if (prof.size() == 0) prof.fail("expected at least one knot [t, vx, vy, vz]");
+    VelocityProfile v;
+    for (std::size_t k = 0; k < prof.size(); ++k) {
+      const YamlNode knot = prof.at(k);
+      if (!knot.is_sequence() || knot.size() != 4) knot.fail("expected a knot [t, vx, vy, vz] (s, m/s)");
+      const double t = knot.at(0).as_number(Range::non_negative());
+      if (!v.times.empty() && t <= v.times.back()) knot.fail("knot times must increase");
+      v.times.push_back(t);
+      v.values.push_back({knot.at(1).as_number(), knot.at(2).as_number(), knot.at(3).as_number()});
+    }
+    return v;
+  }
+  const YamlNode l = n.child("load");
+  l.allow_keys({"force", "axis", "mass", "damping"});
+  return LoadControl{unit(l, "axis"), l.number("force", Range::any()), l.number("mass", Range::positive()),
+                     l.number("damping", 0.0, Range::non_negative())};
+}
+
+Wall read_wall(const YamlNode& n, const System& sys) {
+  n.allow_keys({"name", "material", "plane", "cylinder", "motion"});
+  Wall w;
+  w.name = n.string("name");
+  w.material = material_of(n, sys, "material");
+  if (n.has("plane") == n.has("cylinder")) n.fail("give exactly one shape: plane or cylinder");
+  if (n.has("plane")) {
+    const YamlNode p = n.child("plane");
+    p.allow_keys({"point", "normal"});
+    w.shape = Plane{p.vec3("point"), unit(p, "normal")};
+  } else {
+    const YamlNode c = n.child("cylinder");
+    c.allow_keys({"point", "axis", "radius", "from", "to"});
+    Cylinder cyl{c.vec3("point"), unit(c, "axis"), c.number("radius", Range::positive()), c.number("from", Range::any()),
+                 c.number("to", Range::any())};
+    if (cyl.hi <= cyl.lo) c.child("to").fail("must be greater than 'from'");
+    w.shape = cyl;
+  }
+  if (auto m = n.find("motion")) w.motion = read_motion(*m);
+  return w;
+}
+
+Region read_region(const YamlNode& n) {
+  n.allow_keys({"box", "cylinder"});
+  if (n.has("box") == n.has("cylinder")) n.fail("give exactly one region: box or cylinder");
+  if (n.has("box")) {
+    const YamlNode b = n.child("box");
+    b.allow_keys({"min", "max"});
+    BoxRegion r{b.vec3("min"), b.vec3("max")};
+    if (!(r.hi.x > r.lo.x && r.hi.y > r.lo.y && r.hi.z > r.lo.z)) b.fail("max must exceed min in x, y and z");
+    return r;
+  }
+  const YamlNode c = n.child("cylinder");
+  c.allow_keys({"base", "radius", "height"});
+  return CylinderRegion{c.vec3("base"), c.number("radius", Range::positive()), c.number("height", Range::positive())};
+}
+
+void add_grain(System& sys, std::int32_t mat, double r, const Vec3& x, const Vec3& v, const Vec3& w) {
+  const auto gid = static_cast<std::int64_t>(sys.particles.size());
+  sys.particles.add(gid, mat, r, sys.materials[static_cast<std::size_t>(mat)].density, x, v, w);
+}
+
+void read_particles(const YamlNode& list, System& sys, const std::string& scene_dir) {
+  list.expect_sequence();
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const YamlNode e = list.at(k);
+    e.allow_keys({"generate", "grains", "file"});
+    if (e.keys().size() != 1) e.fail("give exactly one of generate, grains, file");
+    if (auto g = e.find("generate")) {
+      g->allow_keys({"count", "material", "diameter", "region", "seed", "attempts", "velocity"});
+      const auto count = g->integer("count", 0, 1, 100'000'000);
+      const int mat = material_of(*g, sys, "material");
+      const YamlNode d = g->child("diameter");
+      SizeDistribution sizes;
+      if (d.is_scalar()) {
+        sizes.min_diameter = sizes.max_diameter = d.as_number(Range::positive());
+      } else {
+        d.allow_keys({"min", "max"});
+        sizes.min_diameter = d.number("min", Range::positive());
+        sizes.max_diameter = d.number("max", Range::positive());
+        if (sizes.max_diameter < sizes.min_diameter) d.child("max").fail("must be ≥ min");
+      }
+      const Region region = read_region(g->child("region"));
+      const auto seed = static_cast<std::uint64_t>(g->integer("seed", 1, 0, std::int64_t{1} << 53));
+      const int attempts = static_cast<int>(g->integer("attempts", 2000, 1, 1'000'000));
+      const Vec3 v = g->vec3("velocity", {});
+      for (const auto& s : generate_spheres(region, sizes, count, seed, attempts, g->file() + ": " + g->path()))
+        add_grain(sys, mat, s.radius, s.position, v, {});
+    } else if (auto gl = e.find("grains")) {
+      gl->expect_sequence();
+      for (std::size_t q = 0; q < gl->size(); ++q) {
+        const YamlNode p = gl->at(q);
+        p.allow_keys({"position", "radius", "material", "velocity", "angular_velocity"});
+        add_grain(sys, material_of(p, sys, "material"), p.number("radius", Range::positive()), p.vec3("position"),
+                  p.vec3("velocity", {}), p.vec3("angular_velocity", {}));
+      }
+    } else {
+      const YamlNode f = e.child("file");
+      f.allow_keys({"path", "material"});
+      const int mat = material_of(f, sys, "material");
+      std::string path = f.string("path");
+      if (!path.empty() && path[0] != '/') path = scene_dir + "/" + path;
+      std::ifstream in(path);
+      if (!in) f.child("path").fail("cannot open '" + path + "'");
+      std::string line;
+      int line_no = 0;
+      while (std::getline(in, line)) {
+        ++line_no;
+        if (line.empty() || line[0] == '#' || line.find_first_of("0123456789-.") != 0) continue;  // header, comments
+        for (auto& ch : line)
+          if (ch == ',') ch = ' ';
+        std::istringstream ls(line);
+        double x, y, z, r;
+        if (!(ls >> x >> y >> z >> r) || !(r > 0.0))
+          throw InputError(path + ":" + std::to_string(line_no) + ": expected x y z radius (m), radius > 0");
+        add_grain(sys, mat, r, {x, y, z}, {}, {});
+      }
+    }
+  }
+}
+
+// Grains must start inside the walls (up to 1 % of their radius) and inside the domain.
+void check_initial_placement(const System& sys, const std::string& file) {
+  const auto& p = sys.particles;
+  if (p.size() == 0) throw InputError(file + ": key 'particles': the scene has no grains (empty sample)");
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3& x = p.position[i];
+    if (x.x < sys.domain_lo.x || x.y < sys.domain_lo.y || x.z < sys.domain_lo.z || x.x > sys.domain_hi.x ||
+        x.y > sys.domain_hi.y || x.z > sys.domain_hi.z) {
+      std::ostringstream m;
+      m << file << ": key 'particles': grain " << p.id[i] << " at (" << x.x << ", " << x.y << ", " << x.z
+        << ") m is outside the domain";
+      throw InputError(m.str());
+    }
+    for (const auto& w : sys.walls) {
+      const auto c = wall_contact(w.shape, w.displacement, x, p.radius[i]);
+      if (c.active && c.gap < -0.01 * p.radius[i]) {
+        std::ostringstream m;
+        m << file << ": key 'particles': grain " << p.id[i] << " at (" << x.x << ", " << x.y << ", " << x.z
+          << ") m overlaps wall '" << w.name << "' by " << -c.gap << " m (allowed: 1% of its radius); generate the"
+          << " grains inside the walls";
+        throw InputError(m.str());
+      }
+    }
+  }
+}
+
+std::string directory_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the scene file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_scene_text(ss.str(), path, overrides);
+}
+
+Scene load_scene_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
+  YAML::Node tree = parse_yaml(text, file);
+  for (const auto& o : overrides) apply_override(tree, o, file);
+  Scene scene;
+  scene.file = file;
+  {
+    YAML::Emitter out;
+    out << tree;
+    scene.text = std::string(out.c_str()) + "\n";
+  }
+  // Line numbers refer to the file as written: re-parse the emitted text only when overridden.
+  const auto fname = std::make_shared<const std::string>(file);
+  YamlNode root(tree, "", fname);
+  root.allow_keys({"name", "domain", "gravity", "time_step", "skin", "materials", "laws", "interactions",
+                   "particles", "walls", "stages", "output"});
+  System& sys = scene.system;
+  scene.name = root.string("name", "scene");
+
+  const YamlNode dom = root.child("domain");
+  dom.allow_keys({"min", "max"});
+  sys.domain_lo = dom.vec3("min");
+  sys.domain_hi = dom.vec3("max");
+  if (!(sys.domain_hi.x > sys.domain_lo.x && sys.domain_hi.y > sys.domain_lo.y && sys.domain_hi.z > sys.domain_lo.z))
+    dom.fail("max must exceed min in x, y and z");
+  sys.gravity = root.vec3("gravity", {0.0, 0.0, -9.81});
+  sys.dt = root.number("time_step", Range{0.0, 1.0, true, false});
+
+  const YamlNode mats = root.child("materials");
+  mats.expect_map();
+  for (const auto& name : mats.keys()) sys.materials.push_back(read_material(mats.child(name), name));
+  if (sys.materials.empty()) mats.fail("define at least one material");
+
+  const std::size_t nm = sys.materials.size();
+  std::vector<PairProperties> props;
+  for (std::size_t a = 0; a < nm; ++a)
+    for (std::size_t b = 0; b < nm; ++b) props.push_back(material_pair(sys.materials[a], sys.materials[b]));
+  if (auto inter = root.find("interactions")) read_interactions(*inter, sys, props);
+  sys.pair_properties = PairTable<PairProperties>(nm, props);
+  scene.base_interactions = sys.pair_properties;
+
+  if (auto laws = root.find("laws")) {
+    laws->allow_keys({"normal", "tangential", "cohesion"});
+    auto pick = [&](const char* key, std::string& name, const std::vector<std::string>& known) {
+      if (!laws->has(key)) return;
+      const YamlNode n = laws->child(key);
+      name = n.as_string();
+      if (std::find(known.begin(), known.end(), name) == known.end()) {
+        std::string all;
+        for (const auto& k : known) all += (all.empty() ? "" : ", ") + k;
+        n.fail("unknown law '" + name + "' (known: " + all + ")");
+      }
+    };
+    pick("normal", sys.law_names.normal, law_names<NormalModel>());
+    pick("tangential", sys.law_names.tangential, law_names<TangentialModel>());
+    pick("cohesion", sys.law_names.cohesion, law_names<CohesionModel>());
+  }
+  sys.rebind_laws(file + ": laws");
+
+  if (auto walls = root.find("walls")) {
+    walls->expect_sequence();
+    for (std::size_t k = 0; k < walls->size(); ++k) {
+      sys.walls.push_back(read_wall(walls->at(k), sys));
+      for (std::size_t q = 0; q + 1 < sys.walls.size(); ++q)
+        if (sys.walls[q].name == sys.walls.back().name) walls->at(k).child("name").fail("duplicate wall name");
+    }
+  }
+  read_particles(root.child("particles"), sys, directory_of(file));
+  check_initial_placement(sys, file);
+
+  double mean_d = 0.0;
+  for (std::size_t i = 0; i < sys.particles.size(); ++i) mean_d += 2.0 * sys.particles.radius[i];
+  mean_d /= static_cast<double>(sys.particles.size());
+  scene.skin = root.number("skin", 0.1 * mean_d, Range::positive());
+
+  const YamlNode stages = root.child("stages");
+  stages.expect_sequence();
+  if (stages.size() == 0) stages.fail("define at least one stage");
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    const YamlNode s = stages.at(k);
+    s.allow_keys({"name", "duration", "stop_when", "interactions", "walls", "gravity"});
+    Stage st;
+    st.name = s.string("name", "stage" + std::to_string(k));
+    st.stop.duration = s.number("duration", Range::positive());
+    if (auto sw = s.find("stop_when")) {
+      sw->allow_keys({"kinetic_energy_below", "max_speed_below", "check_every"});
+      if (sw->has("kinetic_energy_below")) st.stop.kinetic_energy_below = sw->number("kinetic_energy_below", Range::positive());
+      if (sw->has("max_speed_below")) st.stop.max_speed_below = sw->number("max_speed_below", Range::positive());
+      st.stop.check_every = sw->integer("check_every", 1000, 1, std::int64_t{1} << 40);
+    }
+    if (auto inter = s.find("interactions")) {
+      std::vector<PairProperties> p = scene.base_interactions.values();
+      read_interactions(*inter, sys, p);
+      st.interactions = PairTable<PairProperties>(nm, p);
+    }
+    if (auto w = s.find("walls")) {
+      w->expect_map();
+      for (const auto& name : w->keys()) {
+        bool known = false;
+        std::vector<std::string> names;
+        for (const auto& wall : sys.walls) {
+          names.push_back(wall.name);
+          known = known || wall.name == name;
+        }
+        if (!known) w->child(name).fail("no wall of that name; did you mean '" + nearest(name, names) + "'?");
+        st.wall_motions[name] = read_motion(w->child(name));
+      }
+    }
+    if (s.has("gravity")) st.gravity = s.vec3("gravity");
+    scene.stages.push_back(std::move(st));
+  }
+
+  if (auto out = root.find("output")) {
+    out->allow_keys({"series_every", "snapshot_every"});
+    scene.output.series_every = out->integer("series_every", scene.output.series_every, 1, std::int64_t{1} << 40);
+    scene.output.snapshot_every = out->integer("snapshot_every", scene.output.snapshot_every, 0, std::int64_t{1} << 40);
+  }
+  return scene;
+}
+
+}  // namespace sable

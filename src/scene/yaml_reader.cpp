@@ -1,0 +1,227 @@
+#include "sable/scene/yaml_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace sable {
+
+bool Range::contains(double v) const {
+  if (std::isnan(v)) return false;
+  const bool lo_ok = lo_open ? v > lo : v >= lo;
+  const bool hi_ok = hi_open ? v < hi : v <= hi;
+  return lo_ok && hi_ok;
+}
+
+std::string Range::describe() const {
+  std::ostringstream s;
+  s.precision(6);
+  s << (lo_open ? "(" : "[");
+  if (std::isinf(lo)) s << "-inf"; else s << lo;
+  s << ", ";
+  if (std::isinf(hi)) s << "inf"; else s << hi;
+  s << (hi_open ? ")" : "]");
+  return s.str();
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0u : 1u)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+void YamlNode::fail(const std::string& what) const {
+  std::ostringstream m;
+  m << *file_;
+  if (node_.IsDefined() && node_.Mark().line >= 0) m << ":" << line();
+  m << ": key '" << (path_.empty() ? "<root>" : path_) << "': " << what;
+  throw InputError(m.str());
+}
+
+bool YamlNode::has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined(); }
+
+std::optional<YamlNode> YamlNode::find(const std::string& key) const {
+  if (!has(key)) return std::nullopt;
+  return YamlNode(node_[key], path_.empty() ? key : path_ + "." + key, file_);
+}
+
+YamlNode YamlNode::child(const std::string& key) const {
+  expect_map();
+  auto c = find(key);
+  if (!c) fail("missing required key '" + key + "'");
+  return *c;
+}
+
+YamlNode YamlNode::at(std::size_t k) const {
+  return YamlNode(node_[k], path_ + "." + std::to_string(k), file_);
+}
+
+std::vector<std::string> YamlNode::keys() const {
+  std::vector<std::string> k;
+  if (!node_.IsMap()) return k;
+  for (const auto& kv : node_) k.push_back(kv.first.as<std::string>());
+  return k;
+}
+
+void YamlNode::expect_map() const {
+  if (!node_.IsMap()) fail("expected a mapping of keys to values");
+}
+
+void YamlNode::expect_sequence() const {
+  if (!node_.IsSequence()) fail("expected a list");
+}
+
+void YamlNode::allow_keys(std::initializer_list<const char*> allowed) const {
+  expect_map();
+  std::vector<std::string> list(allowed.begin(), allowed.end());
+  for (const auto& kv : node_) {
+    const auto key = kv.first.as<std::string>();
+    if (std::find(list.begin(), list.end(), key) == list.end()) {
+      std::string all;
+      for (const auto& a : list) all += (all.empty() ? "" : ", ") + a;
+      YamlNode(kv.first, path_.empty() ? key : path_ + "." + key, file_)
+          .fail("unknown key; did you mean '" + nearest(key, list) + "'? (allowed: " + all + ")");
+    }
+  }
+}
+
+double YamlNode::as_number(const Range& range) const {
+  if (!node_.IsScalar()) fail("expected a number, got " + std::string(node_.IsSequence() ? "a list" : "a mapping"));
+  double v = 0.0;
+  const auto text = node_.Scalar();
+  try {
+    std::size_t used = 0;
+    v = std::stod(text, &used);
+    if (used != text.size()) throw std::invalid_argument(text);
+  } catch (const std::exception&) {
+    fail("expected a number, got '" + text + "'");
+  }
+  if (!range.contains(v)) fail("value " + text + " is out of range; allowed " + range.describe());
+  return v;
+}
+
+std::int64_t YamlNode::as_integer(std::int64_t lo, std::int64_t hi) const {
+  const double v = as_number();
+  if (v != std::floor(v)) fail("expected a whole number, got " + node_.Scalar());
+  if (v < static_cast<double>(lo) || v > static_cast<double>(hi))
+    fail("value " + node_.Scalar() + " is out of range; allowed [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<std::int64_t>(v);
+}
+
+std::string YamlNode::as_string() const {
+  if (!node_.IsScalar()) fail("expected a text value");
+  return node_.Scalar();
+}
+
+bool YamlNode::as_bool() const {
+  const auto s = as_string();
+  if (s == "true" || s == "yes" || s == "on") return true;
+  if (s == "false" || s == "no" || s == "off") return false;
+  fail("expected true or false, got '" + s + "'");
+}
+
+Vec3 YamlNode::as_vec3() const {
+  if (!node_.IsSequence() || node_.size() != 3) fail("expected a list of 3 numbers [x, y, z]");
+  return {at(0).as_number(), at(1).as_number(), at(2).as_number()};
+}
+
+double YamlNode::number(const std::string& key, double fallback, const Range& range) const {
+  return has(key) ? child(key).as_number(range) : fallback;
+}
+
+std::int64_t YamlNode::integer(const std::string& key, std::int64_t fallback, std::int64_t lo, std::int64_t hi) const {
+  return has(key) ? child(key).as_integer(lo, hi) : fallback;
+}
+
+std::string YamlNode::string(const std::string& key, const std::string& fallback) const {
+  return has(key) ? child(key).as_string() : fallback;
+}
+
+bool YamlNode::boolean(const std::string& key, bool fallback) const {
+  return has(key) ? child(key).as_bool() : fallback;
+}
+
+Vec3 YamlNode::vec3(const std::string& key, const Vec3& fallback) const {
+  return has(key) ? child(key).as_vec3() : fallback;
+}
+
+YAML::Node parse_yaml(const std::string& text, const std::string& file) {
+  try {
+    YAML::Node n = YAML::Load(text);
+    if (!n.IsMap()) throw InputError(file + ": a scene file must be a mapping of keys (name, domain, materials, ...)");
+    return n;
+  } catch (const YAML::Exception& e) {
+    throw InputError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                     ": YAML syntax error: " + e.msg);
+  }
+}
+
+void apply_override(YAML::Node& root, const std::string& assignment, const std::string& file) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set '" + assignment + "': expected key.path=value");
+  const std::string path = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
+  YAML::Node node = root;
+  std::string walked;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const bool last = k + 1 == parts.size();
+    const std::string& key = parts[k];
+    if (node.IsSequence()) {
+      std::size_t idx = 0;
+      try {
+        idx = std::stoul(key);
+      } catch (const std::exception&) {
+        throw InputError("--set " + path + ": '" + walked + "' in " + file + " is a list; expected an index, got '" + key + "'");
+      }
+      if (idx >= node.size())
+        throw InputError("--set " + path + ": '" + walked + "' in " + file + " has " + std::to_string(node.size()) +
+                         " entries; index " + key + " does not exist");
+      if (last) {
+        node[idx] = YAML::Load(value);
+        return;
+      }
+      node.reset(node[idx]);
+    } else if (node.IsMap()) {
+      if (!node[key].IsDefined()) {
+        std::vector<std::string> keys;
+        for (const auto& kv : node) keys.push_back(kv.first.as<std::string>());
+        std::string hint = keys.empty() ? "" : " (did you mean '" + nearest(key, keys) + "'?)";
+        throw InputError("--set " + path + ": key '" + (walked.empty() ? key : walked + "." + key) +
+                         "' does not exist in " + file + hint);
+      }
+      if (last) {
+        node[key] = YAML::Load(value);
+        return;
+      }
+      node.reset(node[key]);
+    } else {
+      throw InputError("--set " + path + ": '" + walked + "' in " + file + " is a value, not a mapping or list");
+    }
+    walked = walked.empty() ? key : walked + "." + key;
+  }
+}
+
+}  // namespace sable

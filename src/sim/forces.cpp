@@ -1,0 +1,95 @@
+#include "sable/sim/forces.hpp"
+
+#include <omp.h>
+
+#include <vector>
+
+#include "sable/neighbor/colored_traversal.hpp"
+#include "sable/sim/pair_interaction.hpp"
+
+namespace sable {
+
+void clear_and_apply_gravity(System& sys) {
+  auto& p = sys.particles;
+  const long n = static_cast<long>(p.size());
+  const Vec3 g = sys.gravity;
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    p.force[i] = (1.0 / p.inv_mass[i]) * g;
+    p.torque[i] = {};
+  }
+}
+
+void compute_pair_forces(System& sys, NeighborSearch& nb) {
+  auto& p = sys.particles;
+  PairList& list = nb.pairs();
+  const double dt = sys.dt;
+  with_interaction(sys.laws, dt, [&](const auto& law) {
+    for_each_pair_colored(nb.bins(), list, [&](std::uint32_t i, std::uint32_t j, std::uint32_t k) {
+      const PairOutcome out = law.pair(p, i, j, list.state(k));
+      if (!out.acting) return;
+      const Vec3 f = out.force_on_i();
+      p.force[i] += f;
+      p.force[j] -= f;
+      const Vec3 t = cross(out.g.normal, out.tangential);  // torque per unit branch length, on i: −R_i n × F_t
+      p.torque[i] -= p.radius[i] * t;
+      p.torque[j] -= p.radius[j] * t;
+      // Energy bookkeeping, half to each grain.
+      const double half_dt = 0.5 * dt;
+      const double damp = out.normal.damping * out.g.overlap_rate * half_dt;
+      const double tang = dot(out.tangential, out.g.tangential_velocity) * half_dt;
+      const double coh = out.cohesion * out.g.overlap_rate * half_dt;
+      p.dissipated_damping[i] += damp;
+      p.dissipated_damping[j] += damp;
+      p.work_tangential[i] += tang;
+      p.work_tangential[j] += tang;
+      p.work_cohesion[i] += coh;
+      p.work_cohesion[j] += coh;
+    });
+    return 0;
+  });
+}
+
+void compute_wall_forces(System& sys, NeighborSearch& nb) {
+  auto& p = sys.particles;
+  PairList& list = nb.walls();
+  const std::size_t nw = sys.walls.size();
+  std::vector<ExactSum3> force(nw), torque(nw);
+  with_interaction(sys.laws, sys.dt, [&](const auto& law) {
+    const long n = static_cast<long>(p.owned());
+#pragma omp parallel
+    {
+      std::vector<ExactSum3> f_local(nw), t_local(nw);
+#pragma omp for schedule(static)
+      for (long il = 0; il < n; ++il) {
+        const auto i = static_cast<std::uint32_t>(il);
+        for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
+          const Wall& w = sys.walls[list.partner[k]];
+          const PairOutcome out = law.wall(p, i, w, list.state(k));
+          if (!out.acting) continue;
+          const Vec3 f = out.force_on_i();
+          p.force[i] += f;
+          p.torque[i] -= p.radius[i] * cross(out.g.normal, out.tangential);
+          const double dt = sys.dt;
+          p.dissipated_damping[i] += out.normal.damping * out.g.overlap_rate * dt;
+          p.work_tangential[i] += dot(out.tangential, out.g.tangential_velocity) * dt;
+          const Vec3 contact_point = p.position[i] - p.radius[i] * out.g.normal;
+          f_local[list.partner[k]].add(-f);
+          t_local[list.partner[k]].add(cross(contact_point - w.reference_point(), -f));
+        }
+      }
+#pragma omp critical(sable_wall_sum)
+      for (std::size_t w = 0; w < nw; ++w) {
+        force[w].add(f_local[w]);
+        torque[w].add(t_local[w]);
+      }
+    }
+    return 0;
+  });
+  for (std::size_t w = 0; w < nw; ++w) {
+    sys.walls[w].force = force[w].value();
+    sys.walls[w].torque = torque[w].value();
+  }
+}
+
+}  // namespace sable

@@ -1,0 +1,35 @@
+#include "sable/sim/integrator.hpp"
+
+namespace sable {
+
+void kick(System& sys, double h) {
+  auto& p = sys.particles;
+  const long n = static_cast<long>(p.owned());
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    p.velocity[i] += (h * p.inv_mass[i]) * p.force[i];
+    p.angular_velocity[i] += (h * p.inv_inertia[i]) * p.torque[i];
+  }
+  for (auto& w : sys.walls) {
+    if (const auto* lc = std::get_if<LoadControl>(&w.motion)) {
+      // Along the axis only: external load + the grains' push − damping.
+      const double along = lc->force + dot(w.force, lc->axis) - lc->damping * dot(w.velocity, lc->axis);
+      w.velocity = (dot(w.velocity, lc->axis) + h * along / lc->mass) * lc->axis;
+    }
+  }
+}
+
+void drift(System& sys, double dt, double stage_time) {
+  auto& p = sys.particles;
+  const long n = static_cast<long>(p.owned());
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) p.position[i] += dt * p.velocity[i];
+  for (auto& w : sys.walls) {
+    if (const auto* prof = std::get_if<VelocityProfile>(&w.motion)) w.velocity = prof->at(stage_time + 0.5 * dt);
+    // Work done on the grains by the wall: −(force of grains on wall) · v_wall dt.
+    w.work -= dot(w.force, w.velocity) * dt;
+    w.displacement += dt * w.velocity;
+  }
+}
+
+}  // namespace sable

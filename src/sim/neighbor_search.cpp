@@ -1,0 +1,135 @@
+#include "sable/sim/neighbor_search.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "sable/core/error.hpp"
+#include "sable/neighbor/contact_history.hpp"
+
+namespace sable {
+
+double largest_radius(const ParticleStore& p) {
+  double r = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) r = std::max(r, p.radius[i]);
+  return r;
+}
+
+NeighborSearch::NeighborSearch(const System& sys, double skin) : skin_(skin) {
+  reach_ = sys.laws.cohesion_range() + skin;
+  const double cell = 2.0 * largest_radius(sys.particles) + reach_;
+  grid_ = CellGrid(sys.domain_lo, sys.domain_hi, cell > 0.0 ? cell : 1.0);
+  pairs_.width = sys.laws.pair_history_width();
+  walls_.width = sys.laws.wall_history_width();
+  pairs_.row_start.assign(1, 0);
+  walls_.row_start.assign(1, 0);
+}
+
+bool NeighborSearch::rebuild_due(const System& sys) const {
+  const auto& p = sys.particles;
+  const double limit2 = 0.25 * skin_ * skin_;
+  if (pairs_.row_start.size() != p.owned() + 1) return true;
+  for (const auto& w : sys.walls)
+    if (norm2(w.displacement - w.shift_at_build) > limit2) return true;
+  const long n = static_cast<long>(p.owned());
+  int due = 0;
+#pragma omp parallel for reduction(| : due) schedule(static)
+  for (long i = 0; i < n; ++i) due |= norm2(p.position[i] - p.position_at_build[i]) > limit2 ? 1 : 0;
+  return due != 0;
+}
+
+HistoryArchive NeighborSearch::archive_pairs(const System& sys) const {
+  HistoryArchive a(pairs_.width);
+  if (pairs_.width == 0) return a;
+  const auto& p = sys.particles;
+  std::vector<double> s(static_cast<std::size_t>(pairs_.width));
+  for (std::uint32_t i = 0; i + 1 < pairs_.row_start.size(); ++i) {
+    for (std::uint32_t k = pairs_.row_start[i]; k < pairs_.row_start[i + 1]; ++k) {
+      const double* st = pairs_.state(k);
+      if (!is_active(st, pairs_.width)) continue;
+      const std::uint32_t j = pairs_.partner[k];
+      std::copy_n(st, pairs_.width, s.begin());
+      if (p.id[i] > p.id[j]) sys.laws.flip_pair_state(s.data());
+      a.add({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])}, s.data());
+    }
+  }
+  a.sort();
+  return a;
+}
+
+HistoryArchive NeighborSearch::archive_walls(const System& sys) const {
+  HistoryArchive a(walls_.width);
+  if (walls_.width == 0) return a;
+  const auto& p = sys.particles;
+  for (std::uint32_t i = 0; i + 1 < walls_.row_start.size(); ++i)
+    for (std::uint32_t k = walls_.row_start[i]; k < walls_.row_start[i + 1]; ++k)
+      if (is_active(walls_.state(k), walls_.width)) a.add({p.id[i], walls_.partner[k]}, walls_.state(k));
+  a.sort();
+  return a;
+}
+
+void NeighborSearch::check_domain(const System& sys) const {
+  const auto& p = sys.particles;
+  for (std::size_t i = 0; i < p.owned(); ++i) {
+    const Vec3& x = p.position[i];
+    const bool inside = x.x >= sys.domain_lo.x && x.y >= sys.domain_lo.y && x.z >= sys.domain_lo.z &&
+                        x.x <= sys.domain_hi.x && x.y <= sys.domain_hi.y && x.z <= sys.domain_hi.z;
+    if (!inside) {
+      std::ostringstream m;
+      m.precision(9);
+      m << "particle " << p.id[i] << " left the domain at step " << sys.step << ": position (" << x.x << ", "
+        << x.y << ", " << x.z << ") m, velocity (" << p.velocity[i].x << ", " << p.velocity[i].y << ", "
+        << p.velocity[i].z << ") m/s; domain [" << sys.domain_lo.x << ", " << sys.domain_hi.x << "] x ["
+        << sys.domain_lo.y << ", " << sys.domain_hi.y << "] x [" << sys.domain_lo.z << ", " << sys.domain_hi.z
+        << "] m";
+      throw RunError(m.str());
+    }
+  }
+}
+
+void NeighborSearch::rebuild(System& sys) {
+  auto& p = sys.particles;
+  check_domain(sys);
+  const HistoryArchive old_pairs = archive_pairs(sys);
+  const HistoryArchive old_walls = archive_walls(sys);
+
+  const std::size_t n = p.owned();
+  const auto order = cell_order(grid_, p, n);
+  p.permute(order);
+  bins_ = bin_sorted(grid_, p, n);
+  pairs_ = build_pair_list(grid_, bins_, p, n, reach_, pairs_.width);
+
+  // Wall candidates: every wall whose gap is below the skin.
+  walls_.row_start.assign(n + 1, 0);
+  walls_.partner.clear();
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t w = 0; w < sys.walls.size(); ++w) {
+      const auto c = wall_contact(sys.walls[w].shape, sys.walls[w].displacement, p.position[i], p.radius[i]);
+      if (c.active && c.gap < skin_) walls_.partner.push_back(w);
+    }
+    walls_.row_start[i + 1] = static_cast<std::uint32_t>(walls_.partner.size());
+  }
+  walls_.history.assign(walls_.partner.size() * static_cast<std::size_t>(walls_.width), 0.0);
+
+  if (old_pairs.size() > 0) {
+    for (std::uint32_t i = 0; i < n; ++i) {
+      for (std::uint32_t k = pairs_.row_start[i]; k < pairs_.row_start[i + 1]; ++k) {
+        const std::uint32_t j = pairs_.partner[k];
+        const double* s = old_pairs.find({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])});
+        if (s == nullptr) continue;
+        std::copy_n(s, pairs_.width, pairs_.state(k));
+        if (p.id[i] > p.id[j]) sys.laws.flip_pair_state(pairs_.state(k));
+      }
+    }
+  }
+  if (old_walls.size() > 0) {
+    for (std::uint32_t i = 0; i < n; ++i)
+      for (std::uint32_t k = walls_.row_start[i]; k < walls_.row_start[i + 1]; ++k)
+        if (const double* s = old_walls.find({p.id[i], walls_.partner[k]})) std::copy_n(s, walls_.width, walls_.state(k));
+  }
+
+  for (std::size_t i = 0; i < n; ++i) p.position_at_build[i] = p.position[i];
+  for (auto& w : sys.walls) w.shift_at_build = w.displacement;
+  ++rebuilds_;
+}
+
+}  // namespace sable
