@@ -1,1 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# One executable per source folder, mirroring src/.
+function(sable_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE sable_core GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # Unit tests run single-threaded (ctest runs two at once on two cores); threading has its own tests below.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" ENVIRONMENT "OMP_NUM_THREADS=1")
+endfunction()
+
+file(GLOB LAW_TESTS CONFIGURE_DEPENDS laws/*_test.cpp)
+file(GLOB NEIGHBOR_TESTS CONFIGURE_DEPENDS neighbor/*_test.cpp)
+file(GLOB SIM_TESTS CONFIGURE_DEPENDS sim/*_test.cpp walls/*_test.cpp)
+file(GLOB SCENE_TESTS CONFIGURE_DEPENDS scene/*_test.cpp io/*_test.cpp core/*_test.cpp app/*_test.cpp)
+sable_test(laws_tests ${LAW_TESTS})
+sable_test(neighbor_tests ${NEIGHBOR_TESTS})
+sable_test(sim_tests ${SIM_TESTS})
+sable_test(scene_tests ${SCENE_TESTS})
+target_compile_definitions(scene_tests PRIVATE SABLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SABLE_BINARY="$<TARGET_FILE:sable>")
+add_dependencies(scene_tests sable)
+
+# Tests whose point is threading: also run in the TSan build, and at 1 and 2 threads.
+foreach(threads 1 2)
+  add_test(NAME threaded.neighbor.omp${threads} COMMAND neighbor_tests)
+  set_tests_properties(threaded.neighbor.omp${threads} PROPERTIES LABELS "threaded" ENVIRONMENT "OMP_NUM_THREADS=${threads}")
+  add_test(NAME threaded.determinism.omp${threads} COMMAND sim_tests --gtest_filter=*Determinism*)
+  set_tests_properties(threaded.determinism.omp${threads} PROPERTIES LABELS "threaded" ENVIRONMENT "OMP_NUM_THREADS=${threads}")
+endforeach()

@@ -13,11 +13,14 @@ int cells_along(double length, double min_cell) {
 }
 }  // namespace
 
-CellGrid::CellGrid(const Vec3& lo, const Vec3& hi, double min_cell) : lo_(lo) {
+CellGrid::CellGrid(const Vec3& lo, const Vec3& hi, double min_cell, std::size_t max_cells) : lo_(lo) {
   const Vec3 len = hi - lo;
-  nx_ = cells_along(len.x, min_cell);
-  ny_ = cells_along(len.y, min_cell);
-  nz_ = cells_along(len.z, min_cell);
+  for (double cell = min_cell;; cell *= 1.1) {
+    nx_ = cells_along(len.x, cell);
+    ny_ = cells_along(len.y, cell);
+    nz_ = cells_along(len.z, cell);
+    if (cells() <= std::max<std::size_t>(max_cells, 1)) break;
+  }
   size_ = {len.x / nx_, len.y / ny_, len.z / nz_};
 }
 

@@ -1,5 +1,7 @@
 #include "sable/neighbor/verlet_list.hpp"
 
+#include "sable/core/parallel.hpp"
+
 #include <numeric>
 
 namespace sable {
@@ -34,7 +36,7 @@ PairList build_pair_list(const CellGrid& grid, const CellBinning& bins, const Pa
     return norm2(x[i] - x[j]) < cut * cut;
   };
   // Pass 1: count; pass 2: fill. Rows are written by their own particle only.
-#pragma omp parallel for schedule(dynamic, 16)
+#pragma omp parallel for schedule(dynamic, 16) if (n >= kParallelParticles)
   for (long cl = 0; cl < n_cells; ++cl) {
     const int c = static_cast<int>(cl);
     const auto cc = grid.coords_of(c);
@@ -47,7 +49,7 @@ PairList build_pair_list(const CellGrid& grid, const CellBinning& bins, const Pa
   std::partial_sum(list.row_start.begin(), list.row_start.end(), list.row_start.begin());
   list.partner.resize(list.row_start[n]);
   list.history.assign(static_cast<std::size_t>(list.row_start[n]) * static_cast<std::size_t>(width), 0.0);
-#pragma omp parallel for schedule(dynamic, 16)
+#pragma omp parallel for schedule(dynamic, 16) if (n >= kParallelParticles)
   for (long cl = 0; cl < n_cells; ++cl) {
     const int c = static_cast<int>(cl);
     const auto cc = grid.coords_of(c);

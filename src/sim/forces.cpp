@@ -1,5 +1,7 @@
 #include "sable/sim/forces.hpp"
 
+#include "sable/core/parallel.hpp"
+
 #include <omp.h>
 
 #include <vector>
@@ -13,7 +15,7 @@ void clear_and_apply_gravity(System& sys) {
   auto& p = sys.particles;
   const long n = static_cast<long>(p.size());
   const Vec3 g = sys.gravity;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= static_cast<long>(kParallelParticles))
   for (long i = 0; i < n; ++i) {
     p.force[i] = (1.0 / p.inv_mass[i]) * g;
     p.torque[i] = {};
@@ -57,7 +59,7 @@ void compute_wall_forces(System& sys, NeighborSearch& nb) {
   std::vector<ExactSum3> force(nw), torque(nw);
   with_interaction(sys.laws, sys.dt, [&](const auto& law) {
     const long n = static_cast<long>(p.owned());
-#pragma omp parallel
+#pragma omp parallel if (n >= static_cast<long>(kParallelParticles))
     {
       std::vector<ExactSum3> f_local(nw), t_local(nw);
 #pragma omp for schedule(static)

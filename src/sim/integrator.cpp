@@ -1,11 +1,13 @@
 #include "sable/sim/integrator.hpp"
 
+#include "sable/core/parallel.hpp"
+
 namespace sable {
 
 void kick(System& sys, double h) {
   auto& p = sys.particles;
   const long n = static_cast<long>(p.owned());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= static_cast<long>(kParallelParticles))
   for (long i = 0; i < n; ++i) {
     p.velocity[i] += (h * p.inv_mass[i]) * p.force[i];
     p.angular_velocity[i] += (h * p.inv_inertia[i]) * p.torque[i];
@@ -22,14 +24,23 @@ void kick(System& sys, double h) {
 void drift(System& sys, double dt, double stage_time) {
   auto& p = sys.particles;
   const long n = static_cast<long>(p.owned());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= static_cast<long>(kParallelParticles))
   for (long i = 0; i < n; ++i) p.position[i] += dt * p.velocity[i];
   for (auto& w : sys.walls) {
     if (const auto* prof = std::get_if<VelocityProfile>(&w.motion)) w.velocity = prof->at(stage_time + 0.5 * dt);
-    // Work done on the grains by the wall: −(force of grains on wall) · v_wall dt.
-    w.work -= dot(w.force, w.velocity) * dt;
+    // Work done on the grains by the wall, −(force of grains on wall) · v_wall dt, by the trapezoid
+    // rule over the step: half with the force before the move, half with the one after (wall_work_after_forces).
+    w.work -= 0.5 * dot(w.force, w.velocity) * dt;
     w.displacement += dt * w.velocity;
   }
+}
+
+}  // namespace sable
+
+namespace sable {
+
+void wall_work_after_forces(System& sys, double dt) {
+  for (auto& w : sys.walls) w.work -= 0.5 * dot(w.force, w.velocity) * dt;
 }
 
 }  // namespace sable

@@ -1,5 +1,7 @@
 #include "sable/sim/neighbor_search.hpp"
 
+#include "sable/core/parallel.hpp"
+
 #include <algorithm>
 #include <sstream>
 
@@ -17,7 +19,9 @@ double largest_radius(const ParticleStore& p) {
 NeighborSearch::NeighborSearch(const System& sys, double skin) : skin_(skin) {
   reach_ = sys.laws.cohesion_range() + skin;
   const double cell = 2.0 * largest_radius(sys.particles) + reach_;
-  grid_ = CellGrid(sys.domain_lo, sys.domain_hi, cell > 0.0 ? cell : 1.0);
+  // Up to 8 cells per grain (and 4096 in any case): dense packings have 3–4 grains per cell.
+  const std::size_t max_cells = std::max<std::size_t>(4096, 8 * sys.particles.size());
+  grid_ = CellGrid(sys.domain_lo, sys.domain_hi, cell > 0.0 ? cell : 1.0, max_cells);
   pairs_.width = sys.laws.pair_history_width();
   walls_.width = sys.laws.wall_history_width();
   pairs_.row_start.assign(1, 0);
@@ -32,7 +36,7 @@ bool NeighborSearch::rebuild_due(const System& sys) const {
     if (norm2(w.displacement - w.shift_at_build) > limit2) return true;
   const long n = static_cast<long>(p.owned());
   int due = 0;
-#pragma omp parallel for reduction(| : due) schedule(static)
+#pragma omp parallel for reduction(| : due) schedule(static) if (n >= static_cast<long>(kParallelParticles))
   for (long i = 0; i < n; ++i) due |= norm2(p.position[i] - p.position_at_build[i]) > limit2 ? 1 : 0;
   return due != 0;
 }

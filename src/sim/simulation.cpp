@@ -39,6 +39,7 @@ void Simulation::step() {
   forces();
   {
     auto t = timer_.time(Phase::integrate);
+    wall_work_after_forces(sys_, dt);
     kick(sys_, 0.5 * dt);
   }
   sys_.time += dt;

@@ -48,7 +48,7 @@ struct CapillaryBridge {
   static double force(const Pair& p, const ContactGeometry& g, double* state) {
     double& volume = state[0];
     if (volume == 0.0) {
-      if (!g.touching() || p.volume <= 0.0) return 0.0;
+      if (g.gap > 0.0 || p.volume <= 0.0) return 0.0;  // forms at contact, D ≤ 0
       volume = p.volume;
     } else if (g.gap > rupture_distance(volume, p.theta)) {
       volume = 0.0;

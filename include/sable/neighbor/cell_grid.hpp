@@ -13,8 +13,10 @@ namespace sable {
 class CellGrid {
  public:
   CellGrid() = default;
-  // Cells of edge ≥ min_cell covering [lo, hi].
-  CellGrid(const Vec3& lo, const Vec3& hi, double min_cell);
+  // Cells of edge ≥ min_cell covering [lo, hi], at most max_cells of them (cells are made larger
+  // than min_cell when the domain is much larger than the grains need: empty cells cost memory
+  // and rebuild time, larger cells only add candidates).
+  CellGrid(const Vec3& lo, const Vec3& hi, double min_cell, std::size_t max_cells = std::size_t{1} << 24);
 
   std::array<int, 3> dims() const { return {nx_, ny_, nz_}; }
   std::size_t cells() const { return static_cast<std::size_t>(nx_) * ny_ * nz_; }

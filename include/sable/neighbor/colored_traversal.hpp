@@ -5,6 +5,7 @@
 // OMP_NUM_THREADS, with no atomics and no locks.
 #pragma once
 
+#include "sable/core/parallel.hpp"
 #include "sable/neighbor/cell_binning.hpp"
 #include "sable/neighbor/verlet_list.hpp"
 
@@ -13,7 +14,9 @@ namespace sable {
 // body(i, j, k) is called for every entry k = (i, j) of the list.
 template <class Body>
 void for_each_pair_colored(const CellBinning& bins, const PairList& list, Body&& body) {
-#pragma omp parallel
+  std::size_t busy = 0;
+  for (const auto& c : bins.cells_of_color) busy += c.size();
+#pragma omp parallel if (busy >= kParallelCells)
   {
     for (int color = 0; color < kColors; ++color) {
       const auto& cells = bins.cells_of_color[static_cast<std::size_t>(color)];

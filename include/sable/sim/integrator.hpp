@@ -11,5 +11,7 @@ namespace sable {
 void kick(System& sys, double h);
 // x += dt v for grains; walls follow their prescribed velocity (at mid-step) or their own velocity.
 void drift(System& sys, double dt, double stage_time);
+// The second half of the walls' work over the step, with the forces of the new positions.
+void wall_work_after_forces(System& sys, double dt);
 
 }  // namespace sable

@@ -1,0 +1,92 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "sable/io/hdf5_handle.hpp"
+#include "sable/io/output_dir.hpp"
+#include "sable/io/snapshot.hpp"
+#include "sable/scene/scene.hpp"
+#include "sable/sim/simulation.hpp"
+
+namespace sable {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("sable_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+TEST(OutputDir, AnExplicitFolderHoldingResultsIsNeverOverwritten) {
+  const fs::path d = fresh_dir("explicit");
+  fs::create_directories(d);
+  std::ofstream(d / "series.csv") << "precious";
+  EXPECT_THROW(prepare_output_dir(d.string(), "x"), InputError);
+  std::ifstream in(d / "series.csv");
+  std::string s;
+  in >> s;
+  EXPECT_EQ(s, "precious");
+  fs::remove_all(d);
+}
+
+TEST(OutputDir, DefaultFoldersAreNumberedInsteadOfReused) {
+  const fs::path d = fresh_dir("default");
+  fs::create_directories(d);
+  const auto cwd = fs::current_path();
+  fs::current_path(d);
+  const auto a = prepare_output_dir("", "run");
+  const auto b = prepare_output_dir("", "run");
+  fs::current_path(cwd);
+  EXPECT_NE(a, b);
+  EXPECT_EQ(b, "results/run-2");
+  fs::remove_all(d);
+}
+
+TEST(OutputDir, AnUnwritableFolderIsReported) {
+  if (::geteuid() == 0) {
+    EXPECT_THROW(prepare_output_dir("/proc/sable-cannot-write-here", "x"), InputError);
+  } else {
+    EXPECT_THROW(prepare_output_dir("/sable-cannot-write-here", "x"), InputError);
+  }
+}
+
+TEST(Snapshot, WritesParticlesContactsAndWallsThatReadBack) {
+  const char* text = R"(name: snap
+domain: {min: [-0.01, -0.01, -0.01], max: [0.01, 0.01, 0.03]}
+time_step: 1.0e-6
+materials: {glass: {density: 2546, young: 62.0e9, poisson: 0.25}}
+laws: {normal: linear, tangential: spring}
+particles:
+  - grains: [{position: [0, 0, 0.001499], radius: 1.5e-3, material: glass}, {position: [0, 0, 0.004498], radius: 1.5e-3, material: glass}]
+walls: [{name: floor, material: glass, plane: {point: [0, 0, 0], normal: [0, 0, 1]}}]
+stages: [{duration: 0.001}]
+)";
+  Scene scene = load_scene_text(text, "snap.yaml");
+  Simulation sim(scene.system, scene.skin);
+  sim.setup();
+  sim.step();
+  const fs::path d = fresh_dir("snap");
+  fs::create_directories(d);
+  const std::string path = (d / "s.h5").string();
+  write_snapshot(path, sim.system(), sim.neighbors(), scene.text);
+  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  h5::Handle f = h5::open_file_readonly(path);
+  h5::Handle g(H5Gopen2(f.get(), "particles", H5P_DEFAULT), H5Gclose, "open particles");
+  const auto x = h5::read_doubles(g.get(), "position");
+  ASSERT_EQ(x.size(), 6u);
+  const auto ids = h5::read_int64(g.get(), "id");
+  const std::size_t k = ids[0] == 0 ? 0 : 1;
+  EXPECT_EQ(x[3 * k + 2], sim.system().particles.position[0].z);
+  h5::Handle c(H5Gopen2(f.get(), "contacts", H5P_DEFAULT), H5Gclose, "open contacts");
+  EXPECT_EQ(h5::read_doubles(c.get(), "normal_force").size(), 1u);
+  EXPECT_EQ(h5::read_doubles(c.get(), "history").size(), 3u);
+  h5::Handle w(H5Gopen2(f.get(), "wall_contacts", H5P_DEFAULT), H5Gclose, "open wall contacts");
+  EXPECT_EQ(h5::read_int64(w.get(), "wall").size(), 1u);
+  fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace sable

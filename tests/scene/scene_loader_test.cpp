@@ -1,0 +1,174 @@
+// Scene files: what a good one builds, and the message each kind of bad input gets.
+#include "sable/scene/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace sable {
+namespace {
+
+const char* kMinimal = R"(name: tiny
+domain: {min: [-0.01, -0.01, -0.01], max: [0.01, 0.01, 0.03]}
+time_step: 1.0e-6
+materials:
+  glass: {density: 2546, young: 62.0e9, poisson: 0.25}
+  steel: {density: 7800, young: 200.0e9, poisson: 0.3}
+laws: {normal: hertz, tangential: spring, cohesion: capillary}
+interactions:
+  - {materials: all, friction: 0.3, bridge_volume: 2.8e-10}
+  - {materials: [glass, steel], friction: 0.15}
+particles:
+  - generate: {count: 20, material: glass, diameter: {min: 2.9e-3, max: 3.1e-3}, region: {box: {min: [-0.008, -0.008, 0.0], max: [0.008, 0.008, 0.02]}}, seed: 3}
+  - grains: [{position: [0, 0, 0.025], radius: 1.0e-3, material: glass}]
+walls:
+  - {name: floor, material: steel, plane: {point: [0, 0, 0], normal: [0, 0, 1]}}
+stages:
+  - {name: settle, duration: 0.01}
+  - name: press
+    duration: 0.02
+    interactions: [{materials: [glass, glass], friction: 0.05}]
+    walls: {floor: {velocity: [0, 0, 0.001]}}
+)";
+
+std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    load_scene_text(text, "bad.yaml", sets);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto k = text.find(from);
+  EXPECT_NE(k, std::string::npos) << from;
+  return text.replace(k, from.size(), to);
+}
+
+TEST(SceneLoader, MinimalSceneBuildsMaterialsPairsLawsGrainsWallsAndStages) {
+  const Scene s = load_scene_text(kMinimal, "tiny.yaml");
+  EXPECT_EQ(s.name, "tiny");
+  EXPECT_EQ(s.system.particles.size(), 21u);
+  EXPECT_EQ(s.system.walls.size(), 1u);
+  EXPECT_EQ(s.system.law_names.normal, "hertz");
+  EXPECT_EQ(s.system.laws.pair_history_width(), 4);  // spring ξ (3) + bridge volume (1)
+  EXPECT_DOUBLE_EQ(s.base_interactions(0, 0).friction, 0.3);
+  EXPECT_DOUBLE_EQ(s.base_interactions(0, 1).friction, 0.15);
+  EXPECT_DOUBLE_EQ(s.base_interactions(1, 0).friction, 0.15);
+  ASSERT_EQ(s.stages.size(), 2u);
+  EXPECT_DOUBLE_EQ((*s.stages[1].interactions)(0, 0).friction, 0.05);
+  EXPECT_DOUBLE_EQ((*s.stages[1].interactions)(0, 1).friction, 0.15);
+  EXPECT_TRUE(s.stages[1].wall_motions.count("floor"));
+  EXPECT_NEAR(s.skin, 0.1 * 2.9e-3, 0.02e-3);
+}
+
+TEST(SceneLoader, SameSeedGivesSameGrainsAndAnotherSeedOthers) {
+  const Scene a = load_scene_text(kMinimal, "a.yaml"), b = load_scene_text(kMinimal, "b.yaml");
+  EXPECT_EQ(a.system.particles.position, b.system.particles.position);
+  const Scene c = load_scene_text(kMinimal, "c.yaml", {"particles.0.generate.seed=4"});
+  EXPECT_NE(a.system.particles.position, c.system.particles.position);
+}
+
+TEST(SceneLoader, SetOverridesAnExistingKey) {
+  const Scene s = load_scene_text(kMinimal, "t.yaml", {"time_step=5e-7", "stages.1.duration=0.5"});
+  EXPECT_DOUBLE_EQ(s.system.dt, 5e-7);
+  EXPECT_DOUBLE_EQ(s.stages[1].stop.duration, 0.5);
+  EXPECT_NE(s.text.find("5e-7"), std::string::npos);  // the scene as run records the override
+}
+
+TEST(SceneLoaderErrors, YamlSyntaxErrorNamesFileAndLine) {
+  const auto e = error_of("name: x\ndomain: {min: [0, 0, 0]\n");
+  EXPECT_NE(e.find("bad.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("syntax"), std::string::npos) << e;
+}
+
+TEST(SceneLoaderErrors, UnknownKeySuggestsTheNearestValidOne) {
+  const auto e = error_of(replaced(kMinimal, "time_step:", "time_stp:"));
+  EXPECT_NE(e.find("bad.yaml:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'time_step'"), std::string::npos) << e;
+}
+
+TEST(SceneLoaderErrors, MissingRequiredKeyIsNamed) {
+  const auto e = error_of(replaced(kMinimal, "time_step: 1.0e-6\n", ""));
+  EXPECT_NE(e.find("missing required key 'time_step'"), std::string::npos) << e;
+}
+
+TEST(SceneLoaderErrors, WrongTypeIsReported) {
+  const auto e = error_of(replaced(kMinimal, "density: 2546", "density: heavy"));
+  EXPECT_NE(e.find("materials.glass.density"), std::string::npos) << e;
+  EXPECT_NE(e.find("expected a number"), std::string::npos) << e;
+}
+
+struct OutOfRange {
+  const char* from;
+  const char* to;
+  const char* key;
+};
+
+class SceneLoaderRange : public ::testing::TestWithParam<OutOfRange> {};
+
+TEST_P(SceneLoaderRange, OutOfRangeValueNamesKeyLineAndAllowedRange) {
+  const auto c = GetParam();
+  const auto e = error_of(replaced(kMinimal, c.from, c.to));
+  EXPECT_NE(e.find(c.key), std::string::npos) << e;
+  EXPECT_NE(e.find("allowed"), std::string::npos) << e;
+  EXPECT_NE(e.find("bad.yaml:"), std::string::npos) << e;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Values, SceneLoaderRange,
+    ::testing::Values(OutOfRange{"density: 2546", "density: -1", "density"},
+                      OutOfRange{"poisson: 0.25", "poisson: 0.5", "poisson"},
+                      OutOfRange{"friction: 0.3", "friction: -0.1", "friction"},
+                      OutOfRange{"friction: 0.3,", "friction: 0.3, restitution: 1.5,", "restitution"},
+                      OutOfRange{"friction: 0.3,", "friction: 0.3, restitution: 0,", "restitution"},
+                      OutOfRange{"bridge_volume: 2.8e-10", "bridge_volume: -1e-9", "bridge_volume"},
+                      OutOfRange{"radius: 1.0e-3", "radius: 0", "radius"},
+                      OutOfRange{"time_step: 1.0e-6", "time_step: -1", "time_step"},
+                      OutOfRange{"count: 20", "count: 0", "count"}));
+
+TEST(SceneLoaderErrors, UnknownLawListsTheKnownOnes) {
+  const auto e = error_of(replaced(kMinimal, "normal: hertz", "normal: herz"));
+  EXPECT_NE(e.find("unknown law 'herz'"), std::string::npos) << e;
+  EXPECT_NE(e.find("linear, hertz"), std::string::npos) << e;
+}
+
+TEST(SceneLoaderErrors, UnknownMaterialSuggestsOne) {
+  const auto e2 = error_of(replaced(kMinimal, "{name: floor, material: steel", "{name: floor, material: stel"));
+  EXPECT_NE(e2.find("did you mean 'steel'"), std::string::npos) << e2;
+}
+
+TEST(SceneLoaderErrors, GrainsOutsideTheWallsAreRefused) {
+  const auto e = error_of(replaced(kMinimal, "position: [0, 0, 0.025]", "position: [0, 0, -0.005]"));
+  EXPECT_NE(e.find("overlaps wall 'floor'"), std::string::npos) << e;
+}
+
+TEST(SceneLoaderErrors, EmptySampleIsRefused) {
+  std::string t = replaced(kMinimal, "count: 20", "count: 1");
+  t = replaced(t, "  - grains: [{position: [0, 0, 0.025], radius: 1.0e-3, material: glass}]\n", "");
+  t = replaced(t, "  - generate:", "  - grains: []\n  #");
+  const auto e = error_of(t);
+  EXPECT_NE(e.find("no grains"), std::string::npos) << e;
+}
+
+TEST(SceneLoaderErrors, TooManyGrainsForTheRegionSaysHowManyFit) {
+  const auto e = error_of(replaced(kMinimal, "count: 20", "count: 5000"));
+  EXPECT_NE(e.find("could place only"), std::string::npos) << e;
+}
+
+TEST(SceneLoaderErrors, SetOnAMissingKeyIsRefused) {
+  const auto e = error_of(kMinimal, {"time_stepp=1e-7"});
+  EXPECT_NE(e.find("--set"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'time_step'"), std::string::npos) << e;
+  const auto e2 = error_of(kMinimal, {"stages.7.duration=1"});
+  EXPECT_NE(e2.find("index 7 does not exist"), std::string::npos) << e2;
+}
+
+TEST(SceneLoaderErrors, UnknownWallInAStageIsRefused) {
+  const auto e = error_of(replaced(kMinimal, "walls: {floor:", "walls: {flor:"));
+  EXPECT_NE(e.find("did you mean 'floor'"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace sable

@@ -1,0 +1,97 @@
+// The same scene gives the same bits at any OMP_NUM_THREADS: every particle's position,
+// velocity, spin and every contact history after many steps, through neighbor rebuilds, with
+// tangential springs and capillary bridges forming and breaking.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstring>
+#include <vector>
+
+#include "sable/scene/particle_generation.hpp"
+#include "sable/sim/measure.hpp"
+#include "support/test_system.hpp"
+
+namespace sable {
+namespace {
+
+struct State {
+  std::vector<std::int64_t> id;
+  std::vector<Vec3> x, v, w, f;
+  std::vector<double> history;
+  std::vector<Vec3> wall_force;
+  double energy_balance = 0.0;
+};
+
+State run(int threads, const std::string& normal, const std::string& tangential, const std::string& cohesion) {
+  omp_set_num_threads(threads);
+  const double L = 0.03;  // 3000 grains: above the threshold where loops are threaded
+  test::SystemBuilder b({test::glass(), test::steel()}, normal, tangential, cohesion);
+  b.all_pairs([](PairProperties& p) {
+    p.friction = 0.3;
+    p.bridge_volume = 2.8e-10;
+    p.cohesion_force = 5e-4;
+    p.cohesion_distance = 3e-4;
+  });
+  const auto spheres = generate_spheres(BoxRegion{{0, 0, 0}, {L, L, 2 * L}}, {1.0e-3, 2.0e-3}, 3000, 42, 1000, "test");
+  for (const auto& s : spheres) b.grain(0, s.radius, s.position, {0.1, -0.2, -0.1});
+  b.wall("floor", Plane{{0, 0, 0}, {0, 0, 1}}, 1).wall("x0", Plane{{0, 0, 0}, {1, 0, 0}}, 1);
+  b.wall("x1", Plane{{L, 0, 0}, {-1, 0, 0}}, 1).wall("y0", Plane{{0, 0, 0}, {0, 1, 0}}, 1);
+  b.wall("y1", Plane{{0, L, 0}, {0, -1, 0}}, 1);
+  System sys = b.build();
+  sys.gravity = {0, 0, -9.81};
+  sys.domain_lo = {-1e-3, -1e-3, -1e-3};
+  sys.domain_hi = {L + 1e-3, L + 1e-3, 2 * L + 1e-3};
+  sys.dt = normal == "hertz" ? 4e-7 : 1e-6;
+  Simulation sim(std::move(sys), 5e-5);  // a thin skin: many rebuilds
+  sim.setup();
+  for (int s = 0; s < 2500; ++s) sim.step();
+  EXPECT_GE(sim.neighbors().rebuild_count(), 5);
+  State st;
+  const auto& p = sim.system().particles;
+  st.id = p.id;
+  st.x = p.position;
+  st.v = p.velocity;
+  st.w = p.angular_velocity;
+  st.f = p.force;
+  st.history = sim.neighbors().pairs().history;
+  for (const auto& w : sim.system().walls) st.wall_force.push_back(w.force);
+  st.energy_balance = measure(sim.system(), sim.neighbors()).energy.balance();
+  return st;
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+struct Combo {
+  const char* normal;
+  const char* tangential;
+  const char* cohesion;
+};
+
+class Determinism : public ::testing::TestWithParam<Combo> {};
+
+TEST_P(Determinism, OneAndTwoThreadsGiveIdenticalBits) {
+  const Combo c = GetParam();
+  const State a = run(1, c.normal, c.tangential, c.cohesion);
+  const State b = run(2, c.normal, c.tangential, c.cohesion);
+  EXPECT_TRUE(same_bits(a.id, b.id));
+  EXPECT_TRUE(same_bits(a.x, b.x));
+  EXPECT_TRUE(same_bits(a.v, b.v));
+  EXPECT_TRUE(same_bits(a.w, b.w));
+  EXPECT_TRUE(same_bits(a.f, b.f));
+  EXPECT_TRUE(same_bits(a.history, b.history));
+  EXPECT_TRUE(same_bits(a.wall_force, b.wall_force));
+  EXPECT_EQ(std::memcmp(&a.energy_balance, &b.energy_balance, sizeof(double)), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Laws, Determinism,
+                         ::testing::Values(Combo{"linear", "regularized", "none"}, Combo{"hertz", "spring", "capillary"},
+                                           Combo{"linear", "spring", "linear"}),
+                         [](const auto& info) {
+                           return std::string(info.param.normal) + "_" + info.param.tangential + "_" + info.param.cohesion;
+                         });
+
+}  // namespace
+}  // namespace sable

@@ -1,0 +1,93 @@
+// With e = 1 and no friction, a dense gas of grains bouncing in a closed box conserves its energy:
+// velocity Verlet keeps the error bounded, O((ω0 dt)²) per collision, with no secular drift.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sable/core/random.hpp"
+#include "sable/sim/measure.hpp"
+#include "support/test_system.hpp"
+
+namespace sable {
+namespace {
+
+System elastic_gas(const std::string& normal, std::uint64_t seed) {
+  const double r = 1.5e-3, L = 0.03;
+  test::SystemBuilder b({test::glass(), test::steel()}, normal, "none", "none");
+  b.all_pairs([](PairProperties& p) {
+    p.restitution = 1.0;
+    p.normal_stiffness = 1e6;
+  });
+  RandomStream rng(seed);
+  // 400 grains on a lattice (solid fraction 0.28), random velocities of ~0.5 m/s.
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j)
+      for (int k = 0; k < 7; ++k) {
+        const Vec3 x{(i + 0.6) * L / 8.4, (j + 0.6) * L / 8.4, (k + 0.6) * L / 7.4};
+        b.grain(0, r, x, {rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)});
+      }
+  b.wall("x0", Plane{{0, 0, 0}, {1, 0, 0}}, 1).wall("x1", Plane{{L, 0, 0}, {-1, 0, 0}}, 1);
+  b.wall("y0", Plane{{0, 0, 0}, {0, 1, 0}}, 1).wall("y1", Plane{{0, L, 0}, {0, -1, 0}}, 1);
+  b.wall("z0", Plane{{0, 0, 0}, {0, 0, 1}}, 1).wall("z1", Plane{{0, 0, L}, {0, 0, -1}}, 1);
+  System sys = b.build();
+  sys.domain_lo = {-0.001, -0.001, -0.001};
+  sys.domain_hi = {L + 0.001, L + 0.001, L + 0.001};
+  return sys;
+}
+
+TEST(Energy, ElasticFrictionlessGasConservesEnergyWithinOnePartInAThousand) {
+  for (const char* law : {"linear", "hertz"}) {
+    System sys = elastic_gas(law, 5);
+    sys.dt = std::string(law) == "linear" ? 2e-7 : 5e-8;
+    Simulation sim(std::move(sys), 2e-4);
+    sim.setup();
+    const double e0 = measure(sim.system(), sim.neighbors()).energy.balance();
+    double worst = 0.0;
+    std::int64_t collisions_seen = 0;
+    for (int s = 1; s <= 20000; ++s) {
+      sim.step();
+      if (s % 1000 == 0) {
+        const auto m = measure(sim.system(), sim.neighbors());
+        worst = std::max(worst, std::abs(m.energy.balance() - e0) / e0);
+        collisions_seen += m.contacts.pair_contacts + m.contacts.wall_contacts;
+        EXPECT_EQ(m.energy.dissipated_damping, 0.0);
+      }
+    }
+    EXPECT_GT(collisions_seen, 0) << law;
+    EXPECT_LT(worst, 1e-3) << law;
+    RecordProperty(std::string("relative_energy_error_") + law, std::to_string(worst));
+  }
+}
+
+// With dissipation the balance (kinetic + potential + elastic + dissipated − work) holds to first
+// order in ω0 dt: the dashpot's power is booked with the half-step velocity it was computed from.
+double damped_balance_error(double dt) {
+  System sys = elastic_gas("linear", 9);
+  auto v = sys.pair_properties.values();
+  for (auto& p : v) p.restitution = 0.4;
+  sys.pair_properties = PairTable<PairProperties>(sys.materials.size(), v);
+  sys.rebind_laws();
+  sys.gravity = {0, 0, -9.81};
+  sys.dt = dt;
+  Simulation sim(std::move(sys), 2e-4);
+  sim.setup();
+  const double e0 = measure(sim.system(), sim.neighbors()).energy.balance();
+  const auto steps = static_cast<int>(std::lround(4e-3 / dt));
+  for (int s = 0; s < steps; ++s) sim.step();
+  const auto m = measure(sim.system(), sim.neighbors()).energy;
+  EXPECT_GT(m.dissipated_damping, 0.01 * std::abs(e0));
+  return std::abs(m.balance() - e0) / m.dissipated_damping;
+}
+
+TEST(Energy, DampedGasBalanceErrorIsFirstOrderInTimeStep) {
+  const double w0_dt = std::sqrt(1e6 / (0.5 * 2546 * 4.0 / 3.0 * M_PI * std::pow(1.5e-3, 3))) * 2e-7;
+  const double e1 = damped_balance_error(2e-7), e2 = damped_balance_error(1e-7);
+  EXPECT_LT(e1, 10 * w0_dt);
+  EXPECT_GT(e1 / e2, 1.5);
+  EXPECT_LT(e1 / e2, 2.5);
+  RecordProperty("balance_error_dt", std::to_string(e1));
+  RecordProperty("balance_error_dt_half", std::to_string(e2));
+}
+
+}  // namespace
+}  // namespace sable

@@ -1,0 +1,63 @@
+// Small systems built in code for tests: materials, laws and grains without a scene file.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sable/sim/simulation.hpp"
+#include "sable/sim/system.hpp"
+
+namespace sable::test {
+
+struct SystemBuilder {
+  System sys;
+  std::vector<PairProperties> props;
+
+  SystemBuilder(const std::vector<Material>& materials, const std::string& normal, const std::string& tangential,
+                const std::string& cohesion) {
+    sys.materials = materials;
+    for (const auto& a : materials)
+      for (const auto& b : materials) props.push_back(material_pair(a, b));
+    sys.law_names = {normal, tangential, cohesion};
+    sys.gravity = {};
+    sys.domain_lo = {-1, -1, -1};
+    sys.domain_hi = {1, 1, 1};
+    sys.dt = 1e-6;
+  }
+  // Sets a pair property for every material pair.
+  template <class F>
+  SystemBuilder& all_pairs(F&& f) {
+    for (auto& p : props) f(p);
+    return *this;
+  }
+  SystemBuilder& grain(int mat, double r, const Vec3& x, const Vec3& v = {}, const Vec3& w = {}) {
+    sys.particles.add(static_cast<std::int64_t>(sys.particles.size()), mat, r,
+                      sys.materials[static_cast<std::size_t>(mat)].density, x, v, w);
+    return *this;
+  }
+  SystemBuilder& wall(const std::string& name, const WallShape& shape, int mat) {
+    Wall w;
+    w.name = name;
+    w.shape = shape;
+    w.material = mat;
+    sys.walls.push_back(w);
+    return *this;
+  }
+  System build() {
+    sys.pair_properties = PairTable<PairProperties>(sys.materials.size(), props);
+    sys.rebind_laws();
+    return sys;
+  }
+};
+
+inline Material glass() { return {"glass", 2546.0, 62e9, 0.25}; }   // seed Table 1
+inline Material steel() { return {"steel", 7800.0, 200e9, 0.3}; }   // seed Table 1
+
+// Index of the grain with global id gid (grains are reordered by the neighbor search).
+inline std::size_t index_of(const System& sys, std::int64_t gid) {
+  for (std::size_t i = 0; i < sys.particles.size(); ++i)
+    if (sys.particles.id[i] == gid) return i;
+  return sys.particles.size();
+}
+
+}  // namespace sable::test
