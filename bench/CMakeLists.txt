@@ -1,1 +1,2 @@
-
+add_executable(sable_bench_throughput throughput.cpp)
+target_link_libraries(sable_bench_throughput PRIVATE sable_core)

@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config
+  clang libomp-14-dev libclang-rt-14-dev
   libeigen3-dev
   libopenmpi-dev openmpi-bin
   libhdf5-openmpi-dev hdf5-tools

@@ -19,6 +19,7 @@ void clear_and_apply_gravity(System& sys) {
   for (long i = 0; i < n; ++i) {
     p.force[i] = (1.0 / p.inv_mass[i]) * g;
     p.torque[i] = {};
+    p.contact_count_next[i] = 0;
   }
 }
 
@@ -30,6 +31,10 @@ void compute_pair_forces(System& sys, NeighborSearch& nb) {
     for_each_pair_colored(nb.bins(), list, [&](std::uint32_t i, std::uint32_t j, std::uint32_t k) {
       const PairOutcome out = law.pair(p, i, j, list.state(k));
       if (!out.acting) return;
+      if (out.g.touching()) {
+        ++p.contact_count_next[i];
+        ++p.contact_count_next[j];
+      }
       const Vec3 f = out.force_on_i();
       p.force[i] += f;
       p.force[j] -= f;
@@ -69,6 +74,7 @@ void compute_wall_forces(System& sys, NeighborSearch& nb) {
           const Wall& w = sys.walls[list.partner[k]];
           const PairOutcome out = law.wall(p, i, w, list.state(k));
           if (!out.acting) continue;
+          ++p.contact_count_next[i];
           const Vec3 f = out.force_on_i();
           p.force[i] += f;
           p.torque[i] -= p.radius[i] * cross(out.g.normal, out.tangential);
@@ -93,5 +99,11 @@ void compute_wall_forces(System& sys, NeighborSearch& nb) {
     sys.walls[w].torque = torque[w].value();
   }
 }
+
+}  // namespace sable
+
+namespace sable {
+
+void finish_contact_counts(System& sys) { sys.particles.contact_count.swap(sys.particles.contact_count_next); }
 
 }  // namespace sable

@@ -15,6 +15,7 @@ void Simulation::forces() {
   }
   auto t = timer_.time(Phase::wall_forces);
   compute_wall_forces(sys_, nb_);
+  finish_contact_counts(sys_);
 }
 
 void Simulation::setup() {

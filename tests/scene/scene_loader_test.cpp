@@ -104,6 +104,7 @@ struct OutOfRange {
   const char* from;
   const char* to;
   const char* key;
+  const char* label;  // names the instantiated test
 };
 
 class SceneLoaderRange : public ::testing::TestWithParam<OutOfRange> {};
@@ -118,15 +119,16 @@ TEST_P(SceneLoaderRange, OutOfRangeValueNamesKeyLineAndAllowedRange) {
 
 INSTANTIATE_TEST_SUITE_P(
     Values, SceneLoaderRange,
-    ::testing::Values(OutOfRange{"density: 2546", "density: -1", "density"},
-                      OutOfRange{"poisson: 0.25", "poisson: 0.5", "poisson"},
-                      OutOfRange{"friction: 0.3", "friction: -0.1", "friction"},
-                      OutOfRange{"friction: 0.3,", "friction: 0.3, restitution: 1.5,", "restitution"},
-                      OutOfRange{"friction: 0.3,", "friction: 0.3, restitution: 0,", "restitution"},
-                      OutOfRange{"bridge_volume: 2.8e-10", "bridge_volume: -1e-9", "bridge_volume"},
-                      OutOfRange{"radius: 1.0e-3", "radius: 0", "radius"},
-                      OutOfRange{"time_step: 1.0e-6", "time_step: -1", "time_step"},
-                      OutOfRange{"count: 20", "count: 0", "count"}));
+    ::testing::Values(OutOfRange{"density: 2546", "density: -1", "density", "NegativeDensity"},
+                      OutOfRange{"poisson: 0.25", "poisson: 0.5", "poisson", "PoissonAtHalf"},
+                      OutOfRange{"friction: 0.3", "friction: -0.1", "friction", "NegativeFriction"},
+                      OutOfRange{"friction: 0.3,", "friction: 0.3, restitution: 1.5,", "restitution", "RestitutionAboveOne"},
+                      OutOfRange{"friction: 0.3,", "friction: 0.3, restitution: 0,", "restitution", "RestitutionZero"},
+                      OutOfRange{"bridge_volume: 2.8e-10", "bridge_volume: -1e-9", "bridge_volume", "NegativeBridgeVolume"},
+                      OutOfRange{"radius: 1.0e-3", "radius: 0", "radius", "ZeroRadius"},
+                      OutOfRange{"time_step: 1.0e-6", "time_step: -1", "time_step", "NegativeTimeStep"},
+                      OutOfRange{"count: 20", "count: 0", "count", "ZeroCount"}),
+    [](const ::testing::TestParamInfo<OutOfRange>& info) { return std::string(info.param.label); });
 
 TEST(SceneLoaderErrors, UnknownLawListsTheKnownOnes) {
   const auto e = error_of(replaced(kMinimal, "normal: hertz", "normal: herz"));

@@ -41,6 +41,35 @@ TEST(RegularizedFriction, StudyViscosityAndTimeStepSlidingVelocityDoesNotChatter
   EXPECT_TRUE(std::isfinite(p.velocity[0].x));
 }
 
+TEST(RegularizedFriction, GrainClampedBetweenTwoPlatesStopsWithoutReversing) {
+  // Two stiff contacts act on the same sliding velocity. If each removed the whole slip on its own
+  // the pair would reverse it every step (v → −v); the scheme shares the correction among a
+  // grain's contacts, so the slip decays without changing sign. Rotation held fixed: pure sliding.
+  const double r = 1.5e-3;
+  test::SystemBuilder b({test::glass(), test::steel()}, "linear", "regularized", "none");
+  b.all_pairs([](PairProperties& p) {
+    p.friction = 0.3;
+    p.tangential_viscosity = 0.6e6;
+    p.normal_stiffness = 1e6;
+  });
+  b.grain(0, r, {0, 0, r}, {0.01, 0, 0});
+  b.wall("floor", Plane{{0, 0, 1e-6}, {0, 0, 1}}, 1).wall("lid", Plane{{0, 0, 2 * r - 1e-6}, {0, 0, -1}}, 1);
+  System sys = b.build();
+  sys.particles.inv_inertia[0] = 0.0;
+  Simulation sim(std::move(sys), 1e-4);
+  sim.setup();
+  const auto& p = sim.system().particles;
+  double last = p.velocity[0].x;
+  int flips = 0;
+  for (int s = 0; s < 200; ++s) {
+    sim.step();
+    if (p.velocity[0].x * last < 0.0) ++flips;
+    last = p.velocity[0].x;
+  }
+  EXPECT_EQ(flips, 0);
+  EXPECT_LT(std::abs(last), 1e-6);
+}
+
 TEST(RegularizedFriction, StudyViscosityInACollapsingPileInjectsNoEnergy) {
   // A 6 × 6 stack of touching grains collapsing on a plate: many simultaneous frictional contacts,
   // the case where an explicit K_t explodes. The mechanical energy (kinetic + potential + elastic)

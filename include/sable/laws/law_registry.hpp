@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -31,13 +32,33 @@ using NormalModel = std::variant<Bound<LinearSpring>, Bound<HertzSpring>>;
 using TangentialModel = std::variant<Bound<NoFriction>, Bound<RegularizedCoulomb>, Bound<TangentialSpring>>;
 using CohesionModel = std::variant<Bound<NoCohesion>, Bound<CapillaryBridge>, Bound<LinearCohesion>, Bound<ConstantCohesion>>;
 
+namespace detail {
+
+template <class Model, std::size_t... k>
+std::vector<std::string> law_names(std::index_sequence<k...>) {
+  return {std::string(std::variant_alternative_t<k, Model>::law::name)...};
+}
+
+// Sets `model` to alternative k if its law is called `name`.
+template <class Model, std::size_t k>
+bool make_if_named(Model& model, const std::string& name, const PairTable<PairProperties>& props) {
+  using B = std::variant_alternative_t<k, Model>;
+  if (name != B::law::name) return false;
+  model = B{PairTable<typename B::law::Pair>::build(props, &B::law::Pair::from)};
+  return true;
+}
+
+template <class Model, std::size_t... k>
+bool make_named(Model& model, const std::string& name, const PairTable<PairProperties>& props,
+                std::index_sequence<k...>) {
+  return (make_if_named<Model, k>(model, name, props) || ...);
+}
+
+}  // namespace detail
+
 template <class Model>
 std::vector<std::string> law_names() {
-  std::vector<std::string> names;
-  [&]<std::size_t... k>(std::index_sequence<k...>) {
-    (names.emplace_back(std::variant_alternative_t<k, Model>::law::name), ...);
-  }(std::make_index_sequence<std::variant_size_v<Model>>{});
-  return names;
+  return detail::law_names<Model>(std::make_index_sequence<std::variant_size_v<Model>>{});
 }
 
 // The model of the law called `name`, its parameters built from the pair table; throws
@@ -45,18 +66,7 @@ std::vector<std::string> law_names() {
 template <class Model>
 Model make_law(const std::string& name, const PairTable<PairProperties>& props, const std::string& where) {
   Model model;
-  bool found = false;
-  [&]<std::size_t... k>(std::index_sequence<k...>) {
-    (([&] {
-       using B = std::variant_alternative_t<k, Model>;
-       if (!found && name == B::law::name) {
-         model = B{PairTable<typename B::law::Pair>::build(props, &B::law::Pair::from)};
-         found = true;
-       }
-     }()),
-     ...);
-  }(std::make_index_sequence<std::variant_size_v<Model>>{});
-  if (!found) {
+  if (!detail::make_named(model, name, props, std::make_index_sequence<std::variant_size_v<Model>>{})) {
     std::string known;
     for (const auto& n : law_names<Model>()) known += (known.empty() ? "" : ", ") + n;
     throw InputError(where + ": unknown law '" + name + "' (known: " + known + ")");

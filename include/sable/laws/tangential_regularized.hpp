@@ -4,10 +4,12 @@
 // explicit viscous branch is unstable (it would need K_t dt/m_t < 2) and flips v_t every step.
 // We integrate the viscous branch implicitly (backward Euler on the sliding velocity):
 //   v_t⁺ = v_t − dt F/m_t,  F = −K_t v_t⁺   ⇒   F = −K_t v_t / (1 + K_t dt / m_t),
-// with 1/m_t = 1/m1 + 1/m2 + R1²/I1 + R2²/I2 the contact's tangential mobility. The result is
-// unconditionally stable, tends to the explicit law as K_t dt/m_t → 0, and for a stiff K_t removes
-// the sliding velocity within one step (sticking) instead of reversing it. The Coulomb cap μ(F_n − F_coh)
-// is applied after, unchanged. See docs/physics.md, "Regularized friction".
+// with 1/m_t = z1 (1/m1 + R1²/I1) + z2 (1/m2 + R2²/I2) the contact's tangential mobility, each
+// body's weighted by its number of contacts z (≥ 1): a grain's contacts then share the correction
+// instead of each removing the whole slip (which, with two contacts, would reverse it every step).
+// The result is stable, tends to the explicit law as K_t dt/m_t → 0, and for a stiff K_t brings the
+// sliding velocity to rest within about one step without reversing it. The Coulomb cap
+// μ(F_n − F_coh) is applied after, unchanged. See docs/physics.md, "Regularized Coulomb".
 #pragma once
 
 #include <cmath>

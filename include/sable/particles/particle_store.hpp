@@ -50,6 +50,10 @@ class ParticleStore {
   std::vector<double> work_cohesion;       // J, work of cohesion forces
   // Water held by the grain (not in bridges), for wet samples.
   std::vector<double> water;               // m³
+  // Touching contacts of the grain at the last force evaluation (read by the stiff friction
+  // scheme), and the count being made in the current one.
+  std::vector<std::int32_t> contact_count;
+  std::vector<std::int32_t> contact_count_next;
 
   template <class F>
   void for_each_field(F&& f) {
@@ -68,6 +72,8 @@ class ParticleStore {
     f(FieldInfo{"work_tangential", "J", GhostCarry::never}, work_tangential);
     f(FieldInfo{"work_cohesion", "J", GhostCarry::never}, work_cohesion);
     f(FieldInfo{"water", "m3", GhostCarry::on_rebuild}, water);
+    f(FieldInfo{"contact_count", "-", GhostCarry::every_step}, contact_count);
+    f(FieldInfo{"contact_count_next", "-", GhostCarry::never}, contact_count_next);
   }
 
   std::size_t size() const { return id.size(); }  // owned + ghosts

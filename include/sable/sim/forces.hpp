@@ -11,5 +11,7 @@ namespace sable {
 void clear_and_apply_gravity(System& sys);
 void compute_pair_forces(System& sys, NeighborSearch& nb);
 void compute_wall_forces(System& sys, NeighborSearch& nb);
+// The contact counts made by this force evaluation become the ones the next reads.
+void finish_contact_counts(System& sys);
 
 }  // namespace sable

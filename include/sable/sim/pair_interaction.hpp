@@ -25,6 +25,11 @@ struct PairOutcome {
   Vec3 force_on_i() const { return normal_force() * g.normal + tangential; }
 };
 
+// The number of contacts a grain had at the last force evaluation, at least 1.
+inline double contact_share(const ParticleStore& p, std::uint32_t i) {
+  return p.contact_count[i] > 1 ? static_cast<double>(p.contact_count[i]) : 1.0;
+}
+
 template <class N, class T, class C>
 struct Interaction {
   const Bound<N>& normal;
@@ -72,7 +77,10 @@ struct Interaction {
     g.r_large = ri < rj ? rj : ri;
     const double imi = p.inv_mass[i], imj = p.inv_mass[j];
     g.m_eff = 1.0 / (imi + imj);
-    g.inv_tangential_mass = imi + imj + ri * ri * p.inv_inertia[i] + rj * rj * p.inv_inertia[j];
+    // Each body's mobility weighted by its number of contacts: the stiff friction scheme then
+    // shares a grain's slip correction among its contacts (docs/physics.md).
+    g.inv_tangential_mass = contact_share(p, i) * (imi + ri * ri * p.inv_inertia[i]) +
+                            contact_share(p, j) * (imj + rj * rj * p.inv_inertia[j]);
     const Vec3 v = p.velocity[i] - p.velocity[j];
     const double vn = dot(v, g.normal);
     g.overlap_rate = -vn;
@@ -99,7 +107,7 @@ struct Interaction {
     g.r_small = ri;
     g.r_large = ri;
     g.m_eff = 1.0 / p.inv_mass[i];
-    g.inv_tangential_mass = p.inv_mass[i] + ri * ri * p.inv_inertia[i];
+    g.inv_tangential_mass = contact_share(p, i) * (p.inv_mass[i] + ri * ri * p.inv_inertia[i]);
     const Vec3 v = p.velocity[i] - w.velocity;
     const double vn = dot(v, g.normal);
     g.overlap_rate = -vn;

@@ -1,0 +1,194 @@
+// Throughput of the force loop on dense, settled packings of the study's glass beads, in
+// particle-steps per second (= grains × steps / wall time of the stepping loop), for CTC1 (Hertz)
+// and CTC2 (linear), at each thread count asked for, plus the memory the data structures hold.
+//
+//   sable_bench_throughput [--tiles N] [--steps S] [--threads 1,2] [--cache DIR]
+//
+// "beads": ~3600 beads (d = 2.9–3.1 mm, ρ = 2546 kg/m³) poured into a 60 × 60 mm box and settled
+// under gravity (made once, cached as CSV); timed while the floor shears the packing along x at
+// 0.01 m/s (the case of docs/performance.md). "large": the settled packing tiled N × N × 1 times.
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sable/scene/particle_generation.hpp"
+#include "sable/sim/measure.hpp"
+#include "sable/sim/simulation.hpp"
+
+namespace {
+
+using namespace sable;
+
+const Material kGlass{"glass", 2546.0, 62e9, 0.25};   // seed Table 1
+const Material kSteel{"steel", 7800.0, 200e9, 0.3};   // seed Table 1
+constexpr double kBox = 0.060;                        // m
+
+System make_system(const std::string& normal, const std::vector<PlacedSphere>& grains, int tiles, double height) {
+  System sys;
+  sys.materials = {kGlass, kSteel};
+  std::vector<PairProperties> props;
+  for (const auto& a : sys.materials)
+    for (const auto& b : sys.materials) {
+      PairProperties p = material_pair(a, b);
+      p.friction = (&a == &b) ? 0.3 : 0.15;   // seed Table 1
+      p.restitution = 0.5;
+      p.normal_stiffness = 1e6;
+      p.tangential_viscosity = 0.6e6;
+      props.push_back(p);
+    }
+  props[0].friction = 0.3;
+  props[3].friction = 0.3;
+  sys.pair_properties = PairTable<PairProperties>(2, props);
+  sys.law_names = {normal, "spring", "none"};
+  sys.rebind_laws();
+  sys.gravity = {0, 0, -9.81};
+  sys.dt = 1e-6;  // seed §2.2
+  const double L = kBox * tiles;
+  sys.domain_lo = {-0.002, -0.002, -0.002};
+  sys.domain_hi = {L + 0.002, L + 0.002, height + 0.004};
+  std::int64_t id = 0;
+  for (int tx = 0; tx < tiles; ++tx)
+    for (int ty = 0; ty < tiles; ++ty)
+      for (const auto& g : grains)
+        sys.particles.add(id++, 0, g.radius, kGlass.density, g.position + Vec3{tx * kBox, ty * kBox, 0.0});
+  auto wall = [&](const std::string& name, const Vec3& point, const Vec3& normal) {
+    Wall w;
+    w.name = name;
+    w.shape = Plane{point, normal};
+    w.material = 1;
+    sys.walls.push_back(w);
+  };
+  wall("floor", {0, 0, 0}, {0, 0, 1});
+  wall("x0", {0, 0, 0}, {1, 0, 0});
+  wall("x1", {L, 0, 0}, {-1, 0, 0});
+  wall("y0", {0, 0, 0}, {0, 1, 0});
+  wall("y1", {0, L, 0}, {0, -1, 0});
+  return sys;
+}
+
+// Pours 3600 beads and settles them; cached so that later runs start from the same packing.
+std::vector<PlacedSphere> settled_beads(const std::string& cache_dir) {
+  const std::string path = cache_dir + "/beads_settled.csv";
+  std::vector<PlacedSphere> out;
+  if (std::ifstream in(path); in) {
+    double x, y, z, r;
+    while (in >> x >> y >> z >> r) out.push_back({{x, y, z}, r});
+    if (!out.empty()) return out;
+  }
+  std::fprintf(stderr, "[bench] settling 3600 beads once (cached in %s) ...\n", path.c_str());
+  const auto t0 = std::chrono::steady_clock::now();
+  auto loose = generate_spheres(BoxRegion{{0, 0, 0}, {kBox, kBox, 0.075}}, {2.9e-3, 3.1e-3}, 3600, 1, 4000, "bench");
+  System sys = make_system("linear", loose, 1, 0.075);
+  sys.law_names.tangential = "regularized";
+  sys.rebind_laws();
+  sys.gravity = {0, 0, -9.81 * 20};  // pour fast, then settle at 1 g
+  Simulation sim(std::move(sys), 3e-4);
+  sim.setup();
+  for (int s = 0; s < 60000; ++s) sim.step();
+  sim.system().gravity = {0, 0, -9.81};
+  for (int s = 0; s < 60000; ++s) sim.step();
+  const auto m = measure(sim.system(), sim.neighbors());
+  std::fprintf(stderr, "[bench] settled in %.0f s: kinetic energy %.3g J, coordination %.2f\n",
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), m.energy.kinetic(),
+               m.contacts.coordination());
+  std::filesystem::create_directories(cache_dir);
+  std::ofstream o(path);
+  o.precision(17);
+  const auto& p = sim.system().particles;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    o << p.position[i].x << " " << p.position[i].y << " " << p.position[i].z << " " << p.radius[i] << "\n";
+    out.push_back({p.position[i], p.radius[i]});
+  }
+  return out;
+}
+
+template <class V>
+double bytes(const V& v) {
+  return static_cast<double>(v.capacity() * sizeof(typename V::value_type));
+}
+
+double memory_bytes(Simulation& sim) {
+  double b = 0.0;
+  sim.system().particles.for_each_field([&](const FieldInfo&, auto& f) { b += bytes(f); });
+  const auto& nb = sim.neighbors();
+  for (const PairList* l : {&nb.pairs(), &nb.walls()}) b += bytes(l->row_start) + bytes(l->partner) + bytes(l->history);
+  b += bytes(nb.bins().cell_start);
+  return b;
+}
+
+struct Result {
+  double pss;       // particle-steps/s
+  double contacts;  // per grain
+  double bytes_per_grain;
+};
+
+Result time_case(const std::string& normal, const std::vector<PlacedSphere>& grains, int tiles, int steps, int threads) {
+  omp_set_num_threads(threads);
+  double top = 0.0;
+  for (const auto& g : grains) top = std::max(top, g.position.z + g.radius);
+  System sys = make_system(normal, grains, tiles, top);
+  if (normal == "hertz") sys.dt = 1e-6;  // 0.63 of the Rayleigh step, as the study
+  sys.walls[0].motion = VelocityProfile::constant({0.01, 0, 0});  // shear the packing
+  Simulation sim(std::move(sys), 3e-4);
+  sim.setup();
+  for (int s = 0; s < steps / 10; ++s) sim.step();  // let the lists and caches warm up
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int s = 0; s < steps; ++s) sim.step();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto m = measure(sim.system(), sim.neighbors());
+  const double n = static_cast<double>(sim.system().particles.size());
+  return {n * steps / secs, m.contacts.coordination(), memory_bytes(sim) / n};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int tiles = 5, steps = 2000;
+  std::vector<int> threads = {1, 2};
+  std::string cache = "build/bench-cache";
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    auto next = [&]() -> std::string {
+      if (k + 1 >= argc) {
+        std::fprintf(stderr, "bench: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++k];
+    };
+    if (a == "--tiles") tiles = std::stoi(next());
+    else if (a == "--steps") steps = std::stoi(next());
+    else if (a == "--cache") cache = next();
+    else if (a == "--threads") {
+      threads.clear();
+      std::stringstream ss(next());
+      for (std::string t; std::getline(ss, t, ',');) threads.push_back(std::stoi(t));
+    } else {
+      std::fprintf(stderr, "usage: %s [--tiles N] [--steps S] [--threads 1,2] [--cache DIR]\n", argv[0]);
+      return 2;
+    }
+  }
+  const auto beads = settled_beads(cache);
+  std::printf("%-6s %-7s %8s %7s %16s %10s %12s\n", "case", "law", "grains", "threads", "particle-steps/s",
+              "contacts/g", "bytes/grain");
+  for (const char* c : {"beads", "large"}) {
+    const int t = std::string(c) == "beads" ? 1 : tiles;
+    for (const char* law : {"linear", "hertz"}) {
+      double base = 0.0;
+      for (int th : threads) {
+        const Result r = time_case(law, beads, t, std::string(c) == "beads" ? steps : std::max(200, steps / 10), th);
+        if (th == threads.front()) base = r.pss;
+        std::printf("%-6s %-7s %8zu %7d %16.4g %10.2f %12.0f   speed-up %.2f\n", c, law,
+                    beads.size() * static_cast<std::size_t>(t * t), th, r.pss, r.contacts, r.bytes_per_grain, r.pss / base);
+        std::fflush(stdout);
+      }
+    }
+  }
+  return 0;
+}

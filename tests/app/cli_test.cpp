@@ -1,0 +1,114 @@
+// The command line as a user meets it: exit codes, messages, results folders, the demo scene.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int code;
+  std::string output;
+};
+
+Outcome sable(const std::string& args) {
+  const std::string cmd = std::string(SABLE_BINARY) + " " + args + " 2>&1";
+  Outcome o{-1, ""};
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return o;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) o.output += buf.data();
+  const int status = pclose(p);
+  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return o;
+}
+
+const std::string kDemo = std::string(SABLE_SOURCE_DIR) + "/scenes/settle.yaml";
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("sable_cli_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+TEST(Cli, VersionAndHelpExitZero) {
+  EXPECT_EQ(sable("--version").code, 0);
+  const auto h = sable("run --help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.output.find("--set"), std::string::npos);
+}
+
+TEST(Cli, UnknownFlagIsAnErrorNotACrash) {
+  const auto o = sable("run " + kDemo + " --frobnicate");
+  EXPECT_NE(o.code, 0);
+  EXPECT_LT(o.code, 128);
+  EXPECT_NE(o.output.find("frobnicate"), std::string::npos) << o.output;
+}
+
+TEST(Cli, MissingSceneFileIsNamed) {
+  const auto o = sable("run /nonexistent/scene.yaml");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.output.find("/nonexistent/scene.yaml"), std::string::npos) << o.output;
+}
+
+TEST(Cli, SetOnAKeyThatDoesNotExistIsRefused) {
+  const auto o = sable("check " + kDemo + " --set stages.0.duraton=1");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.output.find("did you mean 'duration'"), std::string::npos) << o.output;
+}
+
+TEST(Cli, CheckReportsTheStudyTimeStepAsStable) {
+  const auto o = sable("check " + kDemo);
+  EXPECT_EQ(o.code, 0) << o.output;
+  EXPECT_NE(o.output.find("Rayleigh step"), std::string::npos);
+  EXPECT_NE(o.output.find("steps per contact"), std::string::npos);
+}
+
+TEST(Cli, RunRefusesATimeStepAboveTheStableLimitUnlessTold) {
+  const fs::path d = scratch("unstable");
+  const auto o = sable("run " + kDemo + " --set time_step=2e-5 --out " + d.string());
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.output.find("above the stable limit"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(d / "series.csv"));
+  fs::remove_all(d);
+}
+
+TEST(Cli, AFolderWithResultsIsNeverOverwritten) {
+  const fs::path d = scratch("keep");
+  fs::create_directories(d);
+  std::ofstream(d / "series.csv") << "earlier run";
+  const auto o = sable("run " + kDemo + " --set stages.0.duration=1e-5 --out " + d.string());
+  EXPECT_EQ(o.code, 2);
+  std::ifstream in(d / "series.csv");
+  std::stringstream s;
+  s << in.rdbuf();
+  EXPECT_EQ(s.str(), "earlier run");
+  fs::remove_all(d);
+}
+
+TEST(Cli, ShortDemoRunWritesSeriesSnapshotAndScene) {
+  const fs::path d = scratch("demo");
+  const auto o = sable("run " + kDemo + " --set stages.0.duration=2e-3 --no-progress --out " + d.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_TRUE(fs::exists(d / "scene.yaml"));
+  std::ifstream in(d / "series.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("step [-],time [s],stage [-],kinetic_energy [J]", 0), 0u) << header;
+  int rows = 0;
+  for (std::string line; std::getline(in, line);) ++rows;
+  EXPECT_GE(rows, 1);
+  int snaps = 0;
+  for (const auto& e : fs::directory_iterator(d / "snapshots")) snaps += e.path().extension() == ".h5";
+  EXPECT_EQ(snaps, 1);
+  fs::remove_all(d);
+}
+
+}  // namespace
