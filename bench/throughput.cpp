@@ -2,14 +2,17 @@
 // particle-steps per second (= grains × steps / wall time of the stepping loop), for CTC1 (Hertz)
 // and CTC2 (linear), at each thread count asked for, plus the memory the data structures hold.
 //
-//   sable_bench_throughput [--tiles N] [--steps S] [--threads 1,2] [--cache DIR]
+//   sable_bench_throughput [--steps S] [--large N] [--threads 1,2] [--cache DIR]
 //
-// "beads": ~3600 beads (d = 2.9–3.1 mm, ρ = 2546 kg/m³) poured into a 60 × 60 mm box and settled
-// under gravity (made once, cached as CSV); timed while the floor shears the packing along x at
-// 0.01 m/s (the case of docs/performance.md). "large": the settled packing tiled N × N × 1 times.
+// "beads": 3600 beads (d = 2.9–3.1 mm, ρ = 2546 kg/m³, seed §2.2) poured into a 60 × 60 mm box;
+// "poly": 100 000 polydisperse grains (d uniform in 2–4 mm) poured into a 200 × 200 mm box. Each is
+// settled under gravity once (cached as CSV) and timed while the floor shears it along x at
+// 0.01 m/s (the cases of docs/performance.md).
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -21,6 +24,7 @@
 #include "sable/scene/particle_generation.hpp"
 #include "sable/sim/measure.hpp"
 #include "sable/sim/simulation.hpp"
+#include "sable/sim/time_step.hpp"
 
 namespace {
 
@@ -28,9 +32,8 @@ using namespace sable;
 
 const Material kGlass{"glass", 2546.0, 62e9, 0.25};   // seed Table 1
 const Material kSteel{"steel", 7800.0, 200e9, 0.3};   // seed Table 1
-constexpr double kBox = 0.060;                        // m
 
-System make_system(const std::string& normal, const std::vector<PlacedSphere>& grains, int tiles, double height) {
+System make_system(const std::string& normal, const std::vector<PlacedSphere>& grains, double L, double height) {
   System sys;
   sys.materials = {kGlass, kSteel};
   std::vector<PairProperties> props;
@@ -50,14 +53,10 @@ System make_system(const std::string& normal, const std::vector<PlacedSphere>& g
   sys.rebind_laws();
   sys.gravity = {0, 0, -9.81};
   sys.dt = 1e-6;  // seed §2.2
-  const double L = kBox * tiles;
   sys.domain_lo = {-0.002, -0.002, -0.002};
   sys.domain_hi = {L + 0.002, L + 0.002, height + 0.004};
   std::int64_t id = 0;
-  for (int tx = 0; tx < tiles; ++tx)
-    for (int ty = 0; ty < tiles; ++ty)
-      for (const auto& g : grains)
-        sys.particles.add(id++, 0, g.radius, kGlass.density, g.position + Vec3{tx * kBox, ty * kBox, 0.0});
+  for (const auto& g : grains) sys.particles.add(id++, 0, g.radius, kGlass.density, g.position);
   auto wall = [&](const std::string& name, const Vec3& point, const Vec3& normal) {
     Wall w;
     w.name = name;
@@ -73,27 +72,41 @@ System make_system(const std::string& normal, const std::vector<PlacedSphere>& g
   return sys;
 }
 
-// Pours 3600 beads and settles them; cached so that later runs start from the same packing.
-std::vector<PlacedSphere> settled_beads(const std::string& cache_dir) {
-  const std::string path = cache_dir + "/beads_settled.csv";
+// A named packing: grains poured into a box of side `side` and settled; cached as CSV so that
+// later runs time the same packing.
+struct PackingSpec {
+  std::string name;
+  std::int64_t count;
+  SizeDistribution sizes;  // m
+  double side;             // m, square box
+  double pour_height;      // m, height of the region the grains are generated in
+  double pour_gravity;     // m/s², a strong gravity pours fast; the packing then settles at 1 g
+  int pour_steps, settle_steps;
+};
+
+std::vector<PlacedSphere> settled_packing(const PackingSpec& spec, const std::string& cache_dir) {
+  const std::string path = cache_dir + "/" + spec.name + "_settled.csv";
   std::vector<PlacedSphere> out;
   if (std::ifstream in(path); in) {
     double x, y, z, r;
     while (in >> x >> y >> z >> r) out.push_back({{x, y, z}, r});
-    if (!out.empty()) return out;
+    if (static_cast<std::int64_t>(out.size()) == spec.count) return out;
+    out.clear();
   }
-  std::fprintf(stderr, "[bench] settling 3600 beads once (cached in %s) ...\n", path.c_str());
+  std::fprintf(stderr, "[bench] settling %lld grains once (cached in %s) ...\n", static_cast<long long>(spec.count),
+               path.c_str());
   const auto t0 = std::chrono::steady_clock::now();
-  auto loose = generate_spheres(BoxRegion{{0, 0, 0}, {kBox, kBox, 0.075}}, {2.9e-3, 3.1e-3}, 3600, 1, 4000, "bench");
-  System sys = make_system("linear", loose, 1, 0.075);
+  auto loose = generate_spheres(BoxRegion{{0, 0, 0}, {spec.side, spec.side, spec.pour_height}}, spec.sizes, spec.count,
+                                1, 4000, "bench");
+  System sys = make_system("linear", loose, spec.side, spec.pour_height);
   sys.law_names.tangential = "regularized";
   sys.rebind_laws();
-  sys.gravity = {0, 0, -9.81 * 20};  // pour fast, then settle at 1 g
+  sys.gravity = {0, 0, -spec.pour_gravity};
   Simulation sim(std::move(sys), 3e-4);
   sim.setup();
-  for (int s = 0; s < 60000; ++s) sim.step();
+  for (int s = 0; s < spec.pour_steps; ++s) sim.step();
   sim.system().gravity = {0, 0, -9.81};
-  for (int s = 0; s < 60000; ++s) sim.step();
+  for (int s = 0; s < spec.settle_steps; ++s) sim.step();
   const auto m = measure(sim.system(), sim.neighbors());
   std::fprintf(stderr, "[bench] settled in %.0f s: kinetic energy %.3g J, coordination %.2f\n",
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), m.energy.kinetic(),
@@ -129,12 +142,14 @@ struct Result {
   double bytes_per_grain;
 };
 
-Result time_case(const std::string& normal, const std::vector<PlacedSphere>& grains, int tiles, int steps, int threads) {
+Result time_case(const std::string& normal, const std::vector<PlacedSphere>& grains, double side, int steps,
+                 int threads) {
   omp_set_num_threads(threads);
   double top = 0.0;
   for (const auto& g : grains) top = std::max(top, g.position.z + g.radius);
-  System sys = make_system(normal, grains, tiles, top);
-  if (normal == "hertz") sys.dt = 1e-6;  // 0.63 of the Rayleigh step, as the study
+  System sys = make_system(normal, grains, side, top);
+  // Hertz at the study's moduli: 0.6 of the Rayleigh step of the smallest grain (physics.md).
+  if (normal == "hertz") sys.dt = std::min(1e-6, 0.6 * time_step_report(sys).rayleigh);
   sys.walls[0].motion = VelocityProfile::constant({0.01, 0, 0});  // shear the packing
   Simulation sim(std::move(sys), 3e-4);
   sim.setup();
@@ -150,7 +165,8 @@ Result time_case(const std::string& normal, const std::vector<PlacedSphere>& gra
 }  // namespace
 
 int main(int argc, char** argv) {
-  int tiles = 5, steps = 2000;
+  std::int64_t large = 100000;
+  int steps = 2000;
   std::vector<int> threads = {1, 2};
   std::string cache = "build/bench-cache";
   for (int k = 1; k < argc; ++k) {
@@ -162,7 +178,7 @@ int main(int argc, char** argv) {
       }
       return argv[++k];
     };
-    if (a == "--tiles") tiles = std::stoi(next());
+    if (a == "--large") large = std::stoll(next());
     else if (a == "--steps") steps = std::stoi(next());
     else if (a == "--cache") cache = next();
     else if (a == "--threads") {
@@ -170,22 +186,27 @@ int main(int argc, char** argv) {
       std::stringstream ss(next());
       for (std::string t; std::getline(ss, t, ',');) threads.push_back(std::stoi(t));
     } else {
-      std::fprintf(stderr, "usage: %s [--tiles N] [--steps S] [--threads 1,2] [--cache DIR]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--steps S] [--large N] [--threads 1,2] [--cache DIR]\n", argv[0]);
       return 2;
     }
   }
-  const auto beads = settled_beads(cache);
-  std::printf("%-6s %-7s %8s %7s %16s %10s %12s\n", "case", "law", "grains", "threads", "particle-steps/s",
+  // The box side keeps the poured height near 140 mm whatever the count: E[d³] = 30 mm³ for d in 2–4 mm.
+  const double poly_side = std::sqrt(static_cast<double>(large) * 3.1416 / 6.0 * 30e-9 / 0.3 / 0.14);
+  const std::vector<PackingSpec> specs = {
+      {"beads", 3600, {2.9e-3, 3.1e-3}, 0.060, 0.075, 9.81 * 20, 60000, 60000},
+      {"poly" + std::to_string(large), large, {2.0e-3, 4.0e-3}, poly_side, 0.14, 9.81 * 100, 18000, 15000}};
+  std::printf("%-12s %-7s %8s %7s %16s %10s %12s\n", "case", "law", "grains", "threads", "particle-steps/s",
               "contacts/g", "bytes/grain");
-  for (const char* c : {"beads", "large"}) {
-    const int t = std::string(c) == "beads" ? 1 : tiles;
+  for (const auto& spec : specs) {
+    const auto grains = settled_packing(spec, cache);
+    const int n_steps = spec.count > 10000 ? std::max(100, static_cast<int>(steps * 3600 / spec.count * 5)) : steps;
     for (const char* law : {"linear", "hertz"}) {
       double base = 0.0;
       for (int th : threads) {
-        const Result r = time_case(law, beads, t, std::string(c) == "beads" ? steps : std::max(200, steps / 10), th);
+        const Result r = time_case(law, grains, spec.side, n_steps, th);
         if (th == threads.front()) base = r.pss;
-        std::printf("%-6s %-7s %8zu %7d %16.4g %10.2f %12.0f   speed-up %.2f\n", c, law,
-                    beads.size() * static_cast<std::size_t>(t * t), th, r.pss, r.contacts, r.bytes_per_grain, r.pss / base);
+        std::printf("%-12s %-7s %8zu %7d %16.4g %10.2f %12.0f   speed-up %.2f\n", spec.name.c_str(), law,
+                    grains.size(), th, r.pss, r.contacts, r.bytes_per_grain, r.pss / base);
         std::fflush(stdout);
       }
     }

@@ -130,9 +130,10 @@ Wall read_wall(const YamlNode& n, const System& sys) {
     w.shape = Plane{p.vec3("point"), unit(p, "normal")};
   } else {
     const YamlNode c = n.child("cylinder");
-    c.allow_keys({"point", "axis", "radius", "from", "to"});
+    c.allow_keys({"point", "axis", "radius", "from", "to", "thickness"});
     Cylinder cyl{c.vec3("point"), unit(c, "axis"), c.number("radius", Range::positive()), c.number("from", Range::any()),
-                 c.number("to", Range::any())};
+                 c.number("to", Range::any()), 0.0};
+    cyl.thickness = c.number("thickness", 0.25 * cyl.radius, Range::positive());
     if (cyl.hi <= cyl.lo) c.child("to").fail("must be greater than 'from'");
     w.shape = cyl;
   }

@@ -24,8 +24,35 @@ TEST(WallGeometry, CylinderActsOnItsInnerSurfaceWithinItsAxialExtent) {
   EXPECT_TRUE(c.active);
   EXPECT_NEAR(c.gap, 0.0, 1e-15);
   EXPECT_NEAR(c.normal.x, -1.0, 1e-15);  // points back to the axis
-  EXPECT_FALSE(wall_contact(s, {}, {0.0285, 0, 0.06}, 0.0015).active);   // above the ring
-  EXPECT_TRUE(wall_contact(s, {0.0, 0.0, 0.02}, {0.0285, 0, 0.06}, 0.0015).active);  // ring moved up
+  EXPECT_GT(wall_contact(s, {}, {0.0285, 0, 0.06}, 0.0015).gap, 0.0);    // above the ring: apart
+  const auto moved = wall_contact(s, {0.0, 0.0, 0.02}, {0.0285, 0, 0.06}, 0.0015);  // ring moved up
+  EXPECT_TRUE(moved.active);
+  EXPECT_NEAR(moved.gap, 0.0, 1e-15);
+}
+
+// The split of a shear box: a grain that has slid under the upper ring touches its lower end face,
+// which pushes it down, and a grain at the rim touches the edge along the line to the rim.
+TEST(WallGeometry, RingEndFaceAndEdgePushAlongTheShortestLine) {
+  const WallShape ring = Cylinder{{0, 0, 0}, {0, 0, 1}, 0.03, 0.015, 0.04, 0.01};
+  const auto face = wall_contact(ring, {}, {0.032, 0, 0.0141}, 0.0015);  // under the face, 0.9 mm in
+  EXPECT_TRUE(face.active);
+  EXPECT_NEAR(face.gap, 0.0009 - 0.0015, 1e-15);
+  EXPECT_NEAR(face.normal.z, -1.0, 1e-15);
+  const auto edge = wall_contact(ring, {}, {0.029, 0, 0.014}, 0.0015);  // below and inside the rim
+  EXPECT_NEAR(edge.gap, std::sqrt(2.0) * 0.001 - 0.0015, 1e-15);
+  EXPECT_NEAR(edge.normal.x, -std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(edge.normal.z, -std::sqrt(0.5), 1e-15);
+  const auto outside = wall_contact(ring, {}, {0.0415, 0, 0.02}, 0.0015);  // beyond the outer surface
+  EXPECT_NEAR(outside.gap, 0.0, 1e-15);
+  EXPECT_NEAR(outside.normal.x, 1.0, 1e-15);
+}
+
+TEST(WallGeometry, CentreInsideTheRingMaterialLeavesByTheNearestFace) {
+  const WallShape ring = Cylinder{{0, 0, 0}, {0, 0, 1}, 0.03, 0.0, 0.04, 0.01};
+  const auto c = wall_contact(ring, {}, {0.0305, 0, 0.02}, 0.0015);
+  EXPECT_NEAR(c.gap, -0.0005 - 0.0015, 1e-15);
+  EXPECT_NEAR(c.normal.x, -1.0, 1e-15);
+  EXPECT_FALSE(wall_contact(ring, {}, {0, 0, 0.05}, 0.0015).active);  // on the axis beyond the ends: far
 }
 
 TEST(WallGeometry, VelocityProfileInterpolatesBetweenKnots) {

@@ -18,13 +18,16 @@ struct Plane {
   Vec3 normal;  // unit
 };
 
-// The inner surface of a cylinder; grains live inside. The axial extent is [lo, hi] along the
-// axis measured from `point`; outside it the wall does not act (no end caps: add planes).
+// A ring: the solid tube between `radius` and `radius + thickness` over the axial extent [lo, hi]
+// measured along the axis from `point`. Grains live inside it and touch its inner surface; a grain
+// beyond the axial extent touches its end faces and edges (the split of a shear box), never the
+// surface it is not in front of. No end caps: add planes.
 struct Cylinder {
   Vec3 point;    // m, on the axis
   Vec3 axis;     // unit
-  double radius = 0.0;  // m
+  double radius = 0.0;  // m, inner radius
   double lo = 0.0, hi = 0.0;  // m
+  double thickness = 0.0;     // m, radial wall thickness; 0 → radius / 4
 };
 
 using WallShape = std::variant<Plane, Cylinder>;
