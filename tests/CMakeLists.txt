@@ -17,7 +17,10 @@ file(GLOB SCENE_TESTS CONFIGURE_DEPENDS scene/*_test.cpp io/*_test.cpp core/*_te
 sable_test(laws_tests ${LAW_TESTS})
 sable_test(neighbor_tests ${NEIGHBOR_TESTS})
 sable_test(sim_tests ${SIM_TESTS})
+file(GLOB SHEAR_TESTS CONFIGURE_DEPENDS shear/*_test.cpp)
 sable_test(scene_tests ${SCENE_TESTS})
+sable_test(shear_tests ${SHEAR_TESTS})
+target_compile_definitions(shear_tests PRIVATE SABLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(scene_tests PRIVATE SABLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SABLE_BINARY="$<TARGET_FILE:sable>")
 add_dependencies(scene_tests sable)
 

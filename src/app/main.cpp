@@ -8,6 +8,7 @@
 #include "sable/app/runner.hpp"
 #include "sable/core/error.hpp"
 #include "sable/scene/scene.hpp"
+#include "sable/shear/direct_shear.hpp"
 #include "sable/sim/phase_timer.hpp"
 #include "sable/sim/time_step.hpp"
 
@@ -58,6 +59,21 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
+    if (sable::scene_has_key(scene_file, "direct_shear")) {
+      const sable::DirectShearScene ds = sable::load_direct_shear(scene_file, sets);
+      if (check->parsed()) return check_command(ds.scene);
+      sable::DirectShearOptions opt;
+      opt.out_dir = out_dir;
+      opt.progress_bar = !no_progress && isatty(STDERR_FILENO);
+      if (allow_unstable) throw sable::InputError("--allow-unstable-dt is not available for direct_shear scenes");
+      const auto s = sable::run_direct_shear(ds, opt);
+      std::printf("done: %lld shear steps, %.1f s in all; solid fraction %.4f (preparation friction %.4f)\n",
+                  static_cast<long long>(s.steps), s.wall_seconds, s.solid_fraction, s.preparation_friction);
+      std::printf("peak shear stress %.2f kPa, residual %.2f kPa, final height change %+.4f mm\n",
+                  1e-3 * s.peak_shear_stress, 1e-3 * s.residual_shear_stress, 1e3 * s.final_height_change);
+      std::printf("results: %s (series.csv, preparation.csv, snapshots/, scene.yaml)\n", s.out_dir.c_str());
+      return 0;
+    }
     sable::Scene scene = sable::load_scene(scene_file, sets);
     if (check->parsed()) return check_command(scene);
     sable::RunOptions opt;

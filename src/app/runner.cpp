@@ -76,12 +76,6 @@ std::vector<double> series_row(const System& sys, std::size_t stage, const Measu
   return r;
 }
 
-std::string snapshot_name(const std::string& dir, const System& sys) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "/snapshots/step_%010lld.h5", static_cast<long long>(sys.step));
-  return dir + buf;
-}
-
 }  // namespace
 
 RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
@@ -150,12 +144,12 @@ RunSummary run_stages(const Scene& scene, Simulation& sim, const RunOptions& opt
       }
       if (opt.write_outputs && scene.output.snapshot_every > 0 && sys.step % scene.output.snapshot_every == 0) {
         auto t = sim.timer().time(Phase::output);
-        write_snapshot(snapshot_name(summary.out_dir, sys), sys, sim.neighbors(), scene.text);
+        write_snapshot(snapshot_path(summary.out_dir, sys.step), sys, sim.neighbors(), scene.text);
       }
     }
     if (opt.write_outputs) {
       auto t = sim.timer().time(Phase::output);
-      write_snapshot(snapshot_name(summary.out_dir, sys), sys, sim.neighbors(), scene.text);
+      write_snapshot(snapshot_path(summary.out_dir, sys.step), sys, sim.neighbors(), scene.text);
       if (series && sys.step % scene.output.series_every != 0) series->row(series_row(sys, k, measure(sys, sim.neighbors())));
     }
   }

@@ -7,6 +7,7 @@ Handle create_file(const std::string& path) {
 }
 
 Handle open_file_readonly(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // failures become exceptions, not stack dumps on stderr
   return Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open " + path);
 }
 
@@ -69,6 +70,40 @@ void write_attribute(hid_t obj, const std::string& name, const std::string& valu
   H5Tset_size(type.get(), value.size() + 1);
   H5Tset_strpad(type.get(), H5T_STR_NULLTERM);
   attribute(obj, name, type.get(), value.c_str());
+}
+
+namespace {
+Handle open_attribute(hid_t obj, const std::string& name) {
+  return Handle(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
+}
+}  // namespace
+
+bool has_attribute(hid_t obj, const std::string& name) { return H5Aexists(obj, name.c_str()) > 0; }
+
+double read_attribute_double(hid_t obj, const std::string& name) {
+  Handle a = open_attribute(obj, name);
+  double v = 0.0;
+  if (H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v) < 0) throw RunError("HDF5: cannot read attribute " + name);
+  return v;
+}
+
+long long read_attribute_int64(hid_t obj, const std::string& name) {
+  Handle a = open_attribute(obj, name);
+  long long v = 0;
+  if (H5Aread(a.get(), H5T_NATIVE_LLONG, &v) < 0) throw RunError("HDF5: cannot read attribute " + name);
+  return v;
+}
+
+std::string read_attribute_string(hid_t obj, const std::string& name) {
+  Handle a = open_attribute(obj, name);
+  Handle type(H5Aget_type(a.get()), H5Tclose, "read the type of attribute " + name);
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0)
+    throw RunError("HDF5: attribute " + name + " is not a fixed-length string");
+  const std::size_t n = H5Tget_size(type.get());
+  std::string v(n, '\0');
+  if (H5Aread(a.get(), type.get(), v.data()) < 0) throw RunError("HDF5: cannot read attribute " + name);
+  v.resize(v.find('\0') == std::string::npos ? n : v.find('\0'));
+  return v;
 }
 
 }  // namespace sable::h5

@@ -1,5 +1,6 @@
 #include "sable/io/snapshot.hpp"
 
+#include <cstdio>
 #include <filesystem>
 
 #include "sable/io/hdf5_handle.hpp"
@@ -44,6 +45,12 @@ struct ContactColumns {
 };
 
 }  // namespace
+
+std::string snapshot_path(const std::string& run_dir, std::int64_t step) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "/snapshots/step_%010lld.h5", static_cast<long long>(step));
+  return run_dir + buf;
+}
 
 void write_snapshot(const std::string& path, const System& sys, const NeighborSearch& nb, const std::string& scene_text) {
   const std::string tmp = path + ".tmp";

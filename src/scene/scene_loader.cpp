@@ -253,15 +253,33 @@ std::string directory_of(const std::string& path) {
 
 }  // namespace
 
-Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+std::string read_scene_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open the scene file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return load_scene_text(ss.str(), path, overrides);
+  return ss.str();
 }
 
-Scene load_scene_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  return load_scene_text(read_scene_file(path), path, overrides);
+}
+
+bool scene_has_key(const std::string& path, const std::string& key) {
+  std::ifstream in(path);
+  if (!in) return false;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    const YAML::Node tree = YAML::Load(ss.str());
+    return tree.IsMap() && tree[key].IsDefined();
+  } catch (const YAML::Exception&) {
+    return false;  // the loader reports the syntax error with its line
+  }
+}
+
+Scene load_scene_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
+                      const SceneSection* section) {
   YAML::Node tree = parse_yaml(text, file);
   for (const auto& o : overrides) apply_override(tree, o, file);
   Scene scene;
@@ -274,17 +292,23 @@ Scene load_scene_text(const std::string& text, const std::string& file, const st
   // Line numbers refer to the file as written: re-parse the emitted text only when overridden.
   const auto fname = std::make_shared<const std::string>(file);
   YamlNode root(tree, "", fname);
-  root.allow_keys({"name", "domain", "gravity", "time_step", "skin", "materials", "laws", "interactions",
-                   "particles", "walls", "stages", "output"});
+  if (section)
+    root.allow_keys({"name", "domain", "gravity", "time_step", "skin", "materials", "laws", "interactions",
+                     "particles", "walls", "output", section->key.c_str()});
+  else
+    root.allow_keys({"name", "domain", "gravity", "time_step", "skin", "materials", "laws", "interactions",
+                     "particles", "walls", "stages", "output"});
   System& sys = scene.system;
   scene.name = root.string("name", "scene");
 
-  const YamlNode dom = root.child("domain");
-  dom.allow_keys({"min", "max"});
-  sys.domain_lo = dom.vec3("min");
-  sys.domain_hi = dom.vec3("max");
-  if (!(sys.domain_hi.x > sys.domain_lo.x && sys.domain_hi.y > sys.domain_lo.y && sys.domain_hi.z > sys.domain_lo.z))
-    dom.fail("max must exceed min in x, y and z");
+  if (!section || root.has("domain")) {  // an apparatus section sets the domain of its box
+    const YamlNode dom = root.child("domain");
+    dom.allow_keys({"min", "max"});
+    sys.domain_lo = dom.vec3("min");
+    sys.domain_hi = dom.vec3("max");
+    if (!(sys.domain_hi.x > sys.domain_lo.x && sys.domain_hi.y > sys.domain_lo.y && sys.domain_hi.z > sys.domain_lo.z))
+      dom.fail("max must exceed min in x, y and z");
+  }
   sys.gravity = root.vec3("gravity", {0.0, 0.0, -9.81});
   sys.dt = root.number("time_step", Range{0.0, 1.0, true, false});
 
@@ -319,6 +343,7 @@ Scene load_scene_text(const std::string& text, const std::string& file, const st
   }
   sys.rebind_laws(file + ": laws");
 
+  if (section) section->read(root.child(section->key), scene);
   if (auto walls = root.find("walls")) {
     walls->expect_sequence();
     for (std::size_t k = 0; k < walls->size(); ++k) {
@@ -327,7 +352,7 @@ Scene load_scene_text(const std::string& text, const std::string& file, const st
         if (sys.walls[q].name == sys.walls.back().name) walls->at(k).child("name").fail("duplicate wall name");
     }
   }
-  read_particles(root.child("particles"), sys, directory_of(file));
+  if (!section || root.has("particles")) read_particles(root.child("particles"), sys, directory_of(file));
   check_initial_placement(sys, file);
 
   double mean_d = 0.0;
@@ -335,10 +360,14 @@ Scene load_scene_text(const std::string& text, const std::string& file, const st
   mean_d /= static_cast<double>(sys.particles.size());
   scene.skin = root.number("skin", 0.1 * mean_d, Range::positive());
 
-  const YamlNode stages = root.child("stages");
-  stages.expect_sequence();
-  if (stages.size() == 0) stages.fail("define at least one stage");
-  for (std::size_t k = 0; k < stages.size(); ++k) {
+  const std::optional<YamlNode> stage_list = section ? std::nullopt : std::optional<YamlNode>(root.child("stages"));
+  const std::size_t n_stages = stage_list ? stage_list->size() : 0;
+  if (stage_list) {
+    stage_list->expect_sequence();
+    if (n_stages == 0) stage_list->fail("define at least one stage");
+  }
+  for (std::size_t k = 0; k < n_stages; ++k) {
+    const YamlNode& stages = *stage_list;
     const YamlNode s = stages.at(k);
     s.allow_keys({"name", "duration", "stop_when", "interactions", "walls", "gravity"});
     Stage st;

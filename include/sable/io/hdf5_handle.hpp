@@ -53,6 +53,10 @@ void write_attribute(hid_t obj, const std::string& name, long long value);
 void write_attribute(hid_t obj, const std::string& name, const std::string& value);
 
 std::vector<double> read_doubles(hid_t group, const std::string& name);
+double read_attribute_double(hid_t obj, const std::string& name);
+long long read_attribute_int64(hid_t obj, const std::string& name);
+std::string read_attribute_string(hid_t obj, const std::string& name);
+bool has_attribute(hid_t obj, const std::string& name);
 std::vector<long long> read_int64(hid_t group, const std::string& name);
 
 }  // namespace sable::h5

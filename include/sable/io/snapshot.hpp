@@ -7,12 +7,16 @@
 // Written under a temporary name and renamed when complete.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "sable/sim/neighbor_search.hpp"
 #include "sable/sim/system.hpp"
 
 namespace sable {
+
+// The path of the snapshot of a step in a run folder: DIR/snapshots/step_NNNNNNNNNN.h5
+std::string snapshot_path(const std::string& run_dir, std::int64_t step);
 
 void write_snapshot(const std::string& path, const System& sys, const NeighborSearch& nb, const std::string& scene_text);
 

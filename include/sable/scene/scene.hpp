@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -42,9 +43,24 @@ struct Scene {
   OutputSpec output;
 };
 
+class YamlNode;
+
+// An apparatus section of a scene file (such as direct_shear): read after the materials, laws and
+// interactions, before the walls and grains of the file; it adds its own walls, grains and
+// protocol. A scene with one has no 'stages', and 'particles' become optional.
+struct SceneSection {
+  std::string key;
+  std::function<void(const YamlNode& section, Scene& scene)> read;
+};
+
 // Reads, checks and builds a scene; `overrides` are `key.path=value` strings (CLI --set).
 // Throws InputError naming file, line, key and what is allowed.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
-Scene load_scene_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides = {});
+Scene load_scene_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides = {},
+                      const SceneSection* section = nullptr);
+// The text of a scene file; InputError if it cannot be read.
+std::string read_scene_file(const std::string& path);
+// Whether a scene file has a given top-level key (to pick its driver); false if unreadable.
+bool scene_has_key(const std::string& path, const std::string& key);
 
 }  // namespace sable

@@ -1,0 +1,370 @@
+#include "sable/shear/direct_shear.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <numbers>
+
+#include "sable/app/progress.hpp"
+#include "sable/app/runner.hpp"
+#include "sable/io/output_dir.hpp"
+#include "sable/io/series_writer.hpp"
+#include "sable/io/snapshot.hpp"
+#include "sable/shear/sample_file.hpp"
+#include "sable/sim/fabric.hpp"
+#include "sable/sim/measure.hpp"
+
+namespace sable {
+
+namespace {
+
+const Vec3 kDown{0, 0, -1};
+
+double normal_load(const DirectShearScene& ds) { return ds.spec.normal_stress * ds.box.section(); }
+
+// The scene's interactions with the grain–grain friction of the sample's material replaced.
+PairTable<PairProperties> with_grain_friction(const DirectShearScene& ds, double mu) {
+  auto v = ds.scene.base_interactions.values();
+  const std::size_t n = ds.scene.base_interactions.materials();
+  const auto m = static_cast<std::size_t>(ds.spec.sample.material);
+  v[m * n + m].friction = mu;
+  return PairTable<PairProperties>(n, std::move(v));
+}
+
+void set_lid(System& sys, const DirectShearScene& ds, double damping) {
+  Wall& lid = sys.walls[ds.box.lid];
+  lid.motion = LoadControl{kDown, normal_load(ds), ds.spec.lid_mass, damping};
+}
+
+// Steps until the packing is at rest under the load (Equilibrium); throws RunError past max_duration.
+std::int64_t settle(Simulation& sim, const DirectShearScene& ds, const std::string& label, bool progress_bar) {
+  const Equilibrium& q = ds.spec.equilibrium;
+  System& sys = sim.system();
+  sim.start_stage();
+  const double load = normal_load(ds);
+  const auto max_steps = static_cast<std::int64_t>(std::ceil(q.max_duration / sys.dt));
+  Progress progress(progress_bar);
+  std::int64_t s = 0;
+  while (true) {
+    sim.step();
+    ++s;
+    if (s % q.check_every != 0) continue;
+    const Measurement m = measure(sys, sim.neighbors());
+    const BoxReadings b = read_box(sys, ds.box);
+    if (!std::isfinite(m.energy.kinetic()))
+      throw RunError(label + ": non-finite kinetic energy at step " + std::to_string(sys.step) + "; lower the time step");
+    char fig[200];
+    // Translational energy only: without friction nothing stops a grain's spin, and spin does not
+    // move the packing.
+    const double ke = m.energy.kinetic_translational;
+    std::snprintf(fig, sizeof fig, "c=%.4f KE/Ee=%.2g lid %.3g m/s load %.3f", solid_fraction(sys, ds.box),
+                  m.energy.elastic > 0 ? ke / m.energy.elastic : 0.0, b.lid_velocity, b.lid_force / load);
+    progress.update(std::min(1.0, static_cast<double>(s) / static_cast<double>(max_steps)), label, fig);
+    const bool at_rest = ke < q.kinetic_ratio * m.energy.elastic &&
+                         std::abs(b.lid_velocity) < q.lid_speed && std::abs(b.lid_force / load - 1.0) < q.load_tolerance;
+    if (at_rest) break;
+    if (s >= max_steps) {
+      progress.finish();
+      throw RunError(label + ": not at rest after " + std::to_string(q.max_duration) + " s (" + fig +
+                     "); raise direct_shear.equilibrium.max_duration or relax its criteria");
+    }
+  }
+  progress.finish();
+  return s;
+}
+
+struct TrialResult {
+  PreparationTrial trial;
+  SampleState state;
+};
+
+// One preparation: the loose gas compacted by the lid under σ with grain friction mu, then the
+// real friction restored and the sample brought to rest again under σ.
+TrialResult run_trial(const DirectShearScene& ds, double mu, int k, bool progress_bar) {
+  System sys = ds.scene.system;
+  sys.pair_properties = with_grain_friction(ds, mu);
+  sys.rebind_laws();
+  const double load = normal_load(ds);
+  set_lid(sys, ds, load / ds.spec.preparation.compaction_speed);
+  Simulation sim(std::move(sys), ds.scene.skin);
+  sim.setup();
+  char label[96];
+  std::snprintf(label, sizeof label, "trial %d (friction %.4f): compact", k, mu);
+  TrialResult r;
+  r.trial.friction = mu;
+  r.trial.steps = settle(sim, ds, label, progress_bar);
+  sim.system().pair_properties = ds.scene.base_interactions;
+  sim.system().rebind_laws();
+  set_lid(sim.system(), ds, ds.spec.lid_damping);
+  std::snprintf(label, sizeof label, "trial %d (friction %.4f): consolidate", k, mu);
+  r.trial.steps += settle(sim, ds, label, progress_bar);
+  r.trial.solid_fraction = solid_fraction(sim.system(), ds.box);
+  r.state = capture_sample(sim.system());
+  std::fprintf(stderr, "[sable] trial %d: preparation friction %.4f -> solid fraction %.4f (%lld steps)\n", k, mu,
+               r.trial.solid_fraction, static_cast<long long>(r.trial.steps));
+  return r;
+}
+
+double real_friction(const DirectShearScene& ds) {
+  const int m = ds.spec.sample.material;
+  return ds.scene.base_interactions(m, m).friction;
+}
+
+SampleState search_preparation(const DirectShearScene& ds, bool progress_bar) {
+  const PreparationSpec& p = ds.spec.preparation;
+  std::vector<TrialResult> results;
+  auto evaluate = [&](double mu) {
+    results.push_back(run_trial(ds, mu, static_cast<int>(results.size()) + 1, progress_bar));
+    return results.back().trial.solid_fraction;
+  };
+  std::size_t chosen = 0;
+  if (!p.target_solid_fraction) {
+    evaluate(p.friction.value_or(real_friction(ds)));
+  } else {
+    chosen = search_preparation_friction(*p.target_solid_fraction, p.tolerance, p.max_trials,
+                                         p.friction.value_or(real_friction(ds)), p.max_friction, evaluate,
+                                         ds.scene.file + ": key 'direct_shear.preparation.target_solid_fraction'");
+  }
+  SampleState state = std::move(results[chosen].state);
+  state.key = ds.preparation_key;
+  state.preparation_friction = results[chosen].trial.friction;
+  state.solid_fraction = results[chosen].trial.solid_fraction;
+  for (const auto& r : results) {
+    state.trial_friction.push_back(r.trial.friction);
+    state.trial_solid_fraction.push_back(r.trial.solid_fraction);
+  }
+  return state;
+}
+
+std::string sample_path(const DirectShearScene& ds) {
+  return ds.spec.preparation.cache_dir + "/" + ds.scene.name + "-" + ds.preparation_key + ".h5";
+}
+
+std::vector<Column> shear_columns() {
+  return {{"step", "-"}, {"time", "s"}, {"shear_displacement", "m"}, {"shear_force_upper", "N"},
+          {"shear_force_lower", "N"}, {"shear_stress", "Pa"}, {"normal_stress", "Pa"}, {"lid_stress", "Pa"},
+          {"height_change", "m"}, {"height", "m"}, {"solid_fraction", "-"}, {"coordination", "-"},
+          {"contacts", "-"}, {"wall_contacts", "-"}, {"bridges", "-"}, {"fabric_xx", "-"}, {"fabric_yy", "-"},
+          {"fabric_zz", "-"}, {"fabric_xz", "-"}, {"fabric_alpha", "deg"}, {"mean_normal_force", "N"},
+          {"strong_mean_normal_force", "N"}, {"strong_fraction", "-"}, {"max_normal_force", "N"},
+          {"max_cohesion_force", "N"}, {"inertial_number", "-"}, {"kinetic_energy", "J"}, {"elastic_energy", "J"},
+          {"dissipated_damping", "J"}, {"dissipated_friction", "J"}, {"work_walls", "J"}, {"energy_balance", "J"}};
+}
+
+struct ShearRow {
+  std::vector<double> values;
+  double displacement, tau, height_change;
+};
+
+ShearRow shear_row(const DirectShearScene& ds, const Simulation& sim, double h0, double inertial) {
+  const System& sys = sim.system();
+  const BoxReadings b = read_box(sys, ds.box);
+  const double S = ds.box.section();
+  const double area = ds.spec.shear.corrected_area ? overlap_area(ds.box.radius, b.shear_displacement) : S;
+  const Measurement m = measure(sys, sim.neighbors());
+  const NetworkStats net = network_stats(sys, sim.neighbors());
+  const auto& e = m.energy;
+  const double tau = b.shear_force_upper / area;
+  const double alpha = major_direction_inclination(net.fabric, {1, 0, 0}, {0, 0, 1});
+  const double grains = static_cast<double>(sys.particles.owned());
+  ShearRow r;
+  r.displacement = b.shear_displacement;
+  r.tau = tau;
+  r.height_change = b.height - h0;
+  r.values = {static_cast<double>(sys.step), sys.time, b.shear_displacement, b.shear_force_upper, b.shear_force_lower, tau,
+              normal_load(ds) / area, b.lid_force / area, b.height - h0, b.height, solid_fraction(sys, ds.box),
+              2.0 * static_cast<double>(net.contacts) / grains, static_cast<double>(net.contacts),
+              static_cast<double>(m.contacts.wall_contacts), static_cast<double>(net.bridges), net.fabric[0][0],
+              net.fabric[1][1], net.fabric[2][2], net.fabric[0][2], alpha, net.mean_normal_force,
+              net.strong_mean_normal_force,
+              net.contacts > 0 ? static_cast<double>(net.strong_contacts) / static_cast<double>(net.contacts) : 0.0,
+              net.max_normal_force, net.max_cohesion_force, inertial, e.kinetic(), e.elastic, e.dissipated_damping,
+              e.dissipated_friction, e.work_walls, e.balance()};
+  return r;
+}
+
+}  // namespace
+
+std::size_t search_preparation_friction(double target, double tolerance, int max_trials, double start_friction,
+                                        double max_friction, const std::function<double(double)>& solid_fraction_of,
+                                        const std::string& where) {
+  std::vector<PreparationTrial> trials;
+  auto run = [&](double mu) {
+    trials.push_back({mu, solid_fraction_of(mu), 0});
+    return trials.back().solid_fraction - target;
+  };
+  auto range = [&](const char* end, double mu) {
+    std::string tried;
+    for (const auto& t : trials) {
+      char b[64];
+      std::snprintf(b, sizeof b, " %.4f at friction %.4f;", t.solid_fraction, t.friction);
+      tried += b;
+    }
+    return where + ": " + std::to_string(target) + " is " + end + " packing this preparation gives (with friction " +
+           std::to_string(mu) + "); reached:" + tried + " allowed: between those";
+  };
+  // f(μ) = c(μ) − target falls with μ: no friction gives the densest packing, max_friction the loosest.
+  const double f0 = run(start_friction);
+  if (std::abs(f0) <= tolerance) return 0;
+  double mu_dense = 0.0, mu_loose = max_friction, f_dense = 0.0, f_loose = 0.0;
+  if (f0 > 0.0) {  // too dense: the loose end brackets
+    mu_dense = start_friction;
+    f_dense = f0;
+    f_loose = run(mu_loose);
+    if (std::abs(f_loose) <= tolerance) return 1;
+    if (f_loose > 0.0) throw InputError(range("below the loosest", mu_loose));
+  } else {
+    mu_loose = start_friction;
+    f_loose = f0;
+    f_dense = run(mu_dense);
+    if (std::abs(f_dense) <= tolerance) return 1;
+    if (f_dense < 0.0) throw InputError(range("above the densest", mu_dense));
+  }
+  // Regula falsi with the Illinois correction: the bracket shrinks from both sides.
+  int side = 0;
+  while (static_cast<int>(trials.size()) < max_trials) {
+    const double mu = (mu_dense * f_loose - mu_loose * f_dense) / (f_loose - f_dense);
+    const double f = run(mu);
+    if (std::abs(f) <= tolerance) return trials.size() - 1;
+    if (f > 0.0) {
+      mu_dense = mu;
+      f_dense = f;
+      if (side == 1) f_loose *= 0.5;
+      side = 1;
+    } else {
+      mu_loose = mu;
+      f_loose = f;
+      if (side == -1) f_dense *= 0.5;
+      side = -1;
+    }
+  }
+  std::string tried;
+  for (const auto& t : trials) {
+    char b[64];
+    std::snprintf(b, sizeof b, " (%.4f -> %.4f)", t.friction, t.solid_fraction);
+    tried += b;
+  }
+  throw RunError("no preparation friction gave solid fraction " + std::to_string(target) + " ± " +
+                 std::to_string(tolerance) + " in " + std::to_string(trials.size()) +
+                 " trials (friction -> solid fraction):" + tried +
+                 "; raise direct_shear.preparation.max_trials or tolerance");
+}
+
+PreparedSample prepare_sample(const DirectShearScene& ds, const DirectShearOptions& opt) {
+  PreparedSample out;
+  out.file = sample_path(ds);
+  SampleState state;
+  if (opt.use_cache && std::filesystem::exists(out.file)) {
+    state = read_sample(out.file, ds.preparation_key);
+    out.from_cache = true;
+    std::fprintf(stderr, "[sable] prepared sample read from %s (solid fraction %.4f, preparation friction %.4f)\n",
+                 out.file.c_str(), state.solid_fraction, state.preparation_friction);
+  } else {
+    std::fprintf(stderr, "[sable] preparing the sample: %lld grains%s\n", static_cast<long long>(ds.spec.sample.count),
+                 ds.spec.preparation.target_solid_fraction
+                     ? (", target solid fraction " + std::to_string(*ds.spec.preparation.target_solid_fraction)).c_str()
+                     : "");
+    state = search_preparation(ds, opt.progress_bar);
+    if (opt.use_cache) {
+      std::filesystem::create_directories(ds.spec.preparation.cache_dir);
+      write_sample(out.file, state);
+      std::fprintf(stderr, "[sable] prepared sample saved to %s\n", out.file.c_str());
+    }
+  }
+  for (std::size_t k = 0; k < state.trial_friction.size(); ++k)
+    out.trials.push_back({state.trial_friction[k], state.trial_solid_fraction[k], 0});
+  out.system = ds.scene.system;
+  restore_sample(state, out.system, out.file);
+  return out;
+}
+
+DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShearOptions& opt) {
+  check_time_step(ds.scene, false);
+  DirectShearSummary summary;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (opt.write_outputs) {
+    summary.out_dir = prepare_output_dir(opt.out_dir, ds.scene.name);
+    std::filesystem::create_directories(summary.out_dir + "/snapshots");
+    write_file_atomically(summary.out_dir + "/scene.yaml", ds.scene.text);
+    std::fprintf(stderr, "[sable] results go to %s\n", summary.out_dir.c_str());
+  }
+  PreparedSample prepared = prepare_sample(ds, opt);
+  if (opt.write_outputs) {
+    std::string csv = "trial [-],preparation_friction [-],solid_fraction [-]\n";
+    for (std::size_t k = 0; k < prepared.trials.size(); ++k) {
+      char b[96];
+      std::snprintf(b, sizeof b, "%zu,%.17g,%.17g\n", k + 1, prepared.trials[k].friction, prepared.trials[k].solid_fraction);
+      csv += b;
+    }
+    write_file_atomically(summary.out_dir + "/preparation.csv", csv);
+  }
+  summary.preparation_friction = prepared.trials.empty() ? 0.0 : prepared.trials.back().friction;
+
+  System sys = std::move(prepared.system);
+  // Split the box at mid-height of the sample, then translate the lower half.
+  const BoxReadings start = read_box(sys, ds.box);
+  place_split(sys, ds.box, 0.5 * start.height);
+  const Vec3 v{ds.spec.shear.velocity, 0, 0};
+  sys.walls[ds.box.bottom].motion = VelocityProfile::constant(v);
+  sys.walls[ds.box.lower_ring].motion = VelocityProfile::constant(v);
+  sys.walls[ds.box.upper_ring].motion = VelocityProfile::constant({});
+  set_lid(sys, ds, ds.spec.lid_damping);
+  summary.solid_fraction = solid_fraction(sys, ds.box);
+  Simulation sim(std::move(sys), ds.scene.skin);
+  sim.setup();
+  sim.start_stage();
+
+  const System& s = sim.system();
+  double rho = s.materials[static_cast<std::size_t>(ds.spec.sample.material)].density;
+  const double inertial = ds.spec.shear.velocity / ds.spec.shear.band_thickness * std::sqrt(rho / ds.spec.normal_stress);
+  const auto n_steps = static_cast<std::int64_t>(std::ceil(ds.spec.shear.displacement / (ds.spec.shear.velocity * s.dt)));
+  std::unique_ptr<SeriesWriter> series;
+  if (opt.write_outputs) series = std::make_unique<SeriesWriter>(summary.out_dir + "/series.csv", shear_columns());
+  const double h0 = start.height;
+  std::vector<ShearRow> rows;
+  auto record = [&]() {
+    ShearRow r = shear_row(ds, sim, h0, inertial);
+    if (series) series->row(r.values);
+    rows.push_back(std::move(r));
+  };
+  record();
+  Progress progress(opt.progress_bar);
+  const std::int64_t every = ds.scene.output.series_every;
+  for (std::int64_t k = 1; k <= n_steps; ++k) {
+    sim.step();
+    if (k % every == 0 || k == n_steps) {
+      record();
+      const ShearRow& r = rows.back();
+      if (!std::isfinite(r.tau)) throw RunError("non-finite shear force at step " + std::to_string(s.step));
+      char fig[160];
+      std::snprintf(fig, sizeof fig, "dl=%.3f mm tau=%.1f kPa dh=%+.3f mm", 1e3 * r.displacement, 1e-3 * r.tau,
+                    1e3 * r.height_change);
+      progress.update(static_cast<double>(k) / static_cast<double>(n_steps), "shear", fig);
+    }
+    if (opt.write_outputs && ds.scene.output.snapshot_every > 0 && k % ds.scene.output.snapshot_every == 0)
+      write_snapshot(snapshot_path(summary.out_dir, s.step), s, sim.neighbors(), ds.scene.text);
+  }
+  progress.finish();
+  if (opt.write_outputs) write_snapshot(snapshot_path(summary.out_dir, s.step), s, sim.neighbors(), ds.scene.text);
+
+  double residual = 0.0;
+  int n_res = 0;
+  for (const auto& r : rows) {
+    summary.peak_shear_stress = std::max(summary.peak_shear_stress, r.tau);
+    if (r.displacement >= 0.8 * ds.spec.shear.displacement) {
+      residual += r.tau;
+      ++n_res;
+    }
+  }
+  summary.residual_shear_stress = n_res > 0 ? residual / n_res : 0.0;
+  summary.final_height_change = rows.back().height_change;
+  summary.steps = n_steps;
+  summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return summary;
+}
+
+}  // namespace sable

@@ -1,0 +1,165 @@
+// Reads the direct_shear section of a scene file and builds the box and the loose sample.
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "sable/scene/yaml_reader.hpp"
+#include "sable/shear/direct_shear.hpp"
+
+namespace sable {
+
+namespace {
+
+int material_named(const YamlNode& n, const System& sys, const std::string& key) {
+  const YamlNode m = n.child(key);
+  const int idx = sys.material_index(m.as_string());
+  if (idx < 0) {
+    std::vector<std::string> names;
+    for (const auto& mat : sys.materials) names.push_back(mat.name);
+    m.fail("unknown material '" + m.as_string() + "'; did you mean '" + nearest(m.as_string(), names) + "'?");
+  }
+  return idx;
+}
+
+// FNV-1a, 64 bits: a digest that is the same on every platform.
+std::string digest(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+void read_spec(const YamlNode& n, const System& sys, DirectShearSpec& spec) {
+  n.allow_keys({"box", "sample", "normal_stress", "lid", "preparation", "equilibrium", "shear"});
+  if (auto b = n.find("box")) {
+    b->allow_keys({"diameter", "height", "ring_thickness", "split_gap", "material"});
+    spec.box.diameter = b->number("diameter", spec.box.diameter, Range::positive());
+    spec.box.height = b->number("height", spec.box.height, Range::positive());
+    spec.box.ring_thickness = b->number("ring_thickness", spec.box.ring_thickness, Range::positive());
+    spec.box.split_gap = b->number("split_gap", spec.box.split_gap, Range::non_negative());
+    spec.box.material = material_named(*b, sys, "material");
+  } else {
+    n.child("box");  // required: names the wall material
+  }
+  const YamlNode s = n.child("sample");
+  s.allow_keys({"count", "material", "diameter", "seed"});
+  spec.sample.count = s.integer("count", spec.sample.count, 1, 100'000'000);
+  spec.sample.material = material_named(s, sys, "material");
+  if (auto d = s.find("diameter")) {
+    if (d->is_scalar()) {
+      spec.sample.diameter.min_diameter = spec.sample.diameter.max_diameter = d->as_number(Range::positive());
+    } else {
+      d->allow_keys({"min", "max"});
+      spec.sample.diameter.min_diameter = d->number("min", Range::positive());
+      spec.sample.diameter.max_diameter = d->number("max", Range::positive());
+      if (spec.sample.diameter.max_diameter < spec.sample.diameter.min_diameter) d->child("max").fail("must be ≥ min");
+    }
+  }
+  spec.sample.seed = static_cast<std::uint64_t>(s.integer("seed", 1, 0, std::int64_t{1} << 53));
+  spec.normal_stress = n.number("normal_stress", spec.normal_stress, Range::positive());
+  if (auto l = n.find("lid")) {
+    l->allow_keys({"mass", "damping"});
+    spec.lid_mass = l->number("mass", spec.lid_mass, Range::positive());
+    spec.lid_damping = l->number("damping", spec.lid_damping, Range::non_negative());
+  }
+  if (auto p = n.find("preparation")) {
+    p->allow_keys({"target_solid_fraction", "friction", "max_friction", "tolerance", "max_trials", "compaction_speed",
+                   "cache"});
+    // Random close packing of equal spheres is ≈ 0.64 (Scott & Kilgour 1969); a box's walls lower it.
+    if (p->has("target_solid_fraction"))
+      spec.preparation.target_solid_fraction = p->number("target_solid_fraction", Range{0.0, 0.64, true, false});
+    if (p->has("friction")) spec.preparation.friction = p->number("friction", Range::non_negative());
+    spec.preparation.max_friction = p->number("max_friction", spec.preparation.max_friction, Range{0.0, 10.0, true, false});
+    spec.preparation.tolerance = p->number("tolerance", spec.preparation.tolerance, Range{0.0, 0.05, true, false});
+    spec.preparation.max_trials = static_cast<int>(p->integer("max_trials", spec.preparation.max_trials, 2, 100));
+    spec.preparation.compaction_speed =
+        p->number("compaction_speed", spec.preparation.compaction_speed, Range{0.0, 10.0, true, false});
+    spec.preparation.cache_dir = p->string("cache", spec.preparation.cache_dir);
+  }
+  if (auto e = n.find("equilibrium")) {
+    e->allow_keys({"kinetic_ratio", "lid_speed", "load_tolerance", "check_every", "max_duration"});
+    auto& q = spec.equilibrium;
+    q.kinetic_ratio = e->number("kinetic_ratio", q.kinetic_ratio, Range{0.0, 1.0, true, false});
+    q.lid_speed = e->number("lid_speed", q.lid_speed, Range::positive());
+    q.load_tolerance = e->number("load_tolerance", q.load_tolerance, Range{0.0, 1.0, true, false});
+    q.check_every = e->integer("check_every", q.check_every, 1, std::int64_t{1} << 40);
+    q.max_duration = e->number("max_duration", q.max_duration, Range::positive());
+  }
+  if (auto sh = n.find("shear")) {
+    sh->allow_keys({"velocity", "displacement", "corrected_area", "band_thickness"});
+    spec.shear.velocity = sh->number("velocity", spec.shear.velocity, Range{0.0, 10.0, true, false});
+    spec.shear.displacement = sh->number("displacement", spec.shear.displacement, Range::positive());
+    spec.shear.corrected_area = sh->boolean("corrected_area", spec.shear.corrected_area);
+    spec.shear.band_thickness = sh->number("band_thickness", spec.shear.band_thickness, Range::positive());
+  }
+  if (spec.shear.displacement >= spec.box.ring_thickness)
+    n.child("shear").child("displacement").fail("must be below box.ring_thickness (" +
+                                                std::to_string(spec.box.ring_thickness) +
+                                                " m): grains would slip past the rings");
+}
+
+// The loose sample: grains placed at random, without overlap, in the box below the lid, at about
+// a third of the final solid fraction so that the search for them is quick.
+SplitBox build_box_and_gas(const YamlNode& n, const DirectShearSpec& spec, System& sys) {
+  const double r_max = 0.5 * spec.sample.diameter.max_diameter;
+  const double R = 0.5 * spec.box.diameter;
+  if (R < 2.0 * r_max) n.child("box").fail("diameter must exceed two grain diameters");
+  const double d_mean = 0.5 * (spec.sample.diameter.min_diameter + spec.sample.diameter.max_diameter);
+  const double grain_volume = std::numbers::pi / 6.0 * d_mean * d_mean * d_mean;
+  const double gas_height = spec.sample.count * grain_volume / (0.25 * std::numbers::pi * R * R) + 2.0 * r_max;
+  if (gas_height > spec.box.height - r_max)
+    n.child("box").fail("height " + std::to_string(spec.box.height) + " m is too low for the loose sample of " +
+                        std::to_string(spec.sample.count) + " grains; allowed: at least " +
+                        std::to_string(gas_height + r_max) + " m");
+  const SplitBox box = add_split_box(sys, spec.box, gas_height);
+  // Grains keep 1 µm off the walls so that none starts in contact.
+  const CylinderRegion region{{0, 0, 1e-6}, R - 1e-6, gas_height - 2e-6};
+  const auto placed = generate_spheres(region, spec.sample.diameter, spec.sample.count, spec.sample.seed, 4000,
+                                       n.file() + ": " + n.path() + ".sample");
+  const double density = sys.materials[static_cast<std::size_t>(spec.sample.material)].density;
+  for (const auto& g : placed)
+    sys.particles.add(static_cast<std::int64_t>(sys.particles.size()), spec.sample.material, g.radius, density,
+                      g.position);
+  const double t = spec.box.ring_thickness;
+  sys.domain_lo = {-R - t, -R - t, -t};
+  sys.domain_hi = {R + t + spec.shear.displacement, R + t, spec.box.height + t};
+  return box;
+}
+
+}  // namespace
+
+DirectShearScene load_direct_shear_text(const std::string& text, const std::string& file,
+                                        const std::vector<std::string>& overrides) {
+  DirectShearScene ds;
+  SceneSection section{"direct_shear", [&](const YamlNode& n, Scene& scene) {
+                         read_spec(n, scene.system, ds.spec);
+                         ds.box = build_box_and_gas(n, ds.spec, scene.system);
+                         // The sample depends on everything but the shear and the outputs.
+                         const YAML::Node whole = YAML::Load(scene.text);
+                         YAML::Node key;
+                         for (const char* k : {"materials", "laws", "interactions", "time_step", "skin", "gravity"})
+                           if (whole[k]) key[k] = whole[k];
+                         key["direct_shear"] = YAML::Clone(n.raw());
+                         key["direct_shear"].remove("shear");
+                         YAML::Emitter e;
+                         e << key;
+                         ds.preparation_key = digest(e.c_str());
+                       }};
+  Scene scene = load_scene_text(text, file, overrides, &section);
+  ds.scene = std::move(scene);
+  return ds;
+}
+
+DirectShearScene load_direct_shear(const std::string& path, const std::vector<std::string>& overrides) {
+  return load_direct_shear_text(read_scene_file(path), path, overrides);
+}
+
+}  // namespace sable

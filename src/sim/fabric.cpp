@@ -1,0 +1,85 @@
+#include "sable/sim/fabric.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "sable/core/exact_sum.hpp"
+#include "sable/sim/contact_probe.hpp"
+
+namespace sable {
+
+namespace {
+
+struct FabricSum {
+  ExactSum c[3][3];
+  void add(const Vec3& n) {
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) c[a][b].add(n[a] * n[b]);
+  }
+  Tensor3 mean(std::int64_t count) const {
+    Tensor3 f{};
+    if (count == 0) return f;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) f[a][b] = c[a][b].value() / static_cast<double>(count);
+    return f;
+  }
+};
+
+double quadratic(const Tensor3& F, const Vec3& u, const Vec3& v) {
+  double s = 0.0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) s += u[a] * F[a][b] * v[b];
+  return s;
+}
+
+}  // namespace
+
+Tensor3 fabric_of(const std::vector<Vec3>& normals) {
+  FabricSum s;
+  for (const auto& n : normals) s.add(n);
+  return s.mean(static_cast<std::int64_t>(normals.size()));
+}
+
+double major_direction_inclination(const Tensor3& F, const Vec3& e1, const Vec3& e2) {
+  const double f11 = quadratic(F, e1, e1), f22 = quadratic(F, e2, e2), f12 = quadratic(F, e1, e2);
+  double deg = 0.5 * std::atan2(2.0 * f12, f11 - f22) * 180.0 / std::numbers::pi;
+  if (deg < 0.0) deg += 180.0;
+  return deg >= 180.0 ? deg - 180.0 : deg;
+}
+
+NetworkStats network_stats(const System& sys, const NeighborSearch& nb) {
+  NetworkStats s;
+  FabricSum fabric;
+  ExactSum fn_sum;
+  for_each_contact(sys, nb, [&](const ContactView& v) {
+    if (v.is_wall) return;
+    const PairOutcome& o = *v.outcome;
+    if (o.cohesion > 0.0) {
+      ++s.bridges;
+      s.max_cohesion_force = std::max(s.max_cohesion_force, o.cohesion);
+    }
+    if (!o.g.touching()) return;
+    ++s.contacts;
+    fabric.add(o.g.normal);
+    fn_sum.add(o.normal_force());
+    s.max_normal_force = std::max(s.max_normal_force, o.normal_force());
+  });
+  s.fabric = fabric.mean(s.contacts);
+  if (s.contacts == 0) return s;
+  s.mean_normal_force = fn_sum.value() / static_cast<double>(s.contacts);
+  ExactSum strong_sum;
+  for_each_contact(sys, nb, [&](const ContactView& v) {
+    if (v.is_wall || !v.outcome->g.touching()) return;
+    const double fn = v.outcome->normal_force();
+    if (fn > s.mean_normal_force) {
+      ++s.strong_contacts;
+      strong_sum.add(fn);
+    }
+  });
+  if (s.strong_contacts > 0) s.strong_mean_normal_force = strong_sum.value() / static_cast<double>(s.strong_contacts);
+  return s;
+}
+
+}  // namespace sable

@@ -1,0 +1,193 @@
+#include "sable/shear/direct_shear.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "sable/shear/sample_file.hpp"
+
+namespace sable {
+namespace {
+
+const std::string kScene = std::string(SABLE_SOURCE_DIR) + "/scenes/casagrande.yaml";
+
+// The shipped scene shrunk to a few hundred grains, prepared with a fixed friction.
+DirectShearScene small_scene(std::vector<std::string> extra = {}) {
+  std::ifstream in(kScene);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::string target = "target_solid_fraction: 0.600";
+  const auto at = text.find(target);
+  if (at == std::string::npos) throw std::runtime_error("scene changed: no '" + target + "'");
+  text.replace(at, target.size(), "friction: 0.1");
+  std::vector<std::string> sets = {"direct_shear.sample.count=250",        "direct_shear.box.diameter=0.025",
+                                   "direct_shear.box.height=0.06",         "direct_shear.shear.displacement=0.6e-3",
+                                   "direct_shear.shear.velocity=0.05",     "direct_shear.equilibrium.kinetic_ratio=1.0e-3",
+                                   "direct_shear.preparation.compaction_speed=2.0",
+                                   "output.series_every=500"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  return load_direct_shear_text(text, kScene, sets);
+}
+
+TEST(PreparationSearch, LinearSolidFractionIsHitOnTheThirdTrial) {
+  int calls = 0;
+  auto c = [&](double mu) {
+    ++calls;
+    return 0.63 - 0.1 * mu;
+  };
+  const auto k = search_preparation_friction(0.61, 1e-4, 10, 0.3, 1.0, c, "test");
+  EXPECT_EQ(k, 2u);  // real friction, none, then the secant lands on μ = 0.2
+  EXPECT_EQ(calls, 3);
+}
+
+TEST(PreparationSearch, CurvedResponseConvergesWithinTolerance) {
+  double last = 0.0;
+  auto c = [&](double mu) {
+    last = 0.64 - 0.08 * std::sqrt(mu / 0.3);  // steep near μ = 0, as packings are
+    return last;
+  };
+  search_preparation_friction(0.625, 1e-4, 20, 0.3, 1.0, c, "test");
+  EXPECT_NEAR(last, 0.625, 1e-4);
+}
+
+TEST(PreparationSearch, TargetAboveTheDensestPackingNamesTheReachableRange) {
+  auto c = [](double mu) { return 0.60 - 0.05 * mu; };
+  try {
+    search_preparation_friction(0.63, 1e-3, 10, 0.3, 1.0, c, "scene.yaml: key 'target'");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("scene.yaml: key 'target'"), std::string::npos) << m;
+    EXPECT_NE(m.find("densest"), std::string::npos) << m;
+    EXPECT_NE(m.find("0.5850"), std::string::npos) << m;  // reached at the real friction
+    EXPECT_NE(m.find("0.6000"), std::string::npos) << m;  // reached without friction
+  }
+}
+
+TEST(PreparationSearch, NoHitWithinTheTrialsIsAnErrorNotASilentResult) {
+  auto c = [](double mu) { return mu < 0.15 ? 0.62 : 0.58; };  // a jump over the target
+  EXPECT_THROW(search_preparation_friction(0.60, 1e-3, 6, 0.3, 1.0, c, "test"), RunError);
+}
+
+// A packing already denser than the target at the real friction: the search raises the friction
+// above the real one (the loose end), as the study's "altering" allows either way.
+TEST(PreparationSearch, TooDenseAtTheRealFrictionSearchesAboveIt) {
+  std::vector<double> tried;
+  auto c = [&](double mu) {
+    tried.push_back(mu);
+    return 0.61 - 0.04 * mu;
+  };
+  search_preparation_friction(0.594, 1e-4, 10, 0.3, 1.0, c, "test");
+  ASSERT_GE(tried.size(), 3u);
+  EXPECT_EQ(tried[1], 1.0);
+  EXPECT_NEAR(0.61 - 0.04 * tried.back(), 0.594, 1e-4);
+}
+
+TEST(SampleFile, RoundTripKeepsEveryGrainBitForBitAndRefusesAnotherScene) {
+  const auto ds = small_scene();
+  SampleState s = capture_sample(ds.scene.system);
+  s.key = ds.preparation_key;
+  s.preparation_friction = 0.1;
+  s.solid_fraction = 0.6;
+  const auto dir = std::filesystem::temp_directory_path() / "sable_sample_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "s.h5").string();
+  write_sample(path, s);
+  const SampleState r = read_sample(path, ds.preparation_key);
+  ASSERT_EQ(r.position.size(), s.position.size());
+  for (std::size_t i = 0; i < s.position.size(); ++i) {
+    EXPECT_EQ(r.position[i], s.position[i]);
+    EXPECT_EQ(r.radius[i], s.radius[i]);
+    EXPECT_EQ(r.id[i], s.id[i]);
+  }
+  try {
+    read_sample(path, "0123456789abcdef");
+    FAIL() << "another scene's sample was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("another scene"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "bad.h5") << "not hdf5";
+  EXPECT_THROW(read_sample((dir / "bad.h5").string(), ds.preparation_key), InputError);
+  EXPECT_THROW(read_sample((dir / "missing.h5").string(), ds.preparation_key), InputError);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DirectShearScene, PreparationKeyIgnoresTheShearAndFollowsTheSample) {
+  const auto a = small_scene();
+  const auto b = small_scene({"direct_shear.shear.velocity=0.01"});
+  const auto c = small_scene({"direct_shear.sample.seed=2"});
+  EXPECT_EQ(a.preparation_key, b.preparation_key);
+  EXPECT_NE(a.preparation_key, c.preparation_key);
+}
+
+TEST(DirectShearScene, ShearLongerThanTheRingThicknessIsRefused) {
+  try {
+    small_scene({"direct_shear.shear.displacement=0.02"});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("casagrande.yaml"), std::string::npos) << m;
+    EXPECT_NE(m.find("displacement"), std::string::npos) << m;
+    EXPECT_NE(m.find("ring_thickness"), std::string::npos) << m;
+  }
+}
+
+// Columns of a series.csv by name (header "name [unit]").
+std::map<std::string, std::vector<double>> read_series(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  for (std::string h; std::getline(hs, h, ',');) names.push_back(h.substr(0, h.find(" [")));
+  std::map<std::string, std::vector<double>> cols;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::size_t k = 0;
+    for (std::string v; std::getline(ls, v, ',') && k < names.size(); ++k) cols[names[k]].push_back(std::stod(v));
+  }
+  return cols;
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+// A few hundred grains through the whole protocol. A frictional packing sheared under σ resists
+// with τ/σ of the order of the friction: between 0.15 and 1; the lid carries σ; the two halves
+// measure the same mean T (action and reaction through the sample); the test is quasi-static.
+TEST(DirectShearSmoke, FewHundredGrainsShearWithPlausibleStrengthAndBalancedHalves) {
+  const auto ds = small_scene();
+  const auto dir = std::filesystem::temp_directory_path() / "sable_shear_smoke";
+  std::filesystem::remove_all(dir);
+  DirectShearOptions opt;
+  opt.out_dir = dir.string();
+  opt.use_cache = false;
+  const auto s = run_direct_shear(ds, opt);
+  const double sigma = ds.spec.normal_stress;
+  EXPECT_GT(s.peak_shear_stress / sigma, 0.15);
+  EXPECT_LT(s.peak_shear_stress / sigma, 1.0);
+  EXPECT_GT(s.solid_fraction, 0.50);
+  EXPECT_LT(s.solid_fraction, 0.64);
+  EXPECT_LT(std::abs(s.final_height_change), 1e-3);
+
+  auto c = read_series((dir / "series.csv").string());
+  ASSERT_GT(c["shear_stress"].size(), 10u);
+  EXPECT_NEAR(mean(c["lid_stress"]) / sigma, 1.0, 0.05);
+  EXPECT_NEAR(mean(c["shear_force_lower"]) / mean(c["shear_force_upper"]), 1.0, 0.1);
+  EXPECT_LT(c["inertial_number"].back(), 1e-3);
+  EXPECT_NEAR(c["shear_displacement"].back(), 0.6e-3, 1e-9);
+  EXPECT_TRUE(std::filesystem::exists(dir / "preparation.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "scene.yaml"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace sable
