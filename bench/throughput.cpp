@@ -2,7 +2,7 @@
 // particle-steps per second (= grains × steps / wall time of the stepping loop), for CTC1 (Hertz)
 // and CTC2 (linear), at each thread count asked for, plus the memory the data structures hold.
 //
-//   sable_bench_throughput [--steps S] [--large N] [--threads 1,2] [--cache DIR]
+//   sable_bench_throughput [--steps S] [--large N] [--threads 1,2] [--cases beads,poly] [--cache DIR]
 //
 // "beads": 3600 beads (d = 2.9–3.1 mm, ρ = 2546 kg/m³, seed §2.2) poured into a 60 × 60 mm box;
 // "poly": 100 000 polydisperse grains (d uniform in 2–4 mm) poured into a 200 × 200 mm box. Each is
@@ -81,7 +81,8 @@ struct PackingSpec {
   double side;             // m, square box
   double pour_height;      // m, height of the region the grains are generated in
   double pour_gravity;     // m/s², a strong gravity pours fast; the packing then settles at 1 g
-  int pour_steps, settle_steps;
+  int pour_steps;    // at most, under pour_gravity
+  int settle_steps;  // then at 1 g
 };
 
 std::vector<PlacedSphere> settled_packing(const PackingSpec& spec, const std::string& cache_dir) {
@@ -104,7 +105,12 @@ std::vector<PlacedSphere> settled_packing(const PackingSpec& spec, const std::st
   sys.gravity = {0, 0, -spec.pour_gravity};
   Simulation sim(std::move(sys), 3e-4);
   sim.setup();
-  for (int s = 0; s < spec.pour_steps; ++s) sim.step();
+  // Pour under the strong gravity until the bed is quiet (no grain faster than 5 cm/s), so that
+  // no grain is still flying when gravity drops to 1 g; then settle at 1 g.
+  for (int s = 0; s < spec.pour_steps; s += 1000) {
+    for (int k = 0; k < 1000; ++k) sim.step();
+    if (s >= 10000 && measure(sim.system(), sim.neighbors()).max_speed < 0.05) break;
+  }
   sim.system().gravity = {0, 0, -9.81};
   for (int s = 0; s < spec.settle_steps; ++s) sim.step();
   const auto m = measure(sim.system(), sim.neighbors());
@@ -169,6 +175,7 @@ int main(int argc, char** argv) {
   int steps = 2000;
   std::vector<int> threads = {1, 2};
   std::string cache = "build/bench-cache";
+  std::string cases = "beads,poly";
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     auto next = [&]() -> std::string {
@@ -181,12 +188,13 @@ int main(int argc, char** argv) {
     if (a == "--large") large = std::stoll(next());
     else if (a == "--steps") steps = std::stoi(next());
     else if (a == "--cache") cache = next();
+    else if (a == "--cases") cases = next();
     else if (a == "--threads") {
       threads.clear();
       std::stringstream ss(next());
       for (std::string t; std::getline(ss, t, ',');) threads.push_back(std::stoi(t));
     } else {
-      std::fprintf(stderr, "usage: %s [--steps S] [--large N] [--threads 1,2] [--cache DIR]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--steps S] [--large N] [--threads 1,2] [--cases beads,poly] [--cache DIR]\n", argv[0]);
       return 2;
     }
   }
@@ -194,10 +202,11 @@ int main(int argc, char** argv) {
   const double poly_side = std::sqrt(static_cast<double>(large) * 3.1416 / 6.0 * 30e-9 / 0.3 / 0.14);
   const std::vector<PackingSpec> specs = {
       {"beads", 3600, {2.9e-3, 3.1e-3}, 0.060, 0.075, 9.81 * 20, 60000, 60000},
-      {"poly" + std::to_string(large), large, {2.0e-3, 4.0e-3}, poly_side, 0.14, 9.81 * 100, 18000, 15000}};
+      {"poly" + std::to_string(large), large, {2.0e-3, 4.0e-3}, poly_side, 0.14, 9.81 * 100, 150000, 10000}};
   std::printf("%-12s %-7s %8s %7s %16s %10s %12s\n", "case", "law", "grains", "threads", "particle-steps/s",
               "contacts/g", "bytes/grain");
   for (const auto& spec : specs) {
+    if (cases.find(spec.name.substr(0, 4)) == std::string::npos) continue;
     const auto grains = settled_packing(spec, cache);
     const int n_steps = spec.count > 10000 ? std::max(100, static_cast<int>(steps * 3600 / spec.count * 5)) : steps;
     for (const char* law : {"linear", "hertz"}) {

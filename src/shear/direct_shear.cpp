@@ -149,7 +149,7 @@ std::vector<Column> shear_columns() {
           {"shear_force_lower", "N"}, {"shear_stress", "Pa"}, {"normal_stress", "Pa"}, {"lid_stress", "Pa"},
           {"height_change", "m"}, {"height", "m"}, {"solid_fraction", "-"}, {"coordination", "-"},
           {"contacts", "-"}, {"wall_contacts", "-"}, {"bridges", "-"}, {"fabric_xx", "-"}, {"fabric_yy", "-"},
-          {"fabric_zz", "-"}, {"fabric_xz", "-"}, {"fabric_alpha", "deg"}, {"mean_normal_force", "N"},
+          {"fabric_zz", "-"}, {"fabric_xz", "-"}, {"fabric_alpha", "deg"}, {"fabric_anisotropy", "-"}, {"mean_normal_force", "N"},
           {"strong_mean_normal_force", "N"}, {"strong_fraction", "-"}, {"max_normal_force", "N"},
           {"max_cohesion_force", "N"}, {"inertial_number", "-"}, {"kinetic_energy", "J"}, {"elastic_energy", "J"},
           {"dissipated_damping", "J"}, {"dissipated_friction", "J"}, {"work_walls", "J"}, {"energy_balance", "J"}};
@@ -170,6 +170,7 @@ ShearRow shear_row(const DirectShearScene& ds, const Simulation& sim, double h0,
   const auto& e = m.energy;
   const double tau = b.shear_force_upper / area;
   const double alpha = major_direction_inclination(net.fabric, {1, 0, 0}, {0, 0, 1});
+  const double anisotropy = in_plane_anisotropy(net.fabric, {1, 0, 0}, {0, 0, 1});
   const double grains = static_cast<double>(sys.particles.owned());
   ShearRow r;
   r.displacement = b.shear_displacement;
@@ -179,7 +180,7 @@ ShearRow shear_row(const DirectShearScene& ds, const Simulation& sim, double h0,
               normal_load(ds) / area, b.lid_force / area, b.height - h0, b.height, solid_fraction(sys, ds.box),
               2.0 * static_cast<double>(net.contacts) / grains, static_cast<double>(net.contacts),
               static_cast<double>(m.contacts.wall_contacts), static_cast<double>(net.bridges), net.fabric[0][0],
-              net.fabric[1][1], net.fabric[2][2], net.fabric[0][2], alpha, net.mean_normal_force,
+              net.fabric[1][1], net.fabric[2][2], net.fabric[0][2], alpha, anisotropy, net.mean_normal_force,
               net.strong_mean_normal_force,
               net.contacts > 0 ? static_cast<double>(net.strong_contacts) / static_cast<double>(net.contacts) : 0.0,
               net.max_normal_force, net.max_cohesion_force, inertial, e.kinetic(), e.elastic, e.dissipated_damping,
@@ -364,6 +365,23 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   summary.final_height_change = rows.back().height_change;
   summary.steps = n_steps;
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (opt.write_outputs) {
+    // Written last: its presence marks a finished run (scripts/study.py resumes from it).
+    char json[1024];
+    std::snprintf(json, sizeof json,
+                  "{\n  \"scene\": \"%s\",\n  \"laws\": \"%s/%s/%s\",\n  \"normal_stress\": %.17g,\n"
+                  "  \"solid_fraction\": %.17g,\n  \"preparation_friction\": %.17g,\n"
+                  "  \"peak_shear_stress\": %.17g,\n  \"residual_shear_stress\": %.17g,\n"
+                  "  \"final_height_change\": %.17g,\n  \"shear_velocity\": %.17g,\n  \"time_step\": %.17g,\n"
+                  "  \"seed\": %llu,\n  \"steps\": %lld,\n  \"wall_seconds\": %.6g\n}\n",
+                  ds.scene.name.c_str(), s.law_names.normal.c_str(), s.law_names.tangential.c_str(),
+                  s.law_names.cohesion.c_str(), ds.spec.normal_stress, summary.solid_fraction,
+                  summary.preparation_friction, summary.peak_shear_stress, summary.residual_shear_stress,
+                  summary.final_height_change, ds.spec.shear.velocity, s.dt,
+                  static_cast<unsigned long long>(ds.spec.sample.seed), static_cast<long long>(summary.steps),
+                  summary.wall_seconds);
+    write_file_atomically(summary.out_dir + "/summary.json", json);
+  }
   return summary;
 }
 

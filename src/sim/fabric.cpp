@@ -49,6 +49,11 @@ double major_direction_inclination(const Tensor3& F, const Vec3& e1, const Vec3&
   return deg >= 180.0 ? deg - 180.0 : deg;
 }
 
+double in_plane_anisotropy(const Tensor3& F, const Vec3& e1, const Vec3& e2) {
+  const double f11 = quadratic(F, e1, e1), f22 = quadratic(F, e2, e2), f12 = quadratic(F, e1, e2);
+  return std::sqrt((f11 - f22) * (f11 - f22) + 4.0 * f12 * f12);
+}
+
 NetworkStats network_stats(const System& sys, const NeighborSearch& nb) {
   NetworkStats s;
   FabricSum fabric;

@@ -6,6 +6,7 @@
 
 #include "sable/sim/time_step.hpp"
 #include "support/impact.hpp"
+#include "support/record.hpp"
 
 namespace sable {
 namespace {
@@ -61,6 +62,10 @@ TEST_P(HertzImpact, OverlapForceAndDurationMatchJohnsonWithinOnePercent) {
   const double fmax = 4.0 / 3.0 * e_star * std::sqrt(r_eff) * std::pow(dmax, 1.5);
   sys.dt = tc / 2000;
   const auto res = test::run_impact(sys, v, 0.1 * r, c.on_wall);
+  test::record("max overlap", res.max_overlap, dmax, "m");
+  test::record("max force", res.max_force, fmax, "N");
+  test::record("contact time", res.contact_time, tc, "s");
+  test::record("rebound speed", res.speed_out, v, "m/s");
   EXPECT_NEAR(res.max_overlap, dmax, 0.01 * dmax);
   EXPECT_NEAR(res.max_force, fmax, 0.01 * fmax);
   EXPECT_NEAR(res.contact_time, tc, 0.01 * tc);
@@ -97,7 +102,9 @@ TEST(HertzImpact, TsujiDashpotRestitutionIsWithinFivePercentOfPrescribed) {
     sys.dt = 5e-9;
     const auto res = test::run_impact(sys, v, 1e-4, false);
     EXPECT_NEAR(res.speed_out / v, e, 0.05 * e) << "e = " << e;
-    RecordProperty("restitution_" + std::to_string(e), std::to_string(res.speed_out / v));
+    char q[48];
+    std::snprintf(q, sizeof q, "restitution e=%.1f", e);
+    test::record(q, res.speed_out / v, e, "-");
   }
 }
 

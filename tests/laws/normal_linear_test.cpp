@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "support/impact.hpp"
+#include "support/record.hpp"
 
 namespace sable {
 namespace {
@@ -66,10 +67,12 @@ TEST_P(LinearRestitution, PrescribedRestitutionComesBackWithinOnePercent) {
   System sys = b.build();
   sys.dt = 2e-8;
   const auto res = test::run_impact(sys, v, 1e-4, false);
+  test::record("restitution", res.speed_out / v, e, "-");
   EXPECT_NEAR(res.speed_out / v, e, 0.01 * e);
   const double m = sys.particles.mass(0), m_eff = 0.5 * m;
   const double zeta = damping_ratio_from_restitution(e);
   const double tc = std::numbers::pi / (std::sqrt(1e6 / m_eff) * std::sqrt(1 - zeta * zeta));
+  test::record("contact time", res.contact_time, tc, "s");
   EXPECT_NEAR(res.contact_time, tc, 0.01 * tc);
 }
 

@@ -163,14 +163,15 @@ double mean(const std::vector<double>& v) {
 // A few hundred grains through the whole protocol. A frictional packing sheared under σ resists
 // with τ/σ of the order of the friction: between 0.15 and 1; the lid carries σ; the two halves
 // measure the same mean T (action and reaction through the sample); the test is quasi-static.
-TEST(DirectShearSmoke, FewHundredGrainsShearWithPlausibleStrengthAndBalancedHalves) {
+TEST(DirectShearSmoke, FewHundredGrainsShearPlausiblyAndACachedRerunGivesTheSameBits) {
   const auto ds = small_scene();
   const auto dir = std::filesystem::temp_directory_path() / "sable_shear_smoke";
   std::filesystem::remove_all(dir);
+  auto ds_cached = ds;
+  ds_cached.spec.preparation.cache_dir = (dir / "samples").string();
   DirectShearOptions opt;
-  opt.out_dir = dir.string();
-  opt.use_cache = false;
-  const auto s = run_direct_shear(ds, opt);
+  opt.out_dir = (dir / "run").string();
+  const auto s = run_direct_shear(ds_cached, opt);
   const double sigma = ds.spec.normal_stress;
   EXPECT_GT(s.peak_shear_stress / sigma, 0.15);
   EXPECT_LT(s.peak_shear_stress / sigma, 1.0);
@@ -178,14 +179,23 @@ TEST(DirectShearSmoke, FewHundredGrainsShearWithPlausibleStrengthAndBalancedHalv
   EXPECT_LT(s.solid_fraction, 0.64);
   EXPECT_LT(std::abs(s.final_height_change), 1e-3);
 
-  auto c = read_series((dir / "series.csv").string());
+  auto c = read_series((dir / "run" / "series.csv").string());
   ASSERT_GT(c["shear_stress"].size(), 10u);
   EXPECT_NEAR(mean(c["lid_stress"]) / sigma, 1.0, 0.05);
   EXPECT_NEAR(mean(c["shear_force_lower"]) / mean(c["shear_force_upper"]), 1.0, 0.1);
   EXPECT_LT(c["inertial_number"].back(), 1e-3);
   EXPECT_NEAR(c["shear_displacement"].back(), 0.6e-3, 1e-9);
-  EXPECT_TRUE(std::filesystem::exists(dir / "preparation.csv"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "scene.yaml"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "run" / "preparation.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "run" / "summary.json"));
+
+  // The same scene again starts from the cached sample and gives the same bits.
+  DirectShearOptions again = opt;
+  again.out_dir = (dir / "again").string();
+  EXPECT_TRUE(prepare_sample(ds_cached, again).from_cache);
+  const auto s2 = run_direct_shear(ds_cached, again);
+  EXPECT_EQ(s2.peak_shear_stress, s.peak_shear_stress);
+  EXPECT_EQ(s2.final_height_change, s.final_height_change);
+  EXPECT_EQ(s2.solid_fraction, s.solid_fraction);
   std::filesystem::remove_all(dir);
 }
 

@@ -6,6 +6,7 @@
 
 #include "sable/core/random.hpp"
 #include "sable/sim/measure.hpp"
+#include "support/record.hpp"
 #include "support/test_system.hpp"
 
 namespace sable {
@@ -19,7 +20,7 @@ System elastic_gas(const std::string& normal, std::uint64_t seed) {
     p.normal_stiffness = 1e6;
   });
   RandomStream rng(seed);
-  // 400 grains on a lattice (solid fraction 0.28), random velocities of ~0.5 m/s.
+  // 448 grains on a lattice (solid fraction 0.23), random velocities of up to 0.5 m/s per axis.
   for (int i = 0; i < 8; ++i)
     for (int j = 0; j < 8; ++j)
       for (int k = 0; k < 7; ++k) {
@@ -55,7 +56,7 @@ TEST(Energy, ElasticFrictionlessGasConservesEnergyWithinOnePartInAThousand) {
     }
     EXPECT_GT(collisions_seen, 0) << law;
     EXPECT_LT(worst, 1e-3) << law;
-    RecordProperty(std::string("relative_energy_error_") + law, std::to_string(worst));
+    test::record(std::string("largest relative energy drift, ") + law, worst, 0.0, "-");
   }
 }
 

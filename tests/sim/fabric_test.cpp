@@ -20,12 +20,14 @@ TEST(Fabric, VerticalChainsGiveAllWeightOnZAndInclinationNinety) {
   EXPECT_DOUBLE_EQ(F[2][2], 1.0);
   EXPECT_DOUBLE_EQ(F[0][0], 0.0);
   EXPECT_DOUBLE_EQ(major_direction_inclination(F, {1, 0, 0}, {0, 0, 1}), 90.0);
+  EXPECT_DOUBLE_EQ(in_plane_anisotropy(F, {1, 0, 0}, {0, 0, 1}), 1.0);
 }
 
 TEST(Fabric, IsotropicStarHasTraceOneAndEqualDiagonal) {
   const Tensor3 F = fabric_of({{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}});
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(F[a][a], 1.0 / 3.0, 1e-15);
   EXPECT_NEAR(F[0][2], 0.0, 1e-15);
+  EXPECT_NEAR(in_plane_anisotropy(F, {1, 0, 0}, {0, 0, 1}), 0.0, 1e-15);
 }
 
 // Contacts along 40° (twice) and 130° (once) in the x–z plane: the closed form of the 2 × 2

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "support/record.hpp"
 #include "support/test_system.hpp"
 
 namespace sable {
@@ -51,6 +52,8 @@ class Incline : public ::testing::TestWithParam<std::string> {};
 TEST_P(Incline, RollsWithoutSlippingBelowTheThreshold) {
   const double th = 20 * M_PI / 180;  // tan θ = 0.36 ≤ 7/2 μ = 1.05
   const Motion m = slide(GetParam(), 20, false);
+  test::record("acceleration, rolling at 20 deg", m.acceleration, 5.0 / 7.0 * 9.81 * std::sin(th), "m/s2");
+  test::record("slip speed over speed", m.slip / m.speed, 0.0, "-");
   EXPECT_NEAR(m.acceleration, 5.0 / 7.0 * 9.81 * std::sin(th), 0.01 * 5.0 / 7.0 * 9.81 * std::sin(th));
   EXPECT_LT(m.slip, 1e-3 * m.speed);
 }
@@ -59,12 +62,14 @@ TEST_P(Incline, SlipsAboveTheThreshold) {
   const double th = 55 * M_PI / 180;  // tan θ = 1.43 > 1.05
   const Motion m = slide(GetParam(), 55, false);
   const double expected = 9.81 * (std::sin(th) - 0.3 * std::cos(th));
+  test::record("acceleration, slipping at 55 deg", m.acceleration, expected, "m/s2");
   EXPECT_NEAR(m.acceleration, expected, 0.01 * expected);
   EXPECT_GT(m.slip, 0.1 * m.speed);
 }
 
 TEST_P(Incline, WithRotationFixedItSticksBelowMu) {
   const Motion m = slide(GetParam(), 15, true);  // tan θ = 0.27 < μ
+  test::record("acceleration, rotation fixed at 15 deg", m.acceleration, 0.0, "m/s2");
   EXPECT_LT(std::abs(m.acceleration), 1e-3);
   EXPECT_LT(std::abs(m.speed), 1e-4);
 }
@@ -73,6 +78,7 @@ TEST_P(Incline, WithRotationFixedItSlidesAboveMu) {
   const double th = 20 * M_PI / 180;  // tan θ = 0.36 > μ
   const Motion m = slide(GetParam(), 20, true);
   const double expected = 9.81 * (std::sin(th) - 0.3 * std::cos(th));
+  test::record("acceleration, rotation fixed at 20 deg", m.acceleration, expected, "m/s2");
   EXPECT_NEAR(m.acceleration, expected, 0.01 * expected);
 }
 

@@ -35,4 +35,8 @@ Tensor3 fabric_of(const std::vector<Vec3>& normals);
 // spanned by the orthonormal e1 (0°) and e2 (90°): the direction that maximises d·F·d there.
 double major_direction_inclination(const Tensor3& F, const Vec3& e1, const Vec3& e2);
 
+// Difference of the two principal values of F within that plane: 0 for an isotropic set, where
+// the major direction is not defined; the inclination means little when this is small.
+double in_plane_anisotropy(const Tensor3& F, const Vec3& e1, const Vec3& e2);
+
 }  // namespace sable

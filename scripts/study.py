@@ -1,0 +1,171 @@
+#!/usr/bin/env python3
+"""Runs a study of direct shear tests: independent `sable run` processes, several at a time,
+resumable, ending in plots.
+
+    python3 scripts/study.py STUDY [--jobs N] [--root results/studies] [--sable build/release/sable]
+    python3 scripts/study.py --list
+
+A run is finished when its folder holds summary.json (written last by sable). Rerunning a study
+skips finished runs; an unfinished folder (an interrupted run) is kept, renamed
+<run>.interrupted-<k>, and the run starts again. Runs that share a preparation (same laws,
+solid fraction, seed, normal stress) are ordered so that the first prepares the sample and the
+others read it from the cache. Each process gets one OpenMP thread; --jobs defaults to the cores.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+
+SCENE = "scenes/casagrande.yaml"
+LAWS = {"CTC1": ["laws.normal=hertz"], "CTC2": ["laws.normal=linear"]}
+
+
+def run(name, sets, prep):
+    return {"name": name, "sets": sets, "prep": prep}
+
+
+def studies():
+    s = {}
+    # Figures 2-4 of the study: both contact laws, sigma = 120 kPa, c = 0.60 (dry; the wet laws
+    # join when wet samples land).
+    s["figures-2-4"] = [run(f"{law}-dry", LAWS[law], f"{law}-c0.600") for law in ("CTC1", "CTC2")]
+    # Figures 5-6: CTC2 dry at four solid fractions.
+    s["figures-5-6"] = [run(f"CTC2-dry-c{c}", LAWS["CTC2"] + [f"direct_shear.preparation.target_solid_fraction={c}"],
+                            f"CTC2-c{c}") for c in ("0.590", "0.595", "0.600", "0.605")]
+    # Mohr-Coulomb envelope: four normal stresses (each needs its own consolidation).
+    s["mohr-coulomb"] = [run(f"CTC2-dry-s{k}kPa", LAWS["CTC2"] + [f"direct_shear.normal_stress={k}.0e3"], f"s{k}")
+                         for k in (30, 60, 120, 240)]
+    # Convergence: halve V_shear and dt; three seeds for the scatter between samples.
+    s["convergence"] = ([run("base", LAWS["CTC2"], "base"),
+                         run("half-velocity", LAWS["CTC2"] + ["direct_shear.shear.velocity=0.01"], "base"),
+                         run("half-dt", LAWS["CTC2"] + ["time_step=0.5e-6"], "half-dt")] +
+                        [run(f"seed{k}", LAWS["CTC2"] + [f"direct_shear.sample.seed={k}"], f"seed{k}") for k in (2, 3)])
+    return s
+
+
+def order(runs):
+    """The first run of each preparation first, then the others."""
+    seen, first, rest = set(), [], []
+    for r in runs:
+        (rest if r["prep"] in seen else first).append(r)
+        seen.add(r["prep"])
+    return first, rest
+
+
+def execute(r, root, sable):
+    out = os.path.join(root, r["name"])
+    if os.path.exists(os.path.join(out, "summary.json")):
+        return r["name"], "finished earlier"
+    if os.path.exists(out):
+        k = 1
+        while os.path.exists(f"{out}.interrupted-{k}"):
+            k += 1
+        os.rename(out, f"{out}.interrupted-{k}")
+    cmd = [sable, "run", SCENE, "--out", out, "--no-progress"]
+    for s in r["sets"]:
+        cmd += ["--set", s]
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    os.makedirs(root, exist_ok=True)
+    with open(os.path.join(root, r["name"] + ".log"), "w") as log:
+        p = subprocess.run(cmd, env=env, stdout=log, stderr=subprocess.STDOUT)
+    return r["name"], "done" if p.returncode == 0 else f"FAILED (exit {p.returncode}, see {r['name']}.log)"
+
+
+def fit_line(x, y):
+    """Least squares y = a x + b, with the coefficient of determination R²."""
+    n = len(x)
+    mx, my = sum(x) / n, sum(y) / n
+    sxx = sum((xi - mx) ** 2 for xi in x)
+    a = sum((xi - mx) * (yi - my) for xi, yi in zip(x, y)) / sxx
+    b = my - a * mx
+    ss_res = sum((yi - (a * xi + b)) ** 2 for xi, yi in zip(x, y))
+    ss_tot = sum((yi - my) ** 2 for yi in y)
+    return a, b, 1.0 - ss_res / ss_tot if ss_tot > 0 else 1.0
+
+
+def mohr_coulomb(done, root):
+    """tau = tan(phi) sigma + C for the peak and the residual strength; plot and table."""
+    import math
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    pts = []
+    for r in done:
+        with open(os.path.join(r, "summary.json")) as j:
+            s = json.load(j)
+        pts.append((s["normal_stress"], s["peak_shear_stress"], s["residual_shear_stress"]))
+    pts.sort()
+    sig = [p[0] for p in pts]
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    lines = ["strength,phi [deg],C [Pa],R2 [-]"]
+    for k, label in ((1, "peak"), (2, "residual")):
+        tau = [p[k] for p in pts]
+        a, b, r2 = fit_line(sig, tau)
+        phi = math.degrees(math.atan(a))
+        lines.append(f"{label},{phi:.6g},{b:.6g},{r2:.6g}")
+        ax.plot([1e-3 * x for x in sig], [1e-3 * t for t in tau], "o", label=f"{label}")
+        xs = [0.0, max(sig)]
+        ax.plot([1e-3 * x for x in xs], [1e-3 * (a * x + b) for x in xs], "--",
+                label=f"{label}: φ = {phi:.1f}°, C = {1e-3 * b:.2f} kPa, R² = {r2:.3f}")
+        print(f"[study] Mohr-Coulomb {label}: phi = {phi:.2f} deg, C = {b:.1f} Pa, R2 = {r2:.4f}")
+    ax.set_xlabel("normal stress σ (kPa)")
+    ax.set_ylabel("shear strength τ (kPa)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    for ext in ("png", "pdf"):
+        fig.savefig(os.path.join(root, f"mohr_coulomb.{ext}"))
+    with open(os.path.join(root, "mohr_coulomb.csv"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def main():
+    all_studies = studies()
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("study", nargs="?", choices=sorted(all_studies))
+    ap.add_argument("--list", action="store_true")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--root", default="results/studies")
+    ap.add_argument("--sable", default="build/release/sable")
+    a = ap.parse_args()
+    if a.list or not a.study:
+        for k, v in sorted(all_studies.items()):
+            print(f"{k}: " + ", ".join(r["name"] for r in v))
+        return
+    if not os.path.exists(a.sable):
+        sys.exit(f"{a.sable}: not built (cmake --preset release && cmake --build build/release)")
+    root = os.path.join(a.root, a.study)
+    first, rest = order(all_studies[a.study])
+    failed = False
+    for batch in (first, rest):
+        with ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
+            for name, status in pool.map(lambda r: execute(r, root, a.sable), batch):
+                print(f"[study] {name}: {status}", flush=True)
+                failed = failed or status.startswith("FAILED")
+    runs = [os.path.join(root, r["name"]) for r in all_studies[a.study]]
+    done = [r for r in runs if os.path.exists(os.path.join(r, "summary.json"))]
+    if done:
+        here = os.path.dirname(os.path.abspath(__file__))
+        subprocess.run([sys.executable, os.path.join(here, "plot_shear.py"), *done, "--out", root], check=False)
+        table = os.path.join(root, "summary.csv")
+        with open(table, "w") as f:
+            keys = ["run", "laws", "normal_stress", "solid_fraction", "preparation_friction", "peak_shear_stress",
+                    "residual_shear_stress", "final_height_change", "shear_velocity", "time_step", "seed",
+                    "wall_seconds"]
+            f.write(",".join(keys) + "\n")
+            for r in done:
+                with open(os.path.join(r, "summary.json")) as j:
+                    s = json.load(j)
+                s["run"] = os.path.basename(r)
+                f.write(",".join(str(s[k]) for k in keys) + "\n")
+        print(f"[study] summary: {table}")
+        if a.study == "mohr-coulomb" and len(done) >= 2:
+            mohr_coulomb(done, root)
+    sys.exit(1 if failed else 0)
+
+
+if __name__ == "__main__":
+    main()
