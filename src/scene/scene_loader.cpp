@@ -33,6 +33,11 @@ void read_pair_keys(const YamlNode& n, PairProperties& p) {
   p.surface_tension = n.number("surface_tension", p.surface_tension, Range::positive());
   p.contact_angle = n.number("contact_angle", p.contact_angle, Range{0.0, std::numbers::pi / 2, false, false});
   p.bridge_volume = n.number("bridge_volume", p.bridge_volume, Range::non_negative());
+  if (auto w = n.find("bridge_water")) {
+    const std::string mode = w->as_string();
+    if (mode != "fixed" && mode != "grains") w->fail("unknown '" + mode + "' (allowed: fixed, grains)");
+    p.bridge_water_from_grains = mode == "grains";
+  }
   p.cohesion_force = n.number("cohesion_force", p.cohesion_force, Range::non_negative());
   p.cohesion_distance = n.number("cohesion_distance", p.cohesion_distance, Range::non_negative());
 }
@@ -45,7 +50,7 @@ void read_interactions(const YamlNode& list, const System& sys, std::vector<Pair
     const YamlNode e = list.at(k);
     e.allow_keys({"materials", "friction", "restitution", "normal_stiffness", "tangential_viscosity",
                   "tangential_stiffness_ratio", "limit_damping", "surface_tension", "contact_angle", "bridge_volume",
-                  "cohesion_force", "cohesion_distance"});
+                  "bridge_water", "cohesion_force", "cohesion_distance"});
     const YamlNode mats = e.child("materials");
     std::vector<std::pair<std::size_t, std::size_t>> pairs;
     if (mats.is_scalar() && mats.as_string() == "all") {

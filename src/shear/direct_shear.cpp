@@ -17,6 +17,7 @@
 #include "sable/shear/sample_file.hpp"
 #include "sable/sim/fabric.hpp"
 #include "sable/sim/measure.hpp"
+#include "sable/sim/wetting.hpp"
 
 namespace sable {
 
@@ -151,7 +152,8 @@ std::vector<Column> shear_columns() {
           {"contacts", "-"}, {"wall_contacts", "-"}, {"bridges", "-"}, {"fabric_xx", "-"}, {"fabric_yy", "-"},
           {"fabric_zz", "-"}, {"fabric_xz", "-"}, {"fabric_alpha", "deg"}, {"fabric_anisotropy", "-"}, {"mean_normal_force", "N"},
           {"strong_mean_normal_force", "N"}, {"strong_fraction", "-"}, {"max_normal_force", "N"},
-          {"max_cohesion_force", "N"}, {"inertial_number", "-"}, {"kinetic_energy", "J"}, {"elastic_energy", "J"},
+          {"max_cohesion_force", "N"}, {"water_in_bridges", "m3"}, {"water_on_grains", "m3"},
+          {"water_total", "m3"}, {"inertial_number", "-"}, {"kinetic_energy", "J"}, {"elastic_energy", "J"},
           {"dissipated_damping", "J"}, {"dissipated_friction", "J"}, {"work_walls", "J"}, {"energy_balance", "J"}};
 }
 
@@ -167,6 +169,7 @@ ShearRow shear_row(const DirectShearScene& ds, const Simulation& sim, double h0,
   const double area = ds.spec.shear.corrected_area ? overlap_area(ds.box.radius, b.shear_displacement) : S;
   const Measurement m = measure(sys, sim.neighbors());
   const NetworkStats net = network_stats(sys, sim.neighbors());
+  const WaterBudget water = water_budget(sys, sim.neighbors());
   const auto& e = m.energy;
   const double tau = b.shear_force_upper / area;
   const double alpha = major_direction_inclination(net.fabric, {1, 0, 0}, {0, 0, 1});
@@ -183,7 +186,7 @@ ShearRow shear_row(const DirectShearScene& ds, const Simulation& sim, double h0,
               net.fabric[1][1], net.fabric[2][2], net.fabric[0][2], alpha, anisotropy, net.mean_normal_force,
               net.strong_mean_normal_force,
               net.contacts > 0 ? static_cast<double>(net.strong_contacts) / static_cast<double>(net.contacts) : 0.0,
-              net.max_normal_force, net.max_cohesion_force, inertial, e.kinetic(), e.elastic, e.dissipated_damping,
+              net.max_normal_force, net.max_cohesion_force, water.in_bridges, water.on_grains, water.total(), inertial, e.kinetic(), e.elastic, e.dissipated_damping,
               e.dissipated_friction, e.work_walls, e.balance()};
   return r;
 }
@@ -317,6 +320,13 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   summary.solid_fraction = solid_fraction(sys, ds.box);
   Simulation sim(std::move(sys), ds.scene.skin);
   sim.setup();
+  if (ds.spec.wetting.water) {
+    const auto n = wet_contacts(sim.system(), sim.neighbors(), *ds.spec.wetting.water,
+                                ds.scene.file + ": key 'direct_shear.wetting.water'");
+    sim.setup();  // forces with the bridges
+    std::fprintf(stderr, "[sable] wet sample: %.4g m3 of water in %lld bridges (%.4g m3 each)\n",
+                 *ds.spec.wetting.water, static_cast<long long>(n), *ds.spec.wetting.water / static_cast<double>(n));
+  }
   sim.start_stage();
 
   const System& s = sim.system();

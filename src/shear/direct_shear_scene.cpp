@@ -38,7 +38,7 @@ std::string digest(const std::string& text) {
 }
 
 void read_spec(const YamlNode& n, const System& sys, DirectShearSpec& spec) {
-  n.allow_keys({"box", "sample", "normal_stress", "lid", "preparation", "equilibrium", "shear"});
+  n.allow_keys({"box", "sample", "normal_stress", "lid", "preparation", "equilibrium", "wetting", "shear"});
   if (auto b = n.find("box")) {
     b->allow_keys({"diameter", "height", "ring_thickness", "split_gap", "material"});
     spec.box.diameter = b->number("diameter", spec.box.diameter, Range::positive());
@@ -93,6 +93,10 @@ void read_spec(const YamlNode& n, const System& sys, DirectShearSpec& spec) {
     q.check_every = e->integer("check_every", q.check_every, 1, std::int64_t{1} << 40);
     q.max_duration = e->number("max_duration", q.max_duration, Range::positive());
   }
+  if (auto w = n.find("wetting")) {
+    w->allow_keys({"water"});
+    spec.wetting.water = w->number("water", Range::positive());
+  }
   if (auto sh = n.find("shear")) {
     sh->allow_keys({"velocity", "displacement", "corrected_area", "band_thickness"});
     spec.shear.velocity = sh->number("velocity", spec.shear.velocity, Range{0.0, 10.0, true, false});
@@ -142,13 +146,14 @@ DirectShearScene load_direct_shear_text(const std::string& text, const std::stri
   SceneSection section{"direct_shear", [&](const YamlNode& n, Scene& scene) {
                          read_spec(n, scene.system, ds.spec);
                          ds.box = build_box_and_gas(n, ds.spec, scene.system);
-                         // The sample depends on everything but the shear and the outputs.
+                         // The sample depends on everything but the wetting, the shear and the outputs.
                          const YAML::Node whole = YAML::Load(scene.text);
                          YAML::Node key;
                          for (const char* k : {"materials", "laws", "interactions", "time_step", "skin", "gravity"})
                            if (whole[k]) key[k] = whole[k];
                          key["direct_shear"] = YAML::Clone(n.raw());
                          key["direct_shear"].remove("shear");
+                         key["direct_shear"].remove("wetting");  // water goes in after the preparation
                          YAML::Emitter e;
                          e << key;
                          ds.preparation_key = digest(e.c_str());

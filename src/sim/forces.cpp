@@ -29,7 +29,12 @@ void compute_pair_forces(System& sys, NeighborSearch& nb) {
   const double dt = sys.dt;
   with_interaction(sys.laws, dt, [&](const auto& law) {
     for_each_pair_colored(nb.bins(), list, [&](std::uint32_t i, std::uint32_t j, std::uint32_t k) {
+      using Law = std::decay_t<decltype(law)>;
+      double water_before = 0.0;
+      if constexpr (Law::holds_water) water_before = law.bridge_water(list.state(k));
       const PairOutcome out = law.pair(p, i, j, list.state(k));
+      // Cells of one color never share a grain, so the water of i and j is ours to move.
+      if constexpr (Law::holds_water) law.exchange_water(p, i, j, water_before, law.bridge_water(list.state(k)));
       if (!out.acting) return;
       if (out.g.touching()) {
         ++p.contact_count_next[i];

@@ -14,10 +14,11 @@ namespace sable {
 namespace {
 
 const std::string kScene = std::string(SABLE_SOURCE_DIR) + "/scenes/casagrande.yaml";
+const std::string kWetScene = std::string(SABLE_SOURCE_DIR) + "/scenes/casagrande-coh1.yaml";
 
 // The shipped scene shrunk to a few hundred grains, prepared with a fixed friction.
-DirectShearScene small_scene(std::vector<std::string> extra = {}) {
-  std::ifstream in(kScene);
+DirectShearScene small_scene(std::vector<std::string> extra = {}, const std::string& scene = kScene) {
+  std::ifstream in(scene);
   std::stringstream ss;
   ss << in.rdbuf();
   std::string text = ss.str();
@@ -31,7 +32,7 @@ DirectShearScene small_scene(std::vector<std::string> extra = {}) {
                                    "direct_shear.preparation.compaction_speed=2.0",
                                    "output.series_every=500"};
   sets.insert(sets.end(), extra.begin(), extra.end());
-  return load_direct_shear_text(text, kScene, sets);
+  return load_direct_shear_text(text, scene, sets);
 }
 
 TEST(PreparationSearch, LinearSolidFractionIsHitOnTheThirdTrial) {
@@ -196,6 +197,27 @@ TEST(DirectShearSmoke, FewHundredGrainsShearPlausiblyAndACachedRerunGivesTheSame
   EXPECT_EQ(s2.peak_shear_stress, s.peak_shear_stress);
   EXPECT_EQ(s2.final_height_change, s.final_height_change);
   EXPECT_EQ(s2.solid_fraction, s.solid_fraction);
+  std::filesystem::remove_all(dir);
+}
+
+// The wet scene shrunk the same way, with water scaled to its ~500 contacts: bridges carry the
+// water, hold about F(0) of Soulié's law, and the total stays what was put in.
+TEST(DirectShearSmoke, WetSampleKeepsItsWaterInBridgesAndOnGrains) {
+  auto ds = small_scene({"direct_shear.wetting.water=1.5e-7"}, kWetScene);
+  const auto dir = std::filesystem::temp_directory_path() / "sable_shear_wet";
+  std::filesystem::remove_all(dir);
+  DirectShearOptions opt;
+  opt.out_dir = dir.string();
+  opt.use_cache = false;
+  run_direct_shear(ds, opt);
+  auto c = read_series((dir / "series.csv").string());
+  ASSERT_GT(c["water_total"].size(), 10u);
+  for (double w : c["water_total"]) EXPECT_NEAR(w, 1.5e-7, 1e-12 * 1.5e-7);
+  EXPECT_GT(c["bridges"].front(), 100.0);
+  EXPECT_GT(c["water_in_bridges"].back(), 0.5 * 1.5e-7);
+  // F(0) for V ≈ 3e-10 m³ between 1.5 mm beads is ≈ 0.6 mN (physics.md); the largest of ~500.
+  EXPECT_GT(c["max_cohesion_force"].front(), 3e-4);
+  EXPECT_LT(c["max_cohesion_force"].front(), 1.5e-3);
   std::filesystem::remove_all(dir);
 }
 

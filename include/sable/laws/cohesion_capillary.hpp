@@ -7,8 +7,12 @@
 // A bridge forms at contact and lives until the gap exceeds the rupture distance of Lian et al.
 // (1993), D_rupt = (1 + θ/2) V^{1/3}; in contact the force is held at F(D = 0) (seed §3.2).
 // State: the bridge's water volume V (m³); 0 means no bridge.
+// Water: either every new bridge holds `bridge_volume` (water not tracked), or (water from the
+// grains) a new bridge takes the water its two grains offer, at most `bridge_volume`, and a broken
+// bridge gives its water back to them; the force loop moves that water (sim/pair_interaction.hpp).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -24,9 +28,16 @@ struct CapillaryBridge {
   struct Pair {
     double gamma = 0.0;   // N/m
     double theta = 0.0;   // rad
-    double volume = 0.0;  // m³, water of a newly formed bridge
-    static Pair from(const PairProperties& p) { return {p.surface_tension, p.contact_angle, p.bridge_volume}; }
+    double volume = 0.0;  // m³, water of a newly formed bridge; the largest one with water from the grains
+    bool from_grains = false;
+    static Pair from(const PairProperties& p) {
+      return {p.surface_tension, p.contact_angle, p.bridge_volume, p.bridge_water_from_grains};
+    }
   };
+
+  // The water a bridge holds (m³), read and set by the water bookkeeping.
+  static double bridge_water(const double* state) { return state[0]; }
+  static void set_bridge_water(double* state, double v) { state[0] = v; }
 
   static double rupture_distance(double volume, double theta) {
     return (1.0 + 0.5 * theta) * std::cbrt(volume);
@@ -48,8 +59,10 @@ struct CapillaryBridge {
   static double force(const Pair& p, const ContactGeometry& g, double* state) {
     double& volume = state[0];
     if (volume == 0.0) {
-      if (g.gap > 0.0 || p.volume <= 0.0) return 0.0;  // forms at contact, D ≤ 0
-      volume = p.volume;
+      if (g.gap > 0.0) return 0.0;  // forms at contact, D ≤ 0
+      const double v = p.from_grains ? std::min(g.water_offered, p.volume) : p.volume;
+      if (!(v > 0.0)) return 0.0;  // no water, no bridge
+      volume = v;
     } else if (g.gap > rupture_distance(volume, p.theta)) {
       volume = 0.0;
       return 0.0;

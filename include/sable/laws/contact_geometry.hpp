@@ -16,6 +16,7 @@ struct ContactGeometry {
   double inv_tangential_mass = 0.0;  // 1/m_t = 1/m1 + 1/m2 + R1²/I1 + R2²/I2 (1/kg)
   double overlap_rate = 0.0;   // dδ/dt = −dD_n/dt (m/s); positive while approaching
   Vec3 tangential_velocity;    // sliding velocity of i relative to j at the contact point (m/s)
+  double water_offered = 0.0;  // water the two grains offer a new liquid bridge (m³); laws holding water only
 
   double overlap() const { return -gap; }
   bool touching() const { return gap < 0.0; }

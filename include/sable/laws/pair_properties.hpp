@@ -23,7 +23,8 @@ struct PairProperties {
   // Capillary bridge (COH1).
   double surface_tension = 0.073;      // γ (N/m), water at 20 °C
   double contact_angle = 0.0;          // θ (rad), clean glass
-  double bridge_volume = 0.0;          // V of a newly formed bridge (m³)
+  double bridge_volume = 0.0;          // V of a newly formed bridge (m³); with water from the grains, the largest
+  bool bridge_water_from_grains = false;  // new bridges take the water their grains hold (conserved)
   // Linear (COH2) and constant (COH3) cohesion.
   double cohesion_force = 0.0;         // F°_coh (N)
   double cohesion_distance = 0.0;      // D° (m), formation and rupture distance

@@ -52,6 +52,11 @@ struct ShearSpec {
   double band_thickness = 10.0;    // grain diameters, for the inertial number (GDR MiDi 2004)
 };
 
+// A wet sample: the water put into liquid bridges once the sample is prepared (sim/wetting.hpp).
+struct WettingSpec {
+  std::optional<double> water;  // m³ in all; none: dry (3 ml in the study's wet samples, seed §2.2)
+};
+
 struct DirectShearSpec {
   SplitBoxSpec box;
   SampleSpec sample;
@@ -60,6 +65,7 @@ struct DirectShearSpec {
   double lid_damping = 0.0;      // N s/m during consolidation and shear (a damper would add to N)
   PreparationSpec preparation;
   Equilibrium equilibrium;
+  WettingSpec wetting;
   ShearSpec shear;
 };
 

@@ -3,6 +3,7 @@
 // the probes (measurements, snapshots) read it on a copy of the history.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
@@ -30,8 +31,16 @@ inline double contact_share(const ParticleStore& p, std::uint32_t i) {
   return p.contact_count[i] > 1 ? static_cast<double>(p.contact_count[i]) : 1.0;
 }
 
+// Cohesion laws whose bridges hold water (the capillary bridge).
+template <class C>
+concept HoldsWater = requires(double* s) {
+  C::bridge_water(static_cast<const double*>(s));
+  C::set_bridge_water(s, 0.0);
+};
+
 template <class N, class T, class C>
 struct Interaction {
+  static constexpr bool holds_water = HoldsWater<C>;
   const Bound<N>& normal;
   const Bound<T>& tangential;
   const Bound<C>& cohesion;
@@ -81,6 +90,7 @@ struct Interaction {
     // shares a grain's slip correction among its contacts (docs/physics.md).
     g.inv_tangential_mass = contact_share(p, i) * (imi + ri * ri * p.inv_inertia[i]) +
                             contact_share(p, j) * (imj + rj * rj * p.inv_inertia[j]);
+    if constexpr (holds_water) g.water_offered = water_offer(p, i) + water_offer(p, j);
     const Vec3 v = p.velocity[i] - p.velocity[j];
     const double vn = dot(v, g.normal);
     g.overlap_rate = -vn;
@@ -89,6 +99,35 @@ struct Interaction {
     g.tangential_velocity = v - vn * g.normal - spin;
     resolve(out, p.material[i], p.material[j], state);
     return out;
+  }
+
+  // A grain offers a new bridge an equal share of its free water per contact it has.
+  static double water_offer(const ParticleStore& p, std::uint32_t i) { return p.water[i] / contact_share(p, i); }
+
+  double bridge_water(const double* state) const {
+    if constexpr (holds_water) return C::bridge_water(state + T::state_size);
+    return 0.0;
+  }
+  void set_bridge_water(double* state, double v) const {
+    if constexpr (holds_water) C::set_bridge_water(state + T::state_size, v);
+  }
+
+  // After pair(): moves water between the grains and their bridge when it formed or broke
+  // (water from the grains only). A new bridge takes from each grain in proportion to its offer;
+  // a broken one gives half to each. Total water is conserved to round-off.
+  void exchange_water(ParticleStore& p, std::uint32_t i, std::uint32_t j, double before, double after) const {
+    if constexpr (holds_water) {
+      if (before == after || !cohesion.table(p.material[i], p.material[j]).from_grains) return;
+      if (before == 0.0) {
+        const double oi = water_offer(p, i), oj = water_offer(p, j);
+        const double taken = after / (oi + oj);
+        p.water[i] = std::max(0.0, p.water[i] - taken * oi);
+        p.water[j] = std::max(0.0, p.water[j] - taken * oj);
+      } else if (after == 0.0) {
+        p.water[i] += 0.5 * before;
+        p.water[j] += 0.5 * before;
+      }
+    }
   }
 
   // Grain i against a wall (infinite mass and radius, never cohesive).

@@ -1,0 +1,37 @@
+# The wet direct shear test of the study (seed §2, §3.2): as casagrande.yaml, with 3 ml of water in
+# capillary bridges after Soulié (COH1). The water goes into bridges at every contact of the
+# prepared sample, the same volume each; a broken bridge gives its water back to its two grains
+# and a new contact forms a bridge from the water they hold (docs/physics.md, "Water").
+name: casagrande-coh1
+gravity: [0, 0, -9.81]
+time_step: 1.0e-6          # s, seed §2.2
+skin: 0.3e-3               # m, a tenth of a bead
+
+materials:
+  glass: {density: 2546, young: 62.0e9, poisson: 0.25}   # seed §2.2 and Table 1
+  steel: {density: 7800, young: 200.0e9, poisson: 0.3}   # walls, seed Table 1
+
+laws: {normal: linear, tangential: regularized, cohesion: capillary}
+
+# seed Table 1; restitution is not given by the study: 0.5 (a choice, docs/physics.md)
+interactions:
+# Water at 20 °C on clean glass: γ = 0.073 N/m, θ = 0 (physics.md). bridge_volume caps a bridge at
+# 1e-9 m³ (2.6× the mean of 3 ml over ~7700 contacts): the neighbor lists reach its rupture distance.
+  - {materials: [glass, glass], friction: 0.3, restitution: 0.5, normal_stiffness: 1.0e6, tangential_viscosity: 0.6e6,
+     surface_tension: 0.073, contact_angle: 0.0, bridge_volume: 1.0e-9, bridge_water: grains}
+  - {materials: [glass, steel], friction: 0.15, restitution: 0.5, normal_stiffness: 1.0e6, tangential_viscosity: 0.6e6}
+
+direct_shear:
+  box: {diameter: 0.060, height: 0.110, ring_thickness: 0.010, split_gap: 0.3e-3, material: steel}
+  sample: {count: 3600, material: glass, diameter: {min: 2.9e-3, max: 3.1e-3}, seed: 1}
+  normal_stress: 120.0e3     # Pa
+  lid: {mass: 0.1, damping: 0.0}
+  preparation: {target_solid_fraction: 0.600, tolerance: 0.001, max_trials: 10, compaction_speed: 0.5,
+                cache: results/samples}
+  equilibrium: {kinetic_ratio: 1.0e-4, lid_speed: 1.0e-4, load_tolerance: 0.01, check_every: 1000, max_duration: 0.5}
+  wetting: {water: 3.0e-6}   # m³, 3 ml (seed §2.2)
+  shear: {velocity: 0.02, displacement: 6.0e-3}
+
+output:
+  series_every: 1000         # steps: every 20 µm of shear
+  snapshot_every: 100000     # steps: every 2 mm of shear
