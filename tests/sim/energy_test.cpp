@@ -27,12 +27,8 @@ System elastic_gas(const std::string& normal, std::uint64_t seed) {
         const Vec3 x{(i + 0.6) * L / 8.4, (j + 0.6) * L / 8.4, (k + 0.6) * L / 7.4};
         b.grain(0, r, x, {rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)});
       }
-  b.wall("x0", Plane{{0, 0, 0}, {1, 0, 0}}, 1).wall("x1", Plane{{L, 0, 0}, {-1, 0, 0}}, 1);
-  b.wall("y0", Plane{{0, 0, 0}, {0, 1, 0}}, 1).wall("y1", Plane{{0, L, 0}, {0, -1, 0}}, 1);
-  b.wall("z0", Plane{{0, 0, 0}, {0, 0, 1}}, 1).wall("z1", Plane{{0, 0, L}, {0, 0, -1}}, 1);
+  b.cube_walls(L, 1);
   System sys = b.build();
-  sys.domain_lo = {-0.001, -0.001, -0.001};
-  sys.domain_hi = {L + 0.001, L + 0.001, L + 0.001};
   return sys;
 }
 

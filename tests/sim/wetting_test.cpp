@@ -58,12 +58,8 @@ TEST(Water, ManyFormationsAndRupturesConserveTheTotalToRoundOff) {
       for (int k = 0; k < 6; ++k)
         b.grain(0, r, {(i + 0.6) * L / 6.2, (j + 0.6) * L / 6.2, (k + 0.6) * L / 6.2},
                 {rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)});
-  b.wall("x0", Plane{{0, 0, 0}, {1, 0, 0}}, 1).wall("x1", Plane{{L, 0, 0}, {-1, 0, 0}}, 1);
-  b.wall("y0", Plane{{0, 0, 0}, {0, 1, 0}}, 1).wall("y1", Plane{{0, L, 0}, {0, -1, 0}}, 1);
-  b.wall("z0", Plane{{0, 0, 0}, {0, 0, 1}}, 1).wall("z1", Plane{{0, 0, L}, {0, 0, -1}}, 1);
+  b.cube_walls(L, 1);
   System sys = b.build();
-  sys.domain_lo = {-0.001, -0.001, -0.001};
-  sys.domain_hi = {L + 0.001, L + 0.001, L + 0.001};
   for (std::size_t i = 0; i < sys.particles.size(); ++i) sys.particles.water[i] = 1e-10;
   Simulation sim(std::move(sys), 3e-4);
   sim.setup();

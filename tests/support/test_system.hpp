@@ -43,6 +43,15 @@ struct SystemBuilder {
     sys.walls.push_back(w);
     return *this;
   }
+  // The six faces of the cube [0, L]³, grains inside.
+  SystemBuilder& cube_walls(double L, int mat) {
+    wall("x0", Plane{{0, 0, 0}, {1, 0, 0}}, mat).wall("x1", Plane{{L, 0, 0}, {-1, 0, 0}}, mat);
+    wall("y0", Plane{{0, 0, 0}, {0, 1, 0}}, mat).wall("y1", Plane{{0, L, 0}, {0, -1, 0}}, mat);
+    wall("z0", Plane{{0, 0, 0}, {0, 0, 1}}, mat).wall("z1", Plane{{0, 0, L}, {0, 0, -1}}, mat);
+    sys.domain_lo = {-0.001, -0.001, -0.001};
+    sys.domain_hi = {L + 0.001, L + 0.001, L + 0.001};
+    return *this;
+  }
   System build() {
     sys.pair_properties = PairTable<PairProperties>(sys.materials.size(), props);
     sys.rebind_laws();
