@@ -22,21 +22,30 @@ SCENE = "scenes/casagrande.yaml"
 LAWS = {"CTC1": ["laws.normal=hertz"], "CTC2": ["laws.normal=linear"]}
 
 
-def run(name, sets, prep):
-    return {"name": name, "sets": sets, "prep": prep}
+def run(name, sets, prep, scene=SCENE, calibrate_from=None):
+    """calibrate_from: a COH1 run whose calibrated F° and D° this run takes (COH2, COH3)."""
+    return {"name": name, "sets": sets, "prep": prep, "scene": scene, "calibrate_from": calibrate_from}
 
 
 def studies():
     s = {}
-    # Figures 2-4 of the study: both contact laws, sigma = 120 kPa, c = 0.60 (dry; the wet laws
-    # join when wet samples land).
-    s["figures-2-4"] = [run(f"{law}-dry", LAWS[law], f"{law}-c0.600") for law in ("CTC1", "CTC2")]
+    # Figures 2-4 of the study: both contact laws, dry and with COH1, COH2, COH3; sigma = 120 kPa,
+    # c = 0.60. COH2 and COH3 take F° and D° calibrated from the COH1 run of the same contact law.
+    s["figures-2-4"] = []
+    for law in ("CTC1", "CTC2"):
+        s["figures-2-4"] += [
+            run(f"{law}-dry", LAWS[law], f"{law}-dry"),
+            run(f"{law}-COH1", LAWS[law], f"{law}-COH1", "scenes/casagrande-coh1.yaml"),
+            run(f"{law}-COH2", LAWS[law], f"{law}-COH2", "scenes/casagrande-coh2.yaml", f"{law}-COH1"),
+            run(f"{law}-COH3", LAWS[law], f"{law}-COH3", "scenes/casagrande-coh3.yaml", f"{law}-COH1")]
     # Figures 5-6: CTC2 dry at four solid fractions.
     s["figures-5-6"] = [run(f"CTC2-dry-c{c}", LAWS["CTC2"] + [f"direct_shear.preparation.target_solid_fraction={c}"],
                             f"CTC2-c{c}") for c in ("0.590", "0.595", "0.600", "0.605")]
     # Mohr-Coulomb envelope: four normal stresses (each needs its own consolidation).
     s["mohr-coulomb"] = [run(f"CTC2-dry-s{k}kPa", LAWS["CTC2"] + [f"direct_shear.normal_stress={k}.0e3"], f"s{k}")
                          for k in (30, 60, 120, 240)]
+    s["mohr-coulomb"] += [run(f"CTC2-COH1-s{k}kPa", LAWS["CTC2"] + [f"direct_shear.normal_stress={k}.0e3"],
+                              f"wet-s{k}", "scenes/casagrande-coh1.yaml") for k in (30, 60, 120, 240)]
     # Convergence: halve V_shear and dt; three seeds for the scatter between samples.
     s["convergence"] = ([run("base", LAWS["CTC2"], "base"),
                          run("half-velocity", LAWS["CTC2"] + ["direct_shear.shear.velocity=0.01"], "base"),
@@ -46,12 +55,28 @@ def studies():
 
 
 def order(runs):
-    """The first run of each preparation first, then the others."""
-    seen, first, rest = set(), [], []
+    """Batches: the first run of each preparation, then the others, then the calibrated ones."""
+    seen, first, rest, calibrated = set(), [], [], []
     for r in runs:
+        if r["calibrate_from"]:
+            calibrated.append(r)
+            continue
         (rest if r["prep"] in seen else first).append(r)
         seen.add(r["prep"])
-    return first, rest
+    return [first, rest, calibrated]
+
+
+def calibration(root, source):
+    """F° and D° from a finished COH1 run (scripts/calibrate_cohesion.py), as --set values."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    p = subprocess.run([sys.executable, os.path.join(here, "calibrate_cohesion.py"), os.path.join(root, source)],
+                       capture_output=True, text=True)
+    for line in p.stdout.splitlines():
+        if line.startswith("F0 = "):
+            f0 = line.split()[2]
+            d0 = line.split("D0 = ")[1].split()[0]
+            return [f"interactions.0.cohesion_force={f0}", f"interactions.0.cohesion_distance={d0}"]
+    return None
 
 
 def execute(r, root, sable):
@@ -63,8 +88,14 @@ def execute(r, root, sable):
         while os.path.exists(f"{out}.interrupted-{k}"):
             k += 1
         os.rename(out, f"{out}.interrupted-{k}")
-    cmd = [sable, "run", SCENE, "--out", out, "--no-progress"]
-    for s in r["sets"]:
+    sets = list(r["sets"])
+    if r["calibrate_from"]:
+        cal = calibration(root, r["calibrate_from"])
+        if cal is None:
+            return r["name"], f"FAILED (no calibration from {r['calibrate_from']})"
+        sets += cal
+    cmd = [sable, "run", r["scene"], "--out", out, "--no-progress"]
+    for s in sets:
         cmd += ["--set", s]
     env = dict(os.environ, OMP_NUM_THREADS="1")
     os.makedirs(root, exist_ok=True)
@@ -86,35 +117,39 @@ def fit_line(x, y):
 
 
 def mohr_coulomb(done, root):
-    """tau = tan(phi) sigma + C for the peak and the residual strength; plot and table."""
+    """tau = tan(phi) sigma + C for the peak and the residual strength, dry and wet apart."""
     import math
 
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    pts = []
+    groups = {}
     for r in done:
         with open(os.path.join(r, "summary.json")) as j:
             s = json.load(j)
-        pts.append((s["normal_stress"], s["peak_shear_stress"], s["residual_shear_stress"]))
-    pts.sort()
-    sig = [p[0] for p in pts]
-    fig, ax = plt.subplots(figsize=(5.5, 4))
-    lines = ["strength,phi [deg],C [Pa],R2 [-]"]
-    for k, label in ((1, "peak"), (2, "residual")):
-        tau = [p[k] for p in pts]
-        a, b, r2 = fit_line(sig, tau)
-        phi = math.degrees(math.atan(a))
-        lines.append(f"{label},{phi:.6g},{b:.6g},{r2:.6g}")
-        ax.plot([1e-3 * x for x in sig], [1e-3 * t for t in tau], "o", label=f"{label}")
-        xs = [0.0, max(sig)]
-        ax.plot([1e-3 * x for x in xs], [1e-3 * (a * x + b) for x in xs], "--",
-                label=f"{label}: φ = {phi:.1f}°, C = {1e-3 * b:.2f} kPa, R² = {r2:.3f}")
-        print(f"[study] Mohr-Coulomb {label}: phi = {phi:.2f} deg, C = {b:.1f} Pa, R2 = {r2:.4f}")
+        kind = "dry" if s["laws"].endswith("/none") else "wet (" + s["laws"].split("/")[-1] + ")"
+        groups.setdefault(kind, []).append((s["normal_stress"], s["peak_shear_stress"], s["residual_shear_stress"]))
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    lines = ["sample,strength,phi [deg],C [Pa],R2 [-],points"]
+    for kind, pts in sorted(groups.items()):
+        if len(pts) < 2:
+            continue
+        pts.sort()
+        sig = [p[0] for p in pts]
+        for k, label in ((1, "peak"), (2, "residual")):
+            tau = [p[k] for p in pts]
+            a, b, r2 = fit_line(sig, tau)
+            phi = math.degrees(math.atan(a))
+            lines.append(f"{kind},{label},{phi:.6g},{b:.6g},{r2:.6g},{len(pts)}")
+            h = ax.plot([1e-3 * x for x in sig], [1e-3 * t for t in tau], "o" if k == 1 else "s", mfc="none")
+            xs = [0.0, max(sig)]
+            ax.plot([1e-3 * x for x in xs], [1e-3 * (a * x + b) for x in xs], "--", color=h[0].get_color(),
+                    label=f"{kind} {label}: φ = {phi:.1f}°, C = {1e-3 * b:.2f} kPa, R² = {r2:.3f}")
+            print(f"[study] Mohr-Coulomb {kind} {label}: phi = {phi:.2f} deg, C = {b:.1f} Pa, R2 = {r2:.4f}")
     ax.set_xlabel("normal stress σ (kPa)")
     ax.set_ylabel("shear strength τ (kPa)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7)
     fig.tight_layout()
     for ext in ("png", "pdf"):
         fig.savefig(os.path.join(root, f"mohr_coulomb.{ext}"))
@@ -138,9 +173,8 @@ def main():
     if not os.path.exists(a.sable):
         sys.exit(f"{a.sable}: not built (cmake --preset release && cmake --build build/release)")
     root = os.path.join(a.root, a.study)
-    first, rest = order(all_studies[a.study])
     failed = False
-    for batch in (first, rest):
+    for batch in order(all_studies[a.study]):
         with ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
             for name, status in pool.map(lambda r: execute(r, root, a.sable), batch):
                 print(f"[study] {name}: {status}", flush=True)

@@ -202,14 +202,14 @@ std::size_t search_preparation_friction(double target, double tolerance, int max
     return trials.back().solid_fraction - target;
   };
   auto range = [&](const char* end, double mu) {
-    std::string tried;
+    double lo = trials[0].solid_fraction, hi = lo;
     for (const auto& t : trials) {
-      char b[64];
-      std::snprintf(b, sizeof b, " %.4f at friction %.4f;", t.solid_fraction, t.friction);
-      tried += b;
+      lo = std::min(lo, t.solid_fraction);
+      hi = std::max(hi, t.solid_fraction);
     }
-    return where + ": " + std::to_string(target) + " is " + end + " packing this preparation gives (with friction " +
-           std::to_string(mu) + "); reached:" + tried + " allowed: between those";
+    char b[160];
+    std::snprintf(b, sizeof b, " packing this preparation gives (%.4f with friction %.4f); allowed: %.4f to %.4f", end == std::string("below the loosest") ? lo : hi, mu, lo, hi);
+    return where + ": " + std::to_string(target) + " is " + end + b;
   };
   // f(μ) = c(μ) − target falls with μ: no friction gives the densest packing, max_friction the loosest.
   const double f0 = run(start_friction);

@@ -65,8 +65,7 @@ TEST(PreparationSearch, TargetAboveTheDensestPackingNamesTheReachableRange) {
     const std::string m = e.what();
     EXPECT_NE(m.find("scene.yaml: key 'target'"), std::string::npos) << m;
     EXPECT_NE(m.find("densest"), std::string::npos) << m;
-    EXPECT_NE(m.find("0.5850"), std::string::npos) << m;  // reached at the real friction
-    EXPECT_NE(m.find("0.6000"), std::string::npos) << m;  // reached without friction
+    EXPECT_NE(m.find("allowed: 0.5850 to 0.6000"), std::string::npos) << m;  // real friction, none
   }
 }
 
