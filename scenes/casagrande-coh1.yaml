@@ -28,7 +28,8 @@ direct_shear:
   lid: {mass: 0.1, damping: 0.0}
   preparation: {target_solid_fraction: 0.600, tolerance: 0.001, max_trials: 10, compaction_speed: 0.5,
                 cache: results/samples}
-  equilibrium: {kinetic_ratio: 1.0e-4, lid_speed: 1.0e-4, load_tolerance: 0.01, check_every: 1000, max_duration: 0.5}
+  equilibrium: {kinetic_ratio: 1.0e-4, lid_speed: 1.0e-4, load_tolerance: 0.01, check_every: 1000, max_duration: 1.0,
+                compaction_factor: 10}
   wetting: {water: 3.0e-6}   # m³, 3 ml (seed §2.2)
   shear: {velocity: 0.02, displacement: 6.0e-3}
 

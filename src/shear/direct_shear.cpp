@@ -42,7 +42,8 @@ void set_lid(System& sys, const DirectShearScene& ds, double damping) {
 }
 
 // Steps until the packing is at rest under the load (Equilibrium); throws RunError past max_duration.
-std::int64_t settle(Simulation& sim, const DirectShearScene& ds, const std::string& label, bool progress_bar) {
+std::int64_t settle(Simulation& sim, const DirectShearScene& ds, const std::string& label, bool progress_bar,
+                    double factor) {
   const Equilibrium& q = ds.spec.equilibrium;
   System& sys = sim.system();
   sim.start_stage();
@@ -65,8 +66,9 @@ std::int64_t settle(Simulation& sim, const DirectShearScene& ds, const std::stri
     std::snprintf(fig, sizeof fig, "c=%.4f KE/Ee=%.2g lid %.3g m/s load %.3f", solid_fraction(sys, ds.box),
                   m.energy.elastic > 0 ? ke / m.energy.elastic : 0.0, b.lid_velocity, b.lid_force / load);
     progress.update(std::min(1.0, static_cast<double>(s) / static_cast<double>(max_steps)), label, fig);
-    const bool at_rest = ke < q.kinetic_ratio * m.energy.elastic &&
-                         std::abs(b.lid_velocity) < q.lid_speed && std::abs(b.lid_force / load - 1.0) < q.load_tolerance;
+    const bool at_rest = ke < factor * q.kinetic_ratio * m.energy.elastic &&
+                         std::abs(b.lid_velocity) < factor * q.lid_speed &&
+                         std::abs(b.lid_force / load - 1.0) < q.load_tolerance;
     if (at_rest) break;
     if (s >= max_steps) {
       progress.finish();
@@ -97,12 +99,12 @@ TrialResult run_trial(const DirectShearScene& ds, double mu, int k, bool progres
   std::snprintf(label, sizeof label, "trial %d (friction %.4f): compact", k, mu);
   TrialResult r;
   r.trial.friction = mu;
-  r.trial.steps = settle(sim, ds, label, progress_bar);
+  r.trial.steps = settle(sim, ds, label, progress_bar, ds.spec.equilibrium.compaction_factor);
   sim.system().pair_properties = ds.scene.base_interactions;
   sim.system().rebind_laws();
   set_lid(sim.system(), ds, ds.spec.lid_damping);
   std::snprintf(label, sizeof label, "trial %d (friction %.4f): consolidate", k, mu);
-  r.trial.steps += settle(sim, ds, label, progress_bar);
+  r.trial.steps += settle(sim, ds, label, progress_bar, 1.0);
   r.trial.solid_fraction = solid_fraction(sim.system(), ds.box);
   r.state = capture_sample(sim.system());
   std::fprintf(stderr, "[sable] trial %d: preparation friction %.4f -> solid fraction %.4f (%lld steps)\n", k, mu,
@@ -318,6 +320,9 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   sys.walls[ds.box.upper_ring].motion = VelocityProfile::constant({});
   set_lid(sys, ds, ds.spec.lid_damping);
   summary.solid_fraction = solid_fraction(sys, ds.box);
+  summary.creep_height_change = sys.walls[ds.box.lid].velocity.z * ds.spec.shear.displacement / ds.spec.shear.velocity;
+  std::fprintf(stderr, "[sable] shear from solid fraction %.4f; the lid still creeps at %.3g m/s (%.3g mm over the shear)\n",
+               summary.solid_fraction, sys.walls[ds.box.lid].velocity.z, 1e3 * summary.creep_height_change);
   Simulation sim(std::move(sys), ds.scene.skin);
   sim.setup();
   if (ds.spec.wetting.water) {
@@ -382,12 +387,12 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
                   "{\n  \"scene\": \"%s\",\n  \"laws\": \"%s/%s/%s\",\n  \"normal_stress\": %.17g,\n"
                   "  \"solid_fraction\": %.17g,\n  \"preparation_friction\": %.17g,\n"
                   "  \"peak_shear_stress\": %.17g,\n  \"residual_shear_stress\": %.17g,\n"
-                  "  \"final_height_change\": %.17g,\n  \"shear_velocity\": %.17g,\n  \"time_step\": %.17g,\n"
+                  "  \"final_height_change\": %.17g,\n  \"creep_height_change\": %.17g,\n  \"shear_velocity\": %.17g,\n  \"time_step\": %.17g,\n"
                   "  \"seed\": %llu,\n  \"steps\": %lld,\n  \"wall_seconds\": %.6g\n}\n",
                   ds.scene.name.c_str(), s.law_names.normal.c_str(), s.law_names.tangential.c_str(),
                   s.law_names.cohesion.c_str(), ds.spec.normal_stress, summary.solid_fraction,
                   summary.preparation_friction, summary.peak_shear_stress, summary.residual_shear_stress,
-                  summary.final_height_change, ds.spec.shear.velocity, s.dt,
+                  summary.final_height_change, summary.creep_height_change, ds.spec.shear.velocity, s.dt,
                   static_cast<unsigned long long>(ds.spec.sample.seed), static_cast<long long>(summary.steps),
                   summary.wall_seconds);
     write_file_atomically(summary.out_dir + "/summary.json", json);

@@ -85,13 +85,14 @@ void read_spec(const YamlNode& n, const System& sys, DirectShearSpec& spec) {
     spec.preparation.cache_dir = p->string("cache", spec.preparation.cache_dir);
   }
   if (auto e = n.find("equilibrium")) {
-    e->allow_keys({"kinetic_ratio", "lid_speed", "load_tolerance", "check_every", "max_duration"});
+    e->allow_keys({"kinetic_ratio", "lid_speed", "load_tolerance", "check_every", "max_duration", "compaction_factor"});
     auto& q = spec.equilibrium;
     q.kinetic_ratio = e->number("kinetic_ratio", q.kinetic_ratio, Range{0.0, 1.0, true, false});
     q.lid_speed = e->number("lid_speed", q.lid_speed, Range::positive());
     q.load_tolerance = e->number("load_tolerance", q.load_tolerance, Range{0.0, 1.0, true, false});
     q.check_every = e->integer("check_every", q.check_every, 1, std::int64_t{1} << 40);
     q.max_duration = e->number("max_duration", q.max_duration, Range::positive());
+    q.compaction_factor = e->number("compaction_factor", q.compaction_factor, Range{1.0, 1e6, false, false});
   }
   if (auto w = n.find("wetting")) {
     w->allow_keys({"water"});

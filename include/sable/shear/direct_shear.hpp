@@ -25,13 +25,18 @@ struct SampleSpec {
 
 // When is a packing at rest: translational kinetic energy below `kinetic_ratio` × elastic energy, the lid
 // slower than `lid_speed` and carrying the load within `load_tolerance`; checked every
-// `check_every` steps, for at most `max_duration` (then the run stops with an error).
+// `check_every` steps, for at most `max_duration` (then the run stops with an error). The
+// compaction with the altered friction only needs to end: it stops at `compaction_factor` times
+// the speed and energy criteria; the consolidation with the real friction meets them as given.
+// With eq. 7 a loaded packing creeps (no static friction): the lid speed left at the start of the
+// shear is reported, with the height change it would make over the whole shear.
 struct Equilibrium {
   double kinetic_ratio = 1e-4;
   double lid_speed = 1e-4;      // m/s
   double load_tolerance = 0.01;  // relative
   std::int64_t check_every = 1000;
-  double max_duration = 0.5;    // s
+  double max_duration = 1.0;    // s
+  double compaction_factor = 10.0;
 };
 
 struct PreparationSpec {
@@ -108,6 +113,7 @@ struct DirectShearSummary {
   double residual_shear_stress = 0.0;  // Pa, mean over the last 20 % of the displacement
   double final_height_change = 0.0;    // m
   double solid_fraction = 0.0;         // at the start of the shear
+  double creep_height_change = 0.0;    // m, lid speed at the start of the shear × shear duration
   double preparation_friction = 0.0;
   std::int64_t steps = 0;
   double wall_seconds = 0.0;
