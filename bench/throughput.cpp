@@ -81,8 +81,8 @@ struct PackingSpec {
   double side;             // m, square box
   double pour_height;      // m, height of the region the grains are generated in
   double pour_gravity;     // m/s², a strong gravity pours fast; the packing then settles at 1 g
-  int pour_steps;    // at most, under pour_gravity
-  int settle_steps;  // then at 1 g
+  int pour_steps;    // under pour_gravity
+  int settle_steps;  // gravity ramped down to 1 g over as many, then as many at 1 g
 };
 
 std::vector<PlacedSphere> settled_packing(const PackingSpec& spec, const std::string& cache_dir) {
@@ -105,13 +105,15 @@ std::vector<PlacedSphere> settled_packing(const PackingSpec& spec, const std::st
   sys.gravity = {0, 0, -spec.pour_gravity};
   Simulation sim(std::move(sys), 3e-4);
   sim.setup();
-  // Pour under the strong gravity until the bed is quiet (no grain faster than 5 cm/s), so that
-  // no grain is still flying when gravity drops to 1 g; then settle at 1 g.
-  for (int s = 0; s < spec.pour_steps; s += 1000) {
-    for (int k = 0; k < 1000; ++k) sim.step();
-    if (s >= 10000 && measure(sim.system(), sim.neighbors()).max_speed < 0.05) break;
+  // Pour under the strong gravity, then bring gravity down to 1 g slowly, so that the bed lets its
+  // elastic energy go without launching grains, then settle at 1 g.
+  for (int s = 0; s < spec.pour_steps; ++s) sim.step();
+  const int ramp = spec.settle_steps;
+  for (int s = 0; s < ramp; ++s) {
+    const double g = spec.pour_gravity + (9.81 - spec.pour_gravity) * (s + 1) / ramp;
+    sim.system().gravity = {0, 0, -g};
+    sim.step();
   }
-  sim.system().gravity = {0, 0, -9.81};
   for (int s = 0; s < spec.settle_steps; ++s) sim.step();
   const auto m = measure(sim.system(), sim.neighbors());
   std::fprintf(stderr, "[bench] settled in %.0f s: kinetic energy %.3g J, coordination %.2f\n",
@@ -201,8 +203,8 @@ int main(int argc, char** argv) {
   // The box side keeps the poured height near 140 mm whatever the count: E[d³] = 30 mm³ for d in 2–4 mm.
   const double poly_side = std::sqrt(static_cast<double>(large) * 3.1416 / 6.0 * 30e-9 / 0.3 / 0.14);
   const std::vector<PackingSpec> specs = {
-      {"beads", 3600, {2.9e-3, 3.1e-3}, 0.060, 0.075, 9.81 * 20, 60000, 60000},
-      {"poly" + std::to_string(large), large, {2.0e-3, 4.0e-3}, poly_side, 0.14, 9.81 * 100, 150000, 10000}};
+      {"beads", 3600, {2.9e-3, 3.1e-3}, 0.060, 0.075, 9.81 * 20, 60000, 30000},
+      {"poly" + std::to_string(large), large, {2.0e-3, 4.0e-3}, poly_side, 0.14, 9.81 * 100, 30000, 15000}};
   std::printf("%-12s %-7s %8s %7s %16s %10s %12s\n", "case", "law", "grains", "threads", "particle-steps/s",
               "contacts/g", "bytes/grain");
   for (const auto& spec : specs) {
