@@ -26,7 +26,7 @@ direct_shear:
   sample: {count: 3600, material: glass, diameter: {min: 2.9e-3, max: 3.1e-3}, seed: 1}
   normal_stress: 120.0e3     # Pa
   lid: {mass: 0.1, damping: 0.0}
-  preparation: {target_solid_fraction: 0.600, tolerance: 0.001, max_trials: 10, compaction_speed: 0.5,
+  preparation: {target_solid_fraction: 0.605, tolerance: 0.001, max_trials: 10, compaction_speed: 0.5,
                 cache: results/samples}
   equilibrium: {kinetic_ratio: 1.0e-4, lid_speed: 1.0e-4, load_tolerance: 0.01, check_every: 1000, max_duration: 1.0,
                 compaction_factor: 10}

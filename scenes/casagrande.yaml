@@ -1,5 +1,5 @@
 # Casagrande's direct shear test of the study (seed §2): ~3600 glass beads of 3.0 ± 0.1 mm in a
-# 60 mm cylindrical split box (physics.md), CTC2 linear spring + eq. 7 friction, dry, c = 0.600,
+# 60 mm cylindrical split box (physics.md), CTC2 linear spring + eq. 7 friction, dry, c = 0.605,
 # σ = 120 kPa, sheared to δℓ = 6 mm. Every key: docs/scene-reference.md.
 name: casagrande
 gravity: [0, 0, -9.81]
@@ -22,7 +22,9 @@ direct_shear:
   sample: {count: 3600, material: glass, diameter: {min: 2.9e-3, max: 3.1e-3}, seed: 1}
   normal_stress: 120.0e3     # Pa
   lid: {mass: 0.1, damping: 0.0}
-  preparation: {target_solid_fraction: 0.600, tolerance: 0.001, max_trials: 10, compaction_speed: 0.5,
+  # c = 0.605: the study's best match to the experiment (seed §5). With eq. 7 a sample prepared
+  # looser than the real friction holds creeps under σ to ≈ 0.604 (docs/validation.md, part 2).
+  preparation: {target_solid_fraction: 0.605, tolerance: 0.001, max_trials: 10, compaction_speed: 0.5,
                 cache: results/samples}
   equilibrium: {kinetic_ratio: 1.0e-4, lid_speed: 1.0e-4, load_tolerance: 0.01, check_every: 1000, max_duration: 1.0,
                 compaction_factor: 10}

@@ -22,7 +22,7 @@ DirectShearScene small_scene(std::vector<std::string> extra = {}, const std::str
   std::stringstream ss;
   ss << in.rdbuf();
   std::string text = ss.str();
-  const std::string target = "target_solid_fraction: 0.600";
+  const std::string target = "target_solid_fraction: 0.605";
   const auto at = text.find(target);
   if (at == std::string::npos) throw std::runtime_error("scene changed: no '" + target + "'");
   text.replace(at, target.size(), "friction: 0.1");
