@@ -21,7 +21,10 @@ void for_each_pair_colored(const CellBinning& bins, const PairList& list, Body&&
     for (int color = 0; color < kColors; ++color) {
       const auto& cells = bins.cells_of_color[static_cast<std::size_t>(color)];
       const long n_cells = static_cast<long>(cells.size());
-#pragma omp for schedule(dynamic, 8)
+      // Static: each thread takes one contiguous run of the color's cells, so threads meet only at
+      // the run ends; interleaved dynamic chunks made the threads share cache lines of the force
+      // arrays everywhere and ran slower on two threads than on one (docs/performance.md).
+#pragma omp for schedule(static)
       for (long ci = 0; ci < n_cells; ++ci) {
         const int c = cells[static_cast<std::size_t>(ci)];
         for (std::uint32_t i = bins.begin(c); i < bins.end(c); ++i) {
