@@ -155,6 +155,7 @@ DirectShearScene load_direct_shear_text(const std::string& text, const std::stri
                          key["direct_shear"] = YAML::Clone(n.raw());
                          key["direct_shear"].remove("shear");
                          key["direct_shear"].remove("wetting");  // water goes in after the preparation
+                         if (key["direct_shear"]["preparation"]) key["direct_shear"]["preparation"].remove("cache");
                          YAML::Emitter e;
                          e << key;
                          ds.preparation_key = digest(e.c_str());

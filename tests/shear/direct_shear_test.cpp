@@ -117,11 +117,13 @@ TEST(SampleFile, RoundTripKeepsEveryGrainBitForBitAndRefusesAnotherScene) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(DirectShearScene, PreparationKeyIgnoresTheShearAndFollowsTheSample) {
+TEST(DirectShearScene, PreparationKeyIgnoresTheShearAndTheCacheFolderAndFollowsTheSample) {
   const auto a = small_scene();
   const auto b = small_scene({"direct_shear.shear.velocity=0.01"});
   const auto c = small_scene({"direct_shear.sample.seed=2"});
+  const auto elsewhere = small_scene({"direct_shear.preparation.cache=/tmp/other"});
   EXPECT_EQ(a.preparation_key, b.preparation_key);
+  EXPECT_EQ(a.preparation_key, elsewhere.preparation_key);  // where samples are kept is not what they are
   EXPECT_NE(a.preparation_key, c.preparation_key);
 }
 
