@@ -76,15 +76,7 @@ void read_interactions(const YamlNode& list, const System& sys, std::vector<Pair
 }
 
 int material_of(const YamlNode& n, const System& sys, const std::string& key) {
-  const YamlNode m = n.child(key);
-  const auto name = m.as_string();
-  const int idx = sys.material_index(name);
-  if (idx < 0) {
-    std::vector<std::string> names;
-    for (const auto& mat : sys.materials) names.push_back(mat.name);
-    m.fail("unknown material '" + name + "'; did you mean '" + nearest(name, names) + "'?");
-  }
-  return idx;
+  return read_material_key(n, sys, key);
 }
 
 Vec3 unit(const YamlNode& n, const std::string& key) {
@@ -176,16 +168,7 @@ void read_particles(const YamlNode& list, System& sys, const std::string& scene_
       g->allow_keys({"count", "material", "diameter", "region", "seed", "attempts", "velocity"});
       const auto count = g->integer("count", 0, 1, 100'000'000);
       const int mat = material_of(*g, sys, "material");
-      const YamlNode d = g->child("diameter");
-      SizeDistribution sizes;
-      if (d.is_scalar()) {
-        sizes.min_diameter = sizes.max_diameter = d.as_number(Range::positive());
-      } else {
-        d.allow_keys({"min", "max"});
-        sizes.min_diameter = d.number("min", Range::positive());
-        sizes.max_diameter = d.number("max", Range::positive());
-        if (sizes.max_diameter < sizes.min_diameter) d.child("max").fail("must be ≥ min");
-      }
+      const SizeDistribution sizes = read_diameters(g->child("diameter"));
       const Region region = read_region(g->child("region"));
       const auto seed = static_cast<std::uint64_t>(g->integer("seed", 1, 0, std::int64_t{1} << 53));
       const int attempts = static_cast<int>(g->integer("attempts", 2000, 1, 1'000'000));
@@ -268,6 +251,31 @@ std::string read_scene_file(const std::string& path) {
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
   return load_scene_text(read_scene_file(path), path, overrides);
+}
+
+int read_material_key(const YamlNode& n, const System& sys, const std::string& key) {
+  const YamlNode m = n.child(key);
+  const auto name = m.as_string();
+  const int idx = sys.material_index(name);
+  if (idx < 0) {
+    std::vector<std::string> names;
+    for (const auto& mat : sys.materials) names.push_back(mat.name);
+    m.fail("unknown material '" + name + "'; did you mean '" + nearest(name, names) + "'?");
+  }
+  return idx;
+}
+
+SizeDistribution read_diameters(const YamlNode& d) {
+  SizeDistribution sizes;
+  if (d.is_scalar()) {
+    sizes.min_diameter = sizes.max_diameter = d.as_number(Range::positive());
+  } else {
+    d.allow_keys({"min", "max"});
+    sizes.min_diameter = d.number("min", Range::positive());
+    sizes.max_diameter = d.number("max", Range::positive());
+    if (sizes.max_diameter < sizes.min_diameter) d.child("max").fail("must be ≥ min");
+  }
+  return sizes;
 }
 
 bool scene_has_key(const std::string& path, const std::string& key) {

@@ -203,14 +203,15 @@ std::size_t search_preparation_friction(double target, double tolerance, int max
     trials.push_back({mu, solid_fraction_of(mu), 0});
     return trials.back().solid_fraction - target;
   };
-  auto range = [&](const char* end, double mu) {
-    double lo = trials[0].solid_fraction, hi = lo;
+  auto range = [&](const char* end, double mu, double reached) {
+    double lo = reached, hi = reached;
     for (const auto& t : trials) {
       lo = std::min(lo, t.solid_fraction);
       hi = std::max(hi, t.solid_fraction);
     }
     char b[160];
-    std::snprintf(b, sizeof b, " packing this preparation gives (%.4f with friction %.4f); allowed: %.4f to %.4f", end == std::string("below the loosest") ? lo : hi, mu, lo, hi);
+    std::snprintf(b, sizeof b, " packing this preparation gives (%.4f with friction %.4f); allowed: %.4f to %.4f",
+                  reached, mu, lo, hi);
     return where + ": " + std::to_string(target) + " is " + end + b;
   };
   // f(μ) = c(μ) − target falls with μ: no friction gives the densest packing, max_friction the loosest.
@@ -222,13 +223,13 @@ std::size_t search_preparation_friction(double target, double tolerance, int max
     f_dense = f0;
     f_loose = run(mu_loose);
     if (std::abs(f_loose) <= tolerance) return 1;
-    if (f_loose > 0.0) throw InputError(range("below the loosest", mu_loose));
+    if (f_loose > 0.0) throw InputError(range("below the loosest", mu_loose, trials.back().solid_fraction));
   } else {
     mu_loose = start_friction;
     f_loose = f0;
     f_dense = run(mu_dense);
     if (std::abs(f_dense) <= tolerance) return 1;
-    if (f_dense < 0.0) throw InputError(range("above the densest", mu_dense));
+    if (f_dense < 0.0) throw InputError(range("above the densest", mu_dense, trials.back().solid_fraction));
   }
   // Regula falsi with the Illinois correction: the bracket shrinks from both sides.
   int side = 0;

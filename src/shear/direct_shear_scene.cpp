@@ -14,17 +14,6 @@ namespace sable {
 
 namespace {
 
-int material_named(const YamlNode& n, const System& sys, const std::string& key) {
-  const YamlNode m = n.child(key);
-  const int idx = sys.material_index(m.as_string());
-  if (idx < 0) {
-    std::vector<std::string> names;
-    for (const auto& mat : sys.materials) names.push_back(mat.name);
-    m.fail("unknown material '" + m.as_string() + "'; did you mean '" + nearest(m.as_string(), names) + "'?");
-  }
-  return idx;
-}
-
 // FNV-1a, 64 bits: a digest that is the same on every platform.
 std::string digest(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;
@@ -45,24 +34,15 @@ void read_spec(const YamlNode& n, const System& sys, DirectShearSpec& spec) {
     spec.box.height = b->number("height", spec.box.height, Range::positive());
     spec.box.ring_thickness = b->number("ring_thickness", spec.box.ring_thickness, Range::positive());
     spec.box.split_gap = b->number("split_gap", spec.box.split_gap, Range::non_negative());
-    spec.box.material = material_named(*b, sys, "material");
+    spec.box.material = read_material_key(*b, sys, "material");
   } else {
     n.child("box");  // required: names the wall material
   }
   const YamlNode s = n.child("sample");
   s.allow_keys({"count", "material", "diameter", "seed"});
   spec.sample.count = s.integer("count", spec.sample.count, 1, 100'000'000);
-  spec.sample.material = material_named(s, sys, "material");
-  if (auto d = s.find("diameter")) {
-    if (d->is_scalar()) {
-      spec.sample.diameter.min_diameter = spec.sample.diameter.max_diameter = d->as_number(Range::positive());
-    } else {
-      d->allow_keys({"min", "max"});
-      spec.sample.diameter.min_diameter = d->number("min", Range::positive());
-      spec.sample.diameter.max_diameter = d->number("max", Range::positive());
-      if (spec.sample.diameter.max_diameter < spec.sample.diameter.min_diameter) d->child("max").fail("must be ≥ min");
-    }
-  }
+  spec.sample.material = read_material_key(s, sys, "material");
+  if (auto d = s.find("diameter")) spec.sample.diameter = read_diameters(*d);
   spec.sample.seed = static_cast<std::uint64_t>(s.integer("seed", 1, 0, std::int64_t{1} << 53));
   spec.normal_stress = n.number("normal_stress", spec.normal_stress, Range::positive());
   if (auto l = n.find("lid")) {

@@ -10,14 +10,20 @@
 namespace sable {
 namespace {
 
-TEST(RegularizedFriction, StudyViscosityAndTimeStepSlidingVelocityDoesNotChatter) {
-  const double r = 1.5e-3;
+// Glass on steel with eq. 7 at the study's K_t and K_n (seed Table 1) and friction mu.
+test::SystemBuilder study_friction(double mu) {
   test::SystemBuilder b({test::glass(), test::steel()}, "linear", "regularized", "none");
-  b.all_pairs([](PairProperties& p) {
-    p.friction = 0.15;
-    p.tangential_viscosity = 0.6e6;  // seed Table 1
+  b.all_pairs([mu](PairProperties& p) {
+    p.friction = mu;
+    p.tangential_viscosity = 0.6e6;
     p.normal_stiffness = 1e6;
   });
+  return b;
+}
+
+TEST(RegularizedFriction, StudyViscosityAndTimeStepSlidingVelocityDoesNotChatter) {
+  const double r = 1.5e-3;
+  test::SystemBuilder b = study_friction(0.15);
   // A grain thrown along a plate: it slides, then rolls; its contact-point velocity must decay
   // monotonically, never reversing.
   b.grain(0, r, {0, 0, r - 3.6e-10}, {0.05, 0, 0}).wall("plate", Plane{{0, 0, 0}, {0, 0, 1}}, 1);
@@ -46,12 +52,7 @@ TEST(RegularizedFriction, GrainClampedBetweenTwoPlatesStopsWithoutReversing) {
   // the pair would reverse it every step (v → −v); the scheme shares the correction among a
   // grain's contacts, so the slip decays without changing sign. Rotation held fixed: pure sliding.
   const double r = 1.5e-3;
-  test::SystemBuilder b({test::glass(), test::steel()}, "linear", "regularized", "none");
-  b.all_pairs([](PairProperties& p) {
-    p.friction = 0.3;
-    p.tangential_viscosity = 0.6e6;
-    p.normal_stiffness = 1e6;
-  });
+  test::SystemBuilder b = study_friction(0.3);
   b.grain(0, r, {0, 0, r}, {0.01, 0, 0});
   b.wall("floor", Plane{{0, 0, 1e-6}, {0, 0, 1}}, 1).wall("lid", Plane{{0, 0, 2 * r - 1e-6}, {0, 0, -1}}, 1);
   System sys = b.build();
@@ -75,12 +76,7 @@ TEST(RegularizedFriction, StudyViscosityInACollapsingPileInjectsNoEnergy) {
   // the case where an explicit K_t explodes. The mechanical energy (kinetic + potential + elastic)
   // may only decrease.
   const double r = 1.5e-3;
-  test::SystemBuilder b({test::glass(), test::steel()}, "linear", "regularized", "none");
-  b.all_pairs([](PairProperties& p) {
-    p.friction = 0.3;
-    p.tangential_viscosity = 0.6e6;
-    p.normal_stiffness = 1e6;
-  });
+  test::SystemBuilder b = study_friction(0.3);
   for (int k = 0; k < 6; ++k)
     for (int q = 0; q < 6; ++q) b.grain(0, r, {(2 * q + 0.01 * k) * r, 0, r + 2 * k * r * 0.9999});
   b.wall("floor", Plane{{0, 0, 0}, {0, 0, 1}}, 1);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sable/scene/particle_generation.hpp"
 #include "sable/sim/system.hpp"
 
 namespace sable {
@@ -58,6 +59,12 @@ struct SceneSection {
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 Scene load_scene_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides = {},
                       const SceneSection* section = nullptr);
+// Keys shared by the scene loader and apparatus sections: a material named at n[key] (its index;
+// an unknown name fails with the nearest known one), and a diameter distribution ({min, max} or
+// one value, m).
+int read_material_key(const YamlNode& n, const System& sys, const std::string& key);
+SizeDistribution read_diameters(const YamlNode& d);
+
 // The text of a scene file; InputError if it cannot be read.
 std::string read_scene_file(const std::string& path);
 // Whether a scene file has a given top-level key (to pick its driver); false if unreadable.
