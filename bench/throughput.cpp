@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "sable/parallel/comm.hpp"
 #include "sable/scene/particle_generation.hpp"
 #include "sable/sim/measure.hpp"
 #include "sable/sim/simulation.hpp"
@@ -140,7 +141,7 @@ double memory_bytes(Simulation& sim) {
   sim.system().particles.for_each_field([&](const FieldInfo&, auto& f) { b += bytes(f); });
   const auto& nb = sim.neighbors();
   for (const PairList* l : {&nb.pairs(), &nb.walls()}) b += bytes(l->row_start) + bytes(l->partner) + bytes(l->history);
-  b += bytes(nb.bins().cell_start);
+  b += bytes(nb.bins().cell_begin) + bytes(nb.bins().cell_end);
   return b;
 }
 
@@ -173,6 +174,7 @@ Result time_case(const std::string& normal, const std::vector<PlacedSphere>& gra
 }  // namespace
 
 int main(int argc, char** argv) {
+  sable::MpiSession mpi(&argc, &argv);
   std::int64_t large = 100000;
   int steps = 2000;
   std::vector<int> threads = {1, 2};

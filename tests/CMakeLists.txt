@@ -2,9 +2,12 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One executable per source folder, mirroring src/.
+add_library(sable_test_main STATIC support/mpi_main.cpp)
+target_link_libraries(sable_test_main PUBLIC sable_core GTest::gtest)
+
 function(sable_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE sable_core GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE sable_test_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # Unit tests run single-threaded (ctest runs two at once on two cores); threading has its own tests below.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" ENVIRONMENT "OMP_NUM_THREADS=1")
@@ -30,4 +33,21 @@ foreach(threads 1 2)
   set_tests_properties(threaded.neighbor.omp${threads} PROPERTIES LABELS "threaded" ENVIRONMENT "OMP_NUM_THREADS=${threads}")
   add_test(NAME threaded.determinism.omp${threads} COMMAND sim_tests --gtest_filter=*Determinism*)
   set_tests_properties(threaded.determinism.omp${threads} PROPERTIES LABELS "threaded" ENVIRONMENT "OMP_NUM_THREADS=${threads}")
+endforeach()
+
+# Ranks × threads: the same bits on any decomposition (the 2-core CI smoke test of the MPI design).
+# More than two ranks oversubscribe this machine, for correctness only.
+file(GLOB PARALLEL_TESTS CONFIGURE_DEPENDS parallel/*_test.cpp)
+add_executable(parallel_tests ${PARALLEL_TESTS})
+target_link_libraries(parallel_tests PRIVATE sable_test_main)
+target_include_directories(parallel_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+set(SABLE_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+foreach(ranks 1 2 3 4)
+  foreach(threads 1 2)
+    add_test(NAME mpi.np${ranks}.omp${threads}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe --bind-to none
+                     -x OMP_NUM_THREADS=${threads} -x OMP_WAIT_POLICY=passive $<TARGET_FILE:parallel_tests>)
+    set_tests_properties(mpi.np${ranks}.omp${threads} PROPERTIES LABELS "mpi" TIMEOUT 900
+                         ENVIRONMENT "${SABLE_MPI_ENV};OMP_NUM_THREADS=${threads}" PROCESSORS ${ranks})
+  endforeach()
 endforeach()

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "sable/app/runner.hpp"
+#include "sable/parallel/comm.hpp"
 #include "sable/core/error.hpp"
 #include "sable/scene/scene.hpp"
 #include "sable/shear/direct_shear.hpp"
@@ -32,9 +33,24 @@ int check_command(const sable::Scene& scene) {
   return sys.dt <= r.stable_limit ? 0 : 3;
 }
 
+// A failure during a run may be one rank's alone: report it with the rank, and on several ranks
+// end the whole job (the others could be waiting in a collective call forever).
+int fail(int code, const char* what, const char* message) {
+  const sable::Comm world = sable::Comm::world();
+  if (world.size() == 1) {
+    std::fprintf(stderr, "sable: %s: %s\n", what, message);
+    return code;
+  }
+  std::fprintf(stderr, "sable: %s (rank %d of %d): %s\n", what, world.rank(), world.size(), message);
+  std::fflush(stderr);
+  MPI_Abort(world.raw(), code);
+  return code;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  sable::MpiSession mpi(&argc, &argv);
   CLI::App app{"sable: discrete element simulation of granular materials"};
   app.set_version_flag("--version", std::string("sable ") + SABLE_VERSION);
   app.require_subcommand(1);
@@ -61,6 +77,10 @@ int main(int argc, char** argv) {
   try {
     if (sable::scene_has_key(scene_file, "direct_shear")) {
       const sable::DirectShearScene ds = sable::load_direct_shear(scene_file, sets);
+      if (sable::Comm::world().size() > 1 && run->parsed())
+        throw sable::InputError(scene_file + ": key 'direct_shear': the direct shear driver runs on one rank for now "
+                                "(its sample files and measurements are serial); run it without mpirun, threaded "
+                                "with OMP_NUM_THREADS");
       if (check->parsed()) return check_command(ds.scene);
       sable::DirectShearOptions opt;
       opt.out_dir = out_dir;
@@ -86,13 +106,12 @@ int main(int argc, char** argv) {
     std::printf("results: %s (series.csv, snapshots/, scene.yaml)\n", s.out_dir.c_str());
     return 0;
   } catch (const sable::InputError& e) {
-    std::fprintf(stderr, "sable: error: %s\n", e.what());
+    // Input is read the same way on every rank: one report is enough.
+    if (sable::Comm::world().root()) std::fprintf(stderr, "sable: error: %s\n", e.what());
     return 2;
   } catch (const sable::RunError& e) {
-    std::fprintf(stderr, "sable: run failed: %s\n", e.what());
-    return 4;
+    return fail(4, "run failed", e.what());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "sable: unexpected error: %s\n", e.what());
-    return 5;
+    return fail(5, "unexpected error", e.what());
   }
 }

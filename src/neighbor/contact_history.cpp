@@ -14,15 +14,25 @@ void HistoryArchive::sort() {
   std::vector<std::size_t> idx(keys_.size());
   std::iota(idx.begin(), idx.end(), std::size_t{0});
   std::sort(idx.begin(), idx.end(), [this](std::size_t a, std::size_t b) { return keys_[a] < keys_[b]; });
-  std::vector<HistoryKey> k(keys_.size());
-  std::vector<double> s(states_.size());
+  std::vector<HistoryKey> k;
+  std::vector<double> s;
+  k.reserve(keys_.size());
+  s.reserve(states_.size());
   const auto w = static_cast<std::size_t>(width_);
-  for (std::size_t n = 0; n < idx.size(); ++n) {
-    k[n] = keys_[idx[n]];
-    std::copy_n(states_.begin() + static_cast<long>(idx[n] * w), w, s.begin() + static_cast<long>(n * w));
+  for (const std::size_t from : idx) {
+    if (!k.empty() && k.back() == keys_[from]) continue;
+    k.push_back(keys_[from]);
+    s.insert(s.end(), states_.begin() + static_cast<long>(from * w), states_.begin() + static_cast<long>((from + 1) * w));
   }
   keys_ = std::move(k);
   states_ = std::move(s);
+}
+
+void HistoryArchive::merge(const HistoryArchive& other) {
+  if (other.size() == 0) return;
+  keys_.insert(keys_.end(), other.keys_.begin(), other.keys_.end());
+  states_.insert(states_.end(), other.states_.begin(), other.states_.end());
+  sort();
 }
 
 const double* HistoryArchive::find(const HistoryKey& key) const {

@@ -24,7 +24,7 @@ void for_each_candidate(const CellGrid& grid, const CellBinning& bins, std::uint
 }  // namespace
 
 PairList build_pair_list(const CellGrid& grid, const CellBinning& bins, const ParticleStore& p,
-                         std::size_t n, double reach, int width) {
+                         std::size_t n, double reach, int width, std::size_t n_owned) {
   PairList list;
   list.width = width;
   list.row_start.assign(n + 1, 0);
@@ -32,6 +32,7 @@ PairList build_pair_list(const CellGrid& grid, const CellBinning& bins, const Pa
   const auto* x = p.position.data();
   const auto* r = p.radius.data();
   auto within = [&](std::uint32_t i, std::uint32_t j) {
+    if (i >= n_owned && j >= n_owned) return false;
     const double cut = r[i] + r[j] + reach;
     return norm2(x[i] - x[j]) < cut * cut;
   };

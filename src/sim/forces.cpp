@@ -20,6 +20,7 @@ void clear_and_apply_gravity(System& sys) {
     p.force[i] = (1.0 / p.inv_mass[i]) * g;
     p.torque[i] = {};
     p.contact_count_next[i] = 0;
+    p.water_change[i] = 0.0;
   }
 }
 
@@ -99,6 +100,9 @@ void compute_wall_forces(System& sys, NeighborSearch& nb) {
     }
     return 0;
   });
+  // Over all ranks, exactly: the load-controlled lid reads these.
+  sys.comm.sum(std::span<ExactSum3>(force));
+  sys.comm.sum(std::span<ExactSum3>(torque));
   for (std::size_t w = 0; w < nw; ++w) {
     sys.walls[w].force = force[w].value();
     sys.walls[w].torque = torque[w].value();
@@ -110,5 +114,18 @@ void compute_wall_forces(System& sys, NeighborSearch& nb) {
 namespace sable {
 
 void finish_contact_counts(System& sys) { sys.particles.contact_count.swap(sys.particles.contact_count_next); }
+
+void apply_water_change(System& sys) {
+  auto& p = sys.particles;
+  for (std::size_t i = 0; i < p.owned(); ++i) {
+    if (p.water_change[i] == 0.0) continue;
+    const double w = p.water[i] + p.water_change[i];
+    // More new bridges in one step than the grain had contacts can ask for more than it holds:
+    // it gives what it has, and the excess is booked so that the water balance stays exact.
+    if (w < 0.0) p.water_created[i] -= w;
+    p.water[i] = w > 0.0 ? w : 0.0;
+    p.water_change[i] = 0.0;
+  }
+}
 
 }  // namespace sable

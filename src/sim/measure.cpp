@@ -49,6 +49,17 @@ Measurement measure(const System& sys, const NeighborSearch& nb) {
       fn_sum.add(o.normal_force());
     }
   });
+  // Over all ranks: exact sums, integer counts, maxima.
+  ExactSum sums[] = {kt, kr, pot, damp, tang, coh, elastic, tangential_elastic, fn_sum};
+  sys.comm.sum(std::span<ExactSum>(sums));
+  kt = sums[0], kr = sums[1], pot = sums[2], damp = sums[3], tang = sums[4], coh = sums[5];
+  elastic = sums[6], tangential_elastic = sums[7], fn_sum = sums[8];
+  std::int64_t counts[] = {c.grains, c.pair_contacts, c.wall_contacts, c.cohesive_pairs};
+  sys.comm.sum(std::span<std::int64_t>(counts));
+  c.grains = counts[0], c.pair_contacts = counts[1], c.wall_contacts = counts[2], c.cohesive_pairs = counts[3];
+  c.max_overlap_ratio = sys.comm.max(c.max_overlap_ratio);
+  c.max_cohesion_force = sys.comm.max(c.max_cohesion_force);
+  vmax2 = sys.comm.max(vmax2);
   if (c.pair_contacts > 0) c.mean_normal_force = fn_sum.value() / static_cast<double>(c.pair_contacts);
 
   EnergyTerms& e = m.energy;

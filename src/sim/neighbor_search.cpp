@@ -18,9 +18,10 @@ double largest_radius(const ParticleStore& p) {
 
 NeighborSearch::NeighborSearch(const System& sys, double skin) : skin_(skin) {
   reach_ = sys.laws.cohesion_range() + skin;
-  const double cell = 2.0 * largest_radius(sys.particles) + reach_;
+  const double cell = 2.0 * sys.comm.max(largest_radius(sys.particles)) + reach_;
   // Up to 8 cells per grain (and 4096 in any case): dense packings have 3–4 grains per cell.
-  const std::size_t max_cells = std::max<std::size_t>(4096, 8 * sys.particles.size());
+  const auto grains = static_cast<std::size_t>(sys.comm.sum(static_cast<std::int64_t>(sys.particles.owned())));
+  const std::size_t max_cells = std::max<std::size_t>(4096, 8 * grains);
   grid_ = CellGrid(sys.domain_lo, sys.domain_hi, cell > 0.0 ? cell : 1.0, max_cells);
   pairs_.width = sys.laws.pair_history_width();
   walls_.width = sys.laws.wall_history_width();
@@ -31,15 +32,18 @@ NeighborSearch::NeighborSearch(const System& sys, double skin) : skin_(skin) {
 bool NeighborSearch::rebuild_due(const System& sys) const {
   const auto& p = sys.particles;
   const double limit2 = 0.25 * skin_ * skin_;
-  if (pairs_.row_start.size() != p.owned() + 1) return true;
+  int due = pairs_.row_start.size() != p.size() + 1 ? 1 : 0;
   for (const auto& w : sys.walls)
-    if (norm2(w.displacement - w.shift_at_build) > limit2) return true;
+    if (norm2(w.displacement - w.shift_at_build) > limit2) due = 1;
   const long n = static_cast<long>(p.owned());
-  int due = 0;
+  if (due == 0) {
 #pragma omp parallel for reduction(| : due) schedule(static) if (n >= static_cast<long>(kParallelParticles))
-  for (long i = 0; i < n; ++i) due |= norm2(p.position[i] - p.position_at_build[i]) > limit2 ? 1 : 0;
-  return due != 0;
+    for (long i = 0; i < n; ++i) due |= norm2(p.position[i] - p.position_at_build[i]) > limit2 ? 1 : 0;
+  }
+  return sys.comm.any(due != 0);
 }
+
+HistoryArchives NeighborSearch::archive(const System& sys) const { return {archive_pairs(sys), archive_walls(sys)}; }
 
 HistoryArchive NeighborSearch::archive_pairs(const System& sys) const {
   HistoryArchive a(pairs_.width);
@@ -73,7 +77,8 @@ HistoryArchive NeighborSearch::archive_walls(const System& sys) const {
 
 void NeighborSearch::check_domain(const System& sys) const {
   const auto& p = sys.particles;
-  for (std::size_t i = 0; i < p.owned(); ++i) {
+  std::string failure;
+  for (std::size_t i = 0; i < p.owned() && failure.empty(); ++i) {
     const Vec3& x = p.position[i];
     const bool inside = x.x >= sys.domain_lo.x && x.y >= sys.domain_lo.y && x.z >= sys.domain_lo.z &&
                         x.x <= sys.domain_hi.x && x.y <= sys.domain_hi.y && x.z <= sys.domain_hi.z;
@@ -85,22 +90,37 @@ void NeighborSearch::check_domain(const System& sys) const {
         << p.velocity[i].z << ") m/s; domain [" << sys.domain_lo.x << ", " << sys.domain_hi.x << "] x ["
         << sys.domain_lo.y << ", " << sys.domain_hi.y << "] x [" << sys.domain_lo.z << ", " << sys.domain_hi.z
         << "] m";
-      throw RunError(m.str());
+      failure = m.str();
     }
   }
+  // Collective, so that every rank stops together.
+  if (sys.comm.any(!failure.empty()))
+    throw RunError(failure.empty() ? "a particle left the domain (reported by another rank)" : failure);
 }
 
 void NeighborSearch::rebuild(System& sys) {
-  auto& p = sys.particles;
   check_domain(sys);
-  const HistoryArchive old_pairs = archive_pairs(sys);
-  const HistoryArchive old_walls = archive_walls(sys);
+  const HistoryArchives history = archive(sys);
+  sys.particles.resize(sys.particles.owned());
+  sort_owned(sys);
+  build_lists(sys, history);
+}
 
-  const std::size_t n = p.owned();
-  const auto order = cell_order(grid_, p, n);
+void NeighborSearch::sort_owned(System& sys) const {
+  auto& p = sys.particles;
+  std::vector<std::uint32_t> order = cell_order(grid_, p, 0, p.owned());
+  for (std::size_t g = p.owned(); g < p.size(); ++g) order.push_back(static_cast<std::uint32_t>(g));
   p.permute(order);
-  bins_ = bin_sorted(grid_, p, n);
-  pairs_ = build_pair_list(grid_, bins_, p, n, reach_, pairs_.width);
+}
+
+void NeighborSearch::build_lists(System& sys, const HistoryArchives& history) {
+  auto& p = sys.particles;
+  const HistoryArchive& old_pairs = history.pairs;
+  const HistoryArchive& old_walls = history.walls;
+  const std::size_t n = p.owned();
+  const std::size_t all = p.size();
+  bins_ = bin_sorted(grid_, p, all);
+  pairs_ = build_pair_list(grid_, bins_, p, all, reach_, pairs_.width, n);
 
   // Wall candidates: every wall whose gap is below the skin.
   walls_.row_start.assign(n + 1, 0);
@@ -115,7 +135,7 @@ void NeighborSearch::rebuild(System& sys) {
   walls_.history.assign(walls_.partner.size() * static_cast<std::size_t>(walls_.width), 0.0);
 
   if (old_pairs.size() > 0) {
-    for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t i = 0; i < all; ++i) {
       for (std::uint32_t k = pairs_.row_start[i]; k < pairs_.row_start[i + 1]; ++k) {
         const std::uint32_t j = pairs_.partner[k];
         const double* s = old_pairs.find({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])});

@@ -5,7 +5,25 @@
 
 namespace sable {
 
-Simulation::Simulation(System sys, double skin) : sys_(std::move(sys)), nb_(sys_, skin) {}
+System keep_share(System sys, Distribution d) {
+  const int n = sys.comm.size();
+  if (n == 1 || d == Distribution::partitioned) return sys;
+  // Any disjoint split will do: the first rebuild sends every particle to the owner of its cell.
+  auto& p = sys.particles;
+  std::vector<std::uint32_t> mine;
+  const auto r = static_cast<std::size_t>(sys.comm.rank());
+  for (std::size_t i = r; i < p.owned(); i += static_cast<std::size_t>(n)) mine.push_back(static_cast<std::uint32_t>(i));
+  p.resize(p.owned());
+  p.permute(mine);
+  p.set_owned(mine.size());
+  return sys;
+}
+
+Simulation::Simulation(System sys, double skin, Distribution d, ParallelSettings par)
+    : sys_(keep_share(std::move(sys), d)),
+      nb_(sys_, skin),
+      halo_(sys_.comm, nb_.grid(), par.rebalance_threshold),
+      initial_history_{HistoryArchive(nb_.pairs().width), HistoryArchive(nb_.walls().width)} {}
 
 void Simulation::forces() {
   {
@@ -16,13 +34,38 @@ void Simulation::forces() {
   auto t = timer_.time(Phase::wall_forces);
   compute_wall_forces(sys_, nb_);
   finish_contact_counts(sys_);
+  apply_water_change(sys_);
+}
+
+void Simulation::rebuild(HistoryArchives history) {
+  {
+    auto t = timer_.time(Phase::neighbor);
+    nb_.check_domain(sys_);
+  }
+  {
+    auto t = timer_.time(Phase::exchange);
+    halo_.drop_ghosts(sys_.particles);
+    halo_.migrate(sys_, history);
+  }
+  {
+    auto t = timer_.time(Phase::neighbor);
+    nb_.sort_owned(sys_);
+  }
+  {
+    auto t = timer_.time(Phase::exchange);
+    halo_.build_ghosts(sys_);
+  }
+  auto t = timer_.time(Phase::neighbor);
+  nb_.build_lists(sys_, history);
 }
 
 void Simulation::setup() {
-  {
-    auto t = timer_.time(Phase::neighbor);
-    nb_.rebuild(sys_);
-  }
+  // The lists' current history (setup may be called again on a running system) and a restart's.
+  HistoryArchives h = nb_.archive(sys_);
+  h.pairs.merge(initial_history_.pairs);
+  h.walls.merge(initial_history_.walls);
+  initial_history_ = HistoryArchives();
+  rebuild(std::move(h));
   forces();
 }
 
@@ -33,9 +76,18 @@ void Simulation::step() {
     kick(sys_, 0.5 * dt);
     drift(sys_, dt, stage_time());
   }
+  bool due = false;
+  HistoryArchives history;
   {
     auto t = timer_.time(Phase::neighbor);
-    if (nb_.rebuild_due(sys_)) nb_.rebuild(sys_);
+    due = nb_.rebuild_due(sys_);
+    if (due) history = nb_.archive(sys_);
+  }
+  if (due) {
+    rebuild(std::move(history));
+  } else {
+    auto t = timer_.time(Phase::exchange);
+    halo_.update_ghosts(sys_.particles);
   }
   forces();
   {

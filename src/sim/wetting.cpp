@@ -17,25 +17,32 @@ constexpr int kWaterScale = 60;
 
 WaterBudget water_budget(const System& sys, const NeighborSearch& nb) {
   WaterBudget w;
-  ExactSum bridges, grains;
+  ExactSum sums[3];  // bridges, grains, created
   const auto& p = sys.particles;
-  for (std::size_t i = 0; i < p.owned(); ++i) grains.add(std::ldexp(p.water[i], kWaterScale));
+  for (std::size_t i = 0; i < p.owned(); ++i) {
+    sums[1].add(std::ldexp(p.water[i], kWaterScale));
+    sums[2].add(std::ldexp(p.water_created[i], kWaterScale));
+  }
   const PairList& list = nb.pairs();
   with_interaction(sys.laws, sys.dt, [&](const auto& law) {
     using Law = std::decay_t<decltype(law)>;
     if constexpr (Law::holds_water) {
-      for (std::size_t k = 0; k < list.partner.size(); ++k) {
-        const double v = law.bridge_water(list.state(static_cast<std::uint32_t>(k)));
-        if (v > 0.0) {
-          bridges.add(std::ldexp(v, kWaterScale));
-          ++w.bridges;
+      for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
+        for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
+          const double v = law.bridge_water(list.state(k));
+          if (v > 0.0 && p.counts_pair(i, list.partner[k])) {
+            sums[0].add(std::ldexp(v, kWaterScale));
+            ++w.bridges;
+          }
         }
-      }
     }
     return 0;
   });
-  w.in_bridges = std::ldexp(bridges.value(), -kWaterScale);
-  w.on_grains = std::ldexp(grains.value(), -kWaterScale);
+  sys.comm.sum(std::span<ExactSum>(sums));
+  w.bridges = sys.comm.sum(w.bridges);
+  w.in_bridges = std::ldexp(sums[0].value(), -kWaterScale);
+  w.on_grains = std::ldexp(sums[1].value(), -kWaterScale);
+  w.created = std::ldexp(sums[2].value(), -kWaterScale);
   return w;
 }
 
@@ -55,7 +62,8 @@ std::int64_t wet_contacts(System& sys, NeighborSearch& nb, double total_water, c
       };
       for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
         for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k)
-          if (touching(i, list.partner[k])) ++n;
+          if (touching(i, list.partner[k]) && p.counts_pair(i, list.partner[k])) ++n;
+      n = sys.comm.sum(n);
       if (n == 0) throw InputError(where + ": the sample has no grain contacts to put water in");
       const double v = total_water / static_cast<double>(n);
       for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i) {

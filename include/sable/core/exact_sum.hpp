@@ -34,8 +34,22 @@ class ExactSum {
   }
   bool finite() const { return !non_finite_; }
 
+  // The accumulator as three 64-bit words (low, high, non-finite flag), for sums over ranks.
+  static constexpr int kWords = 3;
+  void to_words(std::uint64_t* w) const {
+    const auto u = static_cast<UInt>(acc_);
+    w[0] = static_cast<std::uint64_t>(u);
+    w[1] = static_cast<std::uint64_t>(u >> 64);
+    w[2] = non_finite_ ? 1u : 0u;
+  }
+  void add_words(const std::uint64_t* w) {
+    acc_ += static_cast<Int>((static_cast<UInt>(w[1]) << 64) | static_cast<UInt>(w[0]));
+    non_finite_ = non_finite_ || w[2] != 0;
+  }
+
  private:
   __extension__ using Int = __int128;
+  __extension__ using UInt = unsigned __int128;
   Int acc_ = 0;
   bool non_finite_ = false;
 };

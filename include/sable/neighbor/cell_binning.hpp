@@ -1,5 +1,7 @@
 // Particles sorted by cell, and by global id inside a cell, so that the storage order (and with
-// it every summation order) depends only on the state, never on threads or ranks.
+// it every summation order) depends only on the state, never on threads or ranks. Owned particles
+// and ghosts are sorted separately (owned first); a cell holds only one kind at a rebuild, so each
+// cell's particles are still one contiguous run.
 #pragma once
 
 #include <cstdint>
@@ -11,17 +13,21 @@
 namespace sable {
 
 struct CellBinning {
-  std::vector<std::uint32_t> cell_start;            // particles of cell c: [cell_start[c], cell_start[c+1])
+  std::vector<std::uint32_t> cell_begin, cell_end;       // particles of cell c: [cell_begin[c], cell_end[c])
   std::array<std::vector<int>, kColors> cells_of_color;  // non-empty cells of each color, ascending
 
-  std::uint32_t begin(int c) const { return cell_start[static_cast<std::size_t>(c)]; }
-  std::uint32_t end(int c) const { return cell_start[static_cast<std::size_t>(c) + 1]; }
+  std::uint32_t begin(int c) const { return cell_begin[static_cast<std::size_t>(c)]; }
+  std::uint32_t end(int c) const { return cell_end[static_cast<std::size_t>(c)]; }
 };
 
-// The permutation that sorts the first n particles by (cell, id).
-std::vector<std::uint32_t> cell_order(const CellGrid& grid, const ParticleStore& p, std::size_t n);
+// The permutation of [first, last) (absolute indices) that sorts those particles by (cell, id).
+std::vector<std::uint32_t> cell_order(const CellGrid& grid, const ParticleStore& p, std::size_t first,
+                                      std::size_t last);
+inline std::vector<std::uint32_t> cell_order(const CellGrid& grid, const ParticleStore& p, std::size_t n) {
+  return cell_order(grid, p, 0, n);
+}
 
-// Bins particles [0, n) that are already in cell order.
+// Bins particles [0, n), each cell's particles contiguous and in (cell, id) order.
 CellBinning bin_sorted(const CellGrid& grid, const ParticleStore& p, std::size_t n);
 
 }  // namespace sable

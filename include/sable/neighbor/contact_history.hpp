@@ -20,7 +20,10 @@ class HistoryArchive {
   int width() const { return width_; }
   // Entries must be added in ascending key order or sort() called before lookups.
   void add(const HistoryKey& key, const double* state);
+  // Sorts by key and keeps one entry per key (copies of one contact from two ranks are the same bits).
   void sort();
+  // Adds the entries of another archive of the same width (then sorted).
+  void merge(const HistoryArchive& other);
   // The state stored under key, or nullptr.
   const double* find(const HistoryKey& key) const;
   std::size_t size() const { return keys_.size(); }
@@ -34,5 +37,11 @@ class HistoryArchive {
 };
 
 bool is_active(const double* state, int width);
+
+// The history of the grain–grain and the grain–wall lists, between two list builds.
+struct HistoryArchives {
+  HistoryArchive pairs = HistoryArchive(0);
+  HistoryArchive walls = HistoryArchive(0);
+};
 
 }  // namespace sable

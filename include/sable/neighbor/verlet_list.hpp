@@ -23,8 +23,13 @@ struct PairList {
 };
 
 // Builds the list of particles [0, n) for pairs with gap < reach (reach = largest interaction gap
-// plus skin). Requires particles in cell order with `bins` made from them.
+// plus skin). Requires particles in cell order with `bins` made from them. Particles from
+// n_owned on are ghosts: a pair of two ghosts is left out (another rank computes it).
 PairList build_pair_list(const CellGrid& grid, const CellBinning& bins, const ParticleStore& p,
-                         std::size_t n, double reach, int width);
+                         std::size_t n, double reach, int width, std::size_t n_owned);
+inline PairList build_pair_list(const CellGrid& grid, const CellBinning& bins, const ParticleStore& p,
+                                std::size_t n, double reach, int width) {
+  return build_pair_list(grid, bins, p, n, reach, width, n);
+}
 
 }  // namespace sable

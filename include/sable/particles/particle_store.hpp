@@ -48,8 +48,13 @@ class ParticleStore {
   std::vector<double> dissipated_damping;  // J, work of the normal dashpots (≥ 0)
   std::vector<double> work_tangential;     // J, work of tangential forces done on the grains' relative motion (≤ 0 sums)
   std::vector<double> work_cohesion;       // J, work of cohesion forces
-  // Water held by the grain (not in bridges), for wet samples.
+  // Water held by the grain (not in bridges), for wet samples. During a force evaluation `water`
+  // is read only (new bridges are offered the water of the step's start) and the bridges' takes
+  // and returns collect in `water_change`, added after the pair loop: the outcome then does not
+  // depend on the order of a grain's pairs, which differs between ranks.
   std::vector<double> water;               // m³
+  std::vector<double> water_change;        // m³, this step's
+  std::vector<double> water_created;       // m³, cumulative: water a grain was asked for beyond what it held
   // Touching contacts of the grain at the last force evaluation (read by the stiff friction
   // scheme), and the count being made in the current one.
   std::vector<std::int32_t> contact_count;
@@ -71,7 +76,9 @@ class ParticleStore {
     f(FieldInfo{"dissipated_damping", "J", GhostCarry::never}, dissipated_damping);
     f(FieldInfo{"work_tangential", "J", GhostCarry::never}, work_tangential);
     f(FieldInfo{"work_cohesion", "J", GhostCarry::never}, work_cohesion);
-    f(FieldInfo{"water", "m3", GhostCarry::on_rebuild}, water);
+    f(FieldInfo{"water", "m3", GhostCarry::every_step}, water);
+    f(FieldInfo{"water_change", "m3", GhostCarry::never}, water_change);
+    f(FieldInfo{"water_created", "m3", GhostCarry::never}, water_created);
     f(FieldInfo{"contact_count", "-", GhostCarry::every_step}, contact_count);
     f(FieldInfo{"contact_count_next", "-", GhostCarry::never}, contact_count_next);
   }
@@ -87,6 +94,11 @@ class ParticleStore {
   // Reorders every field: new index k holds the particle that was at order[k].
   void permute(std::span<const std::uint32_t> order);
   void set_owned(std::size_t n) { n_owned_ = n; }
+
+  bool is_owned(std::size_t i) const { return i < n_owned_; }
+  // A pair present on two ranks is counted (in sums over contacts) by the owner of its grain of
+  // smaller id: each pair once over all ranks.
+  bool counts_pair(std::size_t i, std::size_t j) const { return is_owned(id[i] < id[j] ? i : j); }
 
   double mass(std::size_t i) const { return 1.0 / inv_mass[i]; }
   double inertia(std::size_t i) const { return 1.0 / inv_inertia[i]; }

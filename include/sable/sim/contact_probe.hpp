@@ -24,7 +24,8 @@ struct ContactView {
 };
 
 // Calls f(const ContactView&) for every grain–grain and grain–wall contact that acts, serially,
-// in storage order.
+// in storage order. On several ranks each rank visits the contacts it counts (a pair on two ranks
+// is visited by the owner of its grain of smaller id), so that sums over ranks count each once.
 template <class F>
 void for_each_contact(const System& sys, const NeighborSearch& nb, F&& f) {
   const auto& p = sys.particles;
@@ -36,8 +37,9 @@ void for_each_contact(const System& sys, const NeighborSearch& nb, F&& f) {
       std::vector<double> copy(static_cast<std::size_t>(list.width));
       for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i) {
         for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
-          std::copy_n(list.state(k), list.width, copy.data());
           const std::uint32_t j = list.partner[k];
+          if (!walls && !p.counts_pair(i, j)) continue;
+          std::copy_n(list.state(k), list.width, copy.data());
           const PairOutcome out = walls ? law.wall(p, i, sys.walls[j], copy.data()) : law.pair(p, i, j, copy.data());
           if (!out.acting) continue;
           ContactView v{i, j, walls, &out, list.state(k), list.width, 0.0, 0.0};

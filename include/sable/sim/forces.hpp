@@ -1,6 +1,7 @@
 // The force phase: zero the resultants, add gravity, grain–grain contacts over colored cells and
 // grain–wall contacts per grain. Every contribution to a grain is added in an order that depends
-// only on the state, and wall resultants are exact sums: results are bit-identical for any thread count.
+// only on the state, and wall resultants are exact sums over threads and ranks: results are bit-identical for any thread
+// and rank count.
 #pragma once
 
 #include "sable/sim/neighbor_search.hpp"
@@ -13,5 +14,7 @@ void compute_pair_forces(System& sys, NeighborSearch& nb);
 void compute_wall_forces(System& sys, NeighborSearch& nb);
 // The contact counts made by this force evaluation become the ones the next reads.
 void finish_contact_counts(System& sys);
+// Adds the water the bridges took and returned in this evaluation to the owned grains.
+void apply_water_change(System& sys);
 
 }  // namespace sable

@@ -1,6 +1,8 @@
 // Keeps the pair and wall lists valid: decides when a rebuild is due (largest displacement since
-// the last one above half the skin), then sorts the particles by cell, rebuilds both lists and
-// carries every active contact history over by global ids.
+// the last one above half the skin, on any rank), then sorts the particles by cell, rebuilds both
+// lists and carries every active contact history over by global ids. On several ranks the
+// simulation runs migration and the ghost build between the steps of a rebuild:
+//   archive → (drop ghosts, migrate) → sort_owned → (build ghosts) → build_lists.
 #pragma once
 
 #include <cstdint>
@@ -17,10 +19,21 @@ class NeighborSearch {
  public:
   NeighborSearch() = default;
   // skin (m): extra distance in the lists so that they stay valid for several steps.
+  // The grid is the same on every rank: it depends on the global count and largest radius.
   NeighborSearch(const System& sys, double skin);
 
   bool rebuild_due(const System& sys) const;
+  // A whole rebuild on one rank (no ghosts).
   void rebuild(System& sys);
+
+  // The steps of a rebuild. archive: the active history of the current lists, by global ids.
+  HistoryArchives archive(const System& sys) const;
+  // Throws RunError on every rank if an owned particle of any rank left the domain.
+  void check_domain(const System& sys) const;
+  // Sorts the owned particles by (cell, id).
+  void sort_owned(System& sys) const;
+  // Bins owned particles and ghosts, builds both lists and restores their history.
+  void build_lists(System& sys, const HistoryArchives& history);
 
   const CellGrid& grid() const { return grid_; }
   const CellBinning& bins() const { return bins_; }
@@ -36,7 +49,6 @@ class NeighborSearch {
  private:
   HistoryArchive archive_pairs(const System& sys) const;
   HistoryArchive archive_walls(const System& sys) const;
-  void check_domain(const System& sys) const;
 
   CellGrid grid_;
   CellBinning bins_;

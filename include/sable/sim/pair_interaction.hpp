@@ -112,20 +112,21 @@ struct Interaction {
     if constexpr (holds_water) C::set_bridge_water(state + T::state_size, v);
   }
 
-  // After pair(): moves water between the grains and their bridge when it formed or broke
-  // (water from the grains only). A new bridge takes from each grain in proportion to its offer;
-  // a broken one gives half to each. Total water is conserved to round-off.
+  // After pair(): books the water moved between the grains and their bridge when it formed or
+  // broke (water from the grains only). A new bridge takes from each grain in proportion to its
+  // offer; a broken one gives half to each. The takes and returns go to water_change (applied by
+  // apply_water_change after the loop), so total water is conserved to round-off.
   void exchange_water(ParticleStore& p, std::uint32_t i, std::uint32_t j, double before, double after) const {
     if constexpr (holds_water) {
       if (before == after || !cohesion.table(p.material[i], p.material[j]).from_grains) return;
       if (before == 0.0) {
         const double oi = water_offer(p, i), oj = water_offer(p, j);
         const double taken = after / (oi + oj);
-        p.water[i] = std::max(0.0, p.water[i] - taken * oi);
-        p.water[j] = std::max(0.0, p.water[j] - taken * oj);
+        p.water_change[i] -= taken * oi;
+        p.water_change[j] -= taken * oj;
       } else if (after == 0.0) {
-        p.water[i] += 0.5 * before;
-        p.water[j] += 0.5 * before;
+        p.water_change[i] += 0.5 * before;
+        p.water_change[j] += 0.5 * before;
       }
     }
   }

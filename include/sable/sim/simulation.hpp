@@ -1,16 +1,29 @@
 // Time stepping as an explicit sequence of named, timed phases:
-//   kick(dt/2) → drift(dt) → [neighbor rebuild if due] → forces (gravity, pairs, walls) → kick(dt/2)
+//   kick(dt/2) → drift(dt) → [rebuild if due: migrate, ghosts, lists | else: ghost update]
+//   → forces (gravity, pairs, walls, water) → kick(dt/2)
+// On several ranks (System::comm) each rank steps its own particles; the halo keeps the ghosts.
 #pragma once
 
+#include "sable/parallel/halo.hpp"
 #include "sable/sim/neighbor_search.hpp"
 #include "sable/sim/phase_timer.hpp"
 #include "sable/sim/system.hpp"
 
 namespace sable {
 
+// How the particles of the System given to a Simulation are spread over the ranks.
+enum class Distribution {
+  replicated,   // every rank passes the same full set (a scene loaded on every rank)
+  partitioned,  // every rank passes its own disjoint part (a restart read in slices)
+};
+
+struct ParallelSettings {
+  double rebalance_threshold = 1.2;  // repartition at a rebuild when max/mean rank work exceeds it
+};
+
 class Simulation {
  public:
-  Simulation(System sys, double skin);
+  Simulation(System sys, double skin, Distribution d = Distribution::replicated, ParallelSettings par = {});
 
   // Builds the lists and the forces of the initial state; called once before the first step.
   void setup();
@@ -18,21 +31,33 @@ class Simulation {
   // Resets the clock of prescribed wall motions (a new stage starts).
   void start_stage() { stage_start_ = sys_.time; }
   double stage_time() const { return sys_.time - stage_start_; }
+  double stage_start() const { return stage_start_; }
+  void set_stage_start(double t) { stage_start_ = t; }
 
   System& system() { return sys_; }
   const System& system() const { return sys_; }
   NeighborSearch& neighbors() { return nb_; }
   const NeighborSearch& neighbors() const { return nb_; }
+  const Halo& halo() const { return halo_; }
   PhaseTimer& timer() { return timer_; }
   const PhaseTimer& timer() const { return timer_; }
 
+  // History to restore at setup (a restart); must be given before setup().
+  void set_initial_history(HistoryArchives h) { initial_history_ = std::move(h); }
+
  private:
   void forces();
+  void rebuild(HistoryArchives history);
 
   System sys_;
   NeighborSearch nb_;
+  Halo halo_;
   PhaseTimer timer_;
   double stage_start_ = 0.0;
+  HistoryArchives initial_history_;
 };
+
+// Keeps this rank's share of a replicated particle set (every size()-th particle from rank()).
+System keep_share(System sys, Distribution d);
 
 }  // namespace sable

@@ -1,5 +1,6 @@
-// The state of a simulation: particles, walls, materials, laws, clock. Plain data; the parts
-// that act on it (neighbor search, force kernels, integrator) are separate.
+// The state of a simulation: particles, walls, materials, laws, clock, and the ranks it is
+// shared among. Plain data; the parts that act on it (neighbor search, force kernels,
+// integrator, halo exchange) are separate.
 #pragma once
 
 #include <cstdint>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "sable/laws/law_registry.hpp"
+#include "sable/parallel/comm.hpp"
 #include "sable/particles/material.hpp"
 #include "sable/particles/particle_store.hpp"
 #include "sable/walls/wall.hpp"
@@ -32,6 +34,8 @@ struct System {
   double dt = 0.0;            // s
   double time = 0.0;          // s
   std::int64_t step = 0;
+  // The ranks sharing this system (each holds its own particles and ghosts; walls everywhere).
+  Comm comm = Comm::world();
 
   // Rebuilds the laws' parameter tables after pair_properties changed (e.g. a stage's friction).
   void rebind_laws(const std::string& where = "interactions");

@@ -12,11 +12,12 @@ namespace sable {
 struct WaterBudget {
   double in_bridges = 0.0;  // m³
   double on_grains = 0.0;   // m³, free water held by the grains
+  double created = 0.0;     // m³, asked of grains beyond what they held (ParticleStore::water_created)
   std::int64_t bridges = 0;
-  double total() const { return in_bridges + on_grains; }
+  double total() const { return in_bridges + on_grains - created; }
 };
 
-// Exact sums, the same bits for any thread count. Zero for laws whose bridges hold no water.
+// Exact sums over threads and ranks, the same bits for any count of either. Zero for laws whose bridges hold no water.
 WaterBudget water_budget(const System& sys, const NeighborSearch& nb);
 
 // Puts `total_water` (m³) into liquid bridges, the same volume at every touching grain pair, and

@@ -1,0 +1,63 @@
+// The particles a rank holds besides its own: migration of owned particles to the rank that owns
+// their cell's block (with their contact history and water), the ghost copies of owned particles
+// near another rank's blocks, and the every-step update of those copies. On one rank it does
+// nothing at all.
+//
+// Why the results are the same bits on any number of ranks: a ghost is a bitwise copy of its
+// owner's particle, every pair with an owned particle is present on its rank (ghosts cover all
+// cells next to owned ones, and a cell is at least one pair cutoff wide), and the pair loop visits
+// a particle's pairs in the order (color, cell, id) of the one global grid (docs/ARCHITECTURE.md).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "sable/neighbor/cell_grid.hpp"
+#include "sable/neighbor/contact_history.hpp"
+#include "sable/parallel/comm.hpp"
+#include "sable/parallel/decomposition.hpp"
+#include "sable/sim/system.hpp"
+
+namespace sable {
+
+struct HaloStats {
+  double imbalance = 1.0;       // largest rank work / mean rank work, at the last rebuild
+  double ghost_fraction = 0.0;  // ghosts / owned particles, over all ranks
+  std::int64_t repartitions = 0;
+  std::int64_t migrated = 0;    // particles that changed owner, cumulative over all ranks
+};
+
+class Halo {
+ public:
+  Halo() = default;
+  // rebalance_threshold: repartition at a rebuild when the imbalance exceeds it.
+  Halo(const Comm& comm, const CellGrid& grid, double rebalance_threshold);
+
+  bool active() const { return comm_.size() > 1; }
+  // Forgets the ghosts (before migration).
+  void drop_ghosts(ParticleStore& p) const;
+  // Repartitions if due, then moves every owned particle to the owner of its cell, with the
+  // history entries it is part of (merged into the receivers' archives).
+  void migrate(System& sys, HistoryArchives& history);
+  // Appends ghost copies from the other ranks, sorted by (cell, id); owned particles must be sorted.
+  void build_ghosts(System& sys);
+  // Refreshes the ghosts' every-step fields (positions, velocities, spins, contact counts, water).
+  void update_ghosts(ParticleStore& p) const;
+
+  const HaloStats& stats() const { return stats_; }
+  const Decomposition& decomposition() const { return decomp_; }
+
+ private:
+  std::vector<std::int64_t> block_work(const System& sys) const;
+
+  Comm comm_ = Comm::self();
+  CellGrid grid_;
+  Decomposition decomp_;
+  double threshold_ = 1.2;
+  HaloStats stats_;
+  // Exchange plan, valid between rebuilds: owned indices sent to each rank, ghost slots filled from it.
+  std::vector<std::vector<std::uint32_t>> send_;
+  std::vector<std::vector<std::uint32_t>> recv_;
+};
+
+}  // namespace sable

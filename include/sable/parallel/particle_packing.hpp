@@ -1,0 +1,88 @@
+// Particles as bytes, field by field in the order of ParticleStore::for_each_field, so that a
+// field added to the store is carried by migration and ghost exchange with no change here.
+#pragma once
+
+#include <cstddef>
+#include <cstring>
+#include <span>
+#include <type_traits>
+#include <vector>
+
+#include "sable/core/error.hpp"
+#include "sable/particles/particle_store.hpp"
+
+namespace sable {
+
+class ByteWriter {
+ public:
+  explicit ByteWriter(std::vector<std::byte>& buf) : buf_(buf) {}
+  template <class T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const std::size_t at = buf_.size();
+    buf_.resize(at + sizeof(T));
+    std::memcpy(buf_.data() + at, &v, sizeof(T));
+  }
+  void put_bytes(const void* p, std::size_t n) {
+    const std::size_t at = buf_.size();
+    buf_.resize(at + n);
+    if (n > 0) std::memcpy(buf_.data() + at, p, n);
+  }
+
+ private:
+  std::vector<std::byte>& buf_;
+};
+
+class ByteReader {
+ public:
+  explicit ByteReader(std::span<const std::byte> buf) : buf_(buf) {}
+  template <class T>
+  T get() {
+    static_assert(std::is_trivially_copyable_v<T>);
+    T v;
+    get_bytes(&v, sizeof(T));
+    return v;
+  }
+  void get_bytes(void* p, std::size_t n) {
+    if (pos_ + n > buf_.size()) throw RunError("message shorter than its contents (internal error)");
+    if (n > 0) std::memcpy(p, buf_.data() + pos_, n);
+    pos_ += n;
+  }
+  bool done() const { return pos_ == buf_.size(); }
+
+ private:
+  std::span<const std::byte> buf_;
+  std::size_t pos_ = 0;
+};
+
+// Which fields a message carries.
+enum class Carry {
+  all,          // migration: the particle changes owner with its whole state
+  ghost_build,  // a new ghost: every field a ghost keeps (on_rebuild and every_step)
+  ghost_update, // every step: the every_step fields
+};
+
+inline bool carried(GhostCarry g, Carry c) {
+  switch (c) {
+    case Carry::all: return true;
+    case Carry::ghost_build: return g != GhostCarry::never;
+    case Carry::ghost_update: return g == GhostCarry::every_step;
+  }
+  return false;
+}
+
+inline void pack_particle(ParticleStore& p, std::size_t i, Carry c, ByteWriter& out) {
+  p.for_each_field([&](const FieldInfo& f, auto& field) {
+    if (carried(f.ghost, c)) out.put(field[i]);
+  });
+}
+
+// Writes the carried fields of one particle into slot i (fields not carried are left as they are).
+inline void unpack_particle(ParticleStore& p, std::size_t i, Carry c, ByteReader& in) {
+  p.for_each_field([&](const FieldInfo& f, auto& field) {
+    using T = typename std::decay_t<decltype(field)>::value_type;
+    if (carried(f.ghost, c)) field[i] = in.get<T>();
+  });
+}
+
+}  // namespace sable

@@ -1,0 +1,147 @@
+#include "sable/parallel/comm.hpp"
+
+#include <cstring>
+
+#include "sable/core/error.hpp"
+
+namespace sable {
+
+int Comm::rank() const {
+  int r = 0;
+  MPI_Comm_rank(comm_, &r);
+  return r;
+}
+
+int Comm::size() const {
+  int n = 1;
+  MPI_Comm_size(comm_, &n);
+  return n;
+}
+
+bool Comm::any(bool local) const {
+  int v = local ? 1 : 0, out = 0;
+  MPI_Allreduce(&v, &out, 1, MPI_INT, MPI_LOR, comm_);
+  return out != 0;
+}
+
+double Comm::max(double local) const {
+  double out = local;
+  MPI_Allreduce(&local, &out, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  return out;
+}
+
+std::int64_t Comm::sum(std::int64_t local) const {
+  std::int64_t out = 0;
+  MPI_Allreduce(&local, &out, 1, MPI_INT64_T, MPI_SUM, comm_);
+  return out;
+}
+
+std::int64_t Comm::max(std::int64_t local) const {
+  std::int64_t out = 0;
+  MPI_Allreduce(&local, &out, 1, MPI_INT64_T, MPI_MAX, comm_);
+  return out;
+}
+
+void Comm::sum(std::span<std::int64_t> values) const {
+  if (values.empty() || size() == 1) return;
+  MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_INT64_T, MPI_SUM, comm_);
+}
+
+void Comm::sum(std::span<ExactSum> values) const {
+  const int n = size();
+  if (values.empty() || n == 1) return;
+  // Gather every rank's accumulators and add them as integers: exact, so the order is irrelevant.
+  const std::size_t words = values.size() * ExactSum::kWords;
+  std::vector<std::uint64_t> mine(words), all(words * static_cast<std::size_t>(n));
+  for (std::size_t k = 0; k < values.size(); ++k) values[k].to_words(mine.data() + k * ExactSum::kWords);
+  MPI_Allgather(mine.data(), static_cast<int>(words), MPI_UINT64_T, all.data(), static_cast<int>(words), MPI_UINT64_T,
+                comm_);
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    ExactSum s;
+    for (int r = 0; r < n; ++r) s.add_words(all.data() + static_cast<std::size_t>(r) * words + k * ExactSum::kWords);
+    values[k] = s;
+  }
+}
+
+void Comm::sum(std::span<ExactSum3> values) const {
+  std::vector<ExactSum> flat;
+  flat.reserve(3 * values.size());
+  for (const auto& v : values) {
+    flat.push_back(v.x);
+    flat.push_back(v.y);
+    flat.push_back(v.z);
+  }
+  sum(std::span<ExactSum>(flat));
+  for (std::size_t k = 0; k < values.size(); ++k) values[k] = {flat[3 * k], flat[3 * k + 1], flat[3 * k + 2]};
+}
+
+std::vector<std::vector<std::byte>> Comm::exchange(const std::vector<std::vector<std::byte>>& send) const {
+  const int n = size();
+  if (static_cast<int>(send.size()) != n) throw RunError("Comm::exchange: one buffer per rank expected");
+  std::vector<std::vector<std::byte>> recv(static_cast<std::size_t>(n));
+  if (n == 1) {
+    recv[0] = send[0];
+    return recv;
+  }
+  std::vector<long long> send_bytes(static_cast<std::size_t>(n)), recv_bytes(static_cast<std::size_t>(n));
+  for (int r = 0; r < n; ++r) send_bytes[static_cast<std::size_t>(r)] = static_cast<long long>(send[static_cast<std::size_t>(r)].size());
+  MPI_Alltoall(send_bytes.data(), 1, MPI_LONG_LONG, recv_bytes.data(), 1, MPI_LONG_LONG, comm_);
+  std::vector<std::size_t> expected(recv_bytes.begin(), recv_bytes.end());
+  return exchange(send, expected);
+}
+
+std::vector<std::vector<std::byte>> Comm::exchange(const std::vector<std::vector<std::byte>>& send,
+                                                   std::span<const std::size_t> expected) const {
+  const int n = size();
+  std::vector<std::vector<std::byte>> recv(static_cast<std::size_t>(n));
+  if (n == 1) {
+    recv[0] = send[0];
+    return recv;
+  }
+  // Point to point: only ranks with something to say talk.
+  std::vector<MPI_Request> req;
+  for (int r = 0; r < n; ++r) {
+    auto& buf = recv[static_cast<std::size_t>(r)];
+    buf.resize(expected[static_cast<std::size_t>(r)]);
+    if (!buf.empty()) {
+      req.emplace_back();
+      MPI_Irecv(buf.data(), static_cast<int>(buf.size()), MPI_BYTE, r, 7, comm_, &req.back());
+    }
+  }
+  for (int r = 0; r < n; ++r) {
+    const auto& buf = send[static_cast<std::size_t>(r)];
+    if (!buf.empty()) {
+      req.emplace_back();
+      MPI_Isend(buf.data(), static_cast<int>(buf.size()), MPI_BYTE, r, 7, comm_, &req.back());
+    }
+  }
+  MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+  return recv;
+}
+
+void Comm::broadcast(std::vector<int>& values, int root) const {
+  if (size() == 1) return;
+  long long n = static_cast<long long>(values.size());
+  MPI_Bcast(&n, 1, MPI_LONG_LONG, root, comm_);
+  values.resize(static_cast<std::size_t>(n));
+  if (n > 0) MPI_Bcast(values.data(), static_cast<int>(n), MPI_INT, root, comm_);
+}
+
+void Comm::broadcast(std::string& text, int root) const {
+  if (size() == 1) return;
+  long long n = static_cast<long long>(text.size());
+  MPI_Bcast(&n, 1, MPI_LONG_LONG, root, comm_);
+  text.resize(static_cast<std::size_t>(n));
+  if (n > 0) MPI_Bcast(text.data(), static_cast<int>(n), MPI_CHAR, root, comm_);
+}
+
+void Comm::barrier() const { MPI_Barrier(comm_); }
+
+MpiSession::MpiSession(int* argc, char*** argv) {
+  int provided = 0;
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+}
+
+MpiSession::~MpiSession() { MPI_Finalize(); }
+
+}  // namespace sable

@@ -1,0 +1,86 @@
+#include "sable/parallel/decomposition.hpp"
+
+#include <metis.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "sable/core/error.hpp"
+
+namespace sable {
+
+Decomposition::Decomposition(const CellGrid& grid, int ranks, int block_edge) : ranks_(std::max(1, ranks)) {
+  cdims_ = grid.dims();
+  const double cells = static_cast<double>(grid.cells());
+  edge_ = block_edge > 0 ? block_edge : std::max(1, static_cast<int>(std::floor(std::cbrt(cells / (32.0 * ranks_)))));
+  for (int a = 0; a < 3; ++a) bdims_[a] = (cdims_[a] + edge_ - 1) / edge_;
+  owner_.assign(static_cast<std::size_t>(bdims_[0]) * bdims_[1] * bdims_[2], 0);
+  partitioned_ = ranks_ == 1;
+}
+
+int Decomposition::block_of_cell(int cell) const {
+  const int x = cell % cdims_[0], y = (cell / cdims_[0]) % cdims_[1], z = cell / (cdims_[0] * cdims_[1]);
+  return x / edge_ + bdims_[0] * (y / edge_ + bdims_[1] * (z / edge_));
+}
+
+void Decomposition::partition(const std::vector<std::int64_t>& block_work, const Comm& comm) {
+  if (ranks_ == 1) return;
+  std::vector<int> map;
+  if (comm.root()) map = partition_blocks(bdims_, cdims_, edge_, block_work, ranks_);
+  comm.broadcast(map, 0);
+  owner_ = std::move(map);
+  partitioned_ = true;
+}
+
+double Decomposition::imbalance(const std::vector<std::int64_t>& block_work) const {
+  std::vector<double> work(static_cast<std::size_t>(ranks_), 0.0);
+  double total = 0.0;
+  for (std::size_t b = 0; b < owner_.size(); ++b) {
+    work[static_cast<std::size_t>(owner_[b])] += static_cast<double>(block_work[b]);
+    total += static_cast<double>(block_work[b]);
+  }
+  if (total <= 0.0) return 1.0;
+  return *std::max_element(work.begin(), work.end()) / (total / ranks_);
+}
+
+std::vector<int> partition_blocks(const std::array<int, 3>& bd, const std::array<int, 3>& cd, int edge,
+                                  const std::vector<std::int64_t>& block_work, int parts) {
+  const std::size_t nb = static_cast<std::size_t>(bd[0]) * bd[1] * bd[2];
+  if (block_work.size() != nb) throw RunError("partition_blocks: one work value per block expected");
+  if (parts <= 1 || nb <= 1) return std::vector<int>(nb, 0);
+  // Cells of a block along each axis (blocks at the far faces may be partial).
+  auto extent = [&](int b, int a) { return std::min(edge, cd[a] - b * edge); };
+  std::vector<idx_t> xadj{0}, adjncy, adjwgt, vwgt;
+  xadj.reserve(nb + 1);
+  for (int z = 0; z < bd[2]; ++z)
+    for (int y = 0; y < bd[1]; ++y)
+      for (int x = 0; x < bd[0]; ++x) {
+        const std::size_t b = static_cast<std::size_t>(x + bd[0] * (y + bd[1] * z));
+        // Work + 1: empty blocks still weigh something, so every rank gets a region.
+        vwgt.push_back(static_cast<idx_t>(std::min<std::int64_t>(block_work[b] + 1, 1 << 28)));
+        const int c[3] = {x, y, z};
+        for (int a = 0; a < 3; ++a)
+          for (int s : {-1, 1}) {
+            int n[3] = {x, y, z};
+            n[a] += s;
+            if (n[a] < 0 || n[a] >= bd[a]) continue;
+            adjncy.push_back(static_cast<idx_t>(n[0] + bd[0] * (n[1] + bd[1] * n[2])));
+            const int b1 = (a + 1) % 3, b2 = (a + 2) % 3;
+            adjwgt.push_back(static_cast<idx_t>(extent(c[b1], b1) * extent(c[b2], b2)));
+          }
+        xadj.push_back(static_cast<idx_t>(adjncy.size()));
+      }
+  idx_t nv = static_cast<idx_t>(nb), ncon = 1, np = parts, objval = 0;
+  idx_t options[METIS_NOPTIONS];
+  METIS_SetDefaultOptions(options);
+  options[METIS_OPTION_SEED] = 20261212;
+  options[METIS_OPTION_CONTIG] = 0;
+  std::vector<idx_t> part(nb, 0);
+  const int rc = METIS_PartGraphKway(&nv, &ncon, xadj.data(), adjncy.data(), vwgt.data(), nullptr, adjwgt.data(), &np,
+                                     nullptr, nullptr, options, &objval, part.data());
+  if (rc != METIS_OK) throw RunError("METIS_PartGraphKway failed with code " + std::to_string(rc));
+  return std::vector<int>(part.begin(), part.end());
+}
+
+}  // namespace sable

@@ -1,0 +1,219 @@
+#include "sable/parallel/halo.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <unordered_map>
+
+#include "sable/neighbor/cell_binning.hpp"
+#include "sable/parallel/particle_packing.hpp"
+
+namespace sable {
+
+namespace {
+
+void put_entries(ByteWriter& out, const HistoryArchive& a, const std::vector<std::size_t>& which) {
+  out.put(static_cast<std::uint64_t>(which.size()));
+  const auto w = static_cast<std::size_t>(a.width());
+  for (const std::size_t e : which) {
+    out.put(a.keys()[e]);
+    out.put_bytes(a.states().data() + e * w, w * sizeof(double));
+  }
+}
+
+void get_entries(ByteReader& in, HistoryArchive& a) {
+  const auto n = in.get<std::uint64_t>();
+  std::vector<double> s(static_cast<std::size_t>(a.width()));
+  for (std::uint64_t e = 0; e < n; ++e) {
+    const auto key = in.get<HistoryKey>();
+    in.get_bytes(s.data(), s.size() * sizeof(double));
+    a.add(key, s.data());
+  }
+}
+
+std::size_t update_bytes(ParticleStore& p) {
+  std::size_t b = 0;
+  p.for_each_field([&](const FieldInfo& f, auto& field) {
+    if (carried(f.ghost, Carry::ghost_update)) b += sizeof(typename std::decay_t<decltype(field)>::value_type);
+  });
+  return b;
+}
+
+}  // namespace
+
+Halo::Halo(const Comm& comm, const CellGrid& grid, double rebalance_threshold)
+    : comm_(comm), grid_(grid), decomp_(grid, comm.size()), threshold_(rebalance_threshold) {}
+
+void Halo::drop_ghosts(ParticleStore& p) const { p.resize(p.owned()); }
+
+std::vector<std::int64_t> Halo::block_work(const System& sys) const {
+  // Work of a grain: itself plus its contacts (each contact counted at both grains, as the force
+  // loop of either rank evaluates it).
+  std::vector<std::int64_t> work(decomp_.blocks(), 0);
+  const auto& p = sys.particles;
+  for (std::size_t i = 0; i < p.owned(); ++i)
+    work[static_cast<std::size_t>(decomp_.block_of_cell(grid_.index(p.position[i])))] += 1 + p.contact_count[i];
+  comm_.sum(std::span<std::int64_t>(work));
+  return work;
+}
+
+void Halo::migrate(System& sys, HistoryArchives& history) {
+  if (!active()) return;
+  auto& p = sys.particles;
+  const int nr = comm_.size(), me = comm_.rank();
+  const auto work = block_work(sys);
+  stats_.imbalance = decomp_.partitioned() ? decomp_.imbalance(work) : 0.0;
+  if (!decomp_.partitioned() || stats_.imbalance > threshold_) {
+    decomp_.partition(work, comm_);
+    ++stats_.repartitions;
+    stats_.imbalance = decomp_.imbalance(work);
+  }
+
+  // Destination of every owned particle.
+  const std::size_t n = p.owned();
+  std::vector<int> dest(n);
+  std::unordered_map<std::int64_t, int> leaving;
+  std::vector<std::vector<std::uint32_t>> out(static_cast<std::size_t>(nr));
+  for (std::size_t i = 0; i < n; ++i) {
+    dest[i] = decomp_.owner_of_cell(grid_.index(p.position[i]));
+    if (dest[i] != me) {
+      out[static_cast<std::size_t>(dest[i])].push_back(static_cast<std::uint32_t>(i));
+      leaving.emplace(p.id[i], dest[i]);
+    }
+  }
+  // History entries that go with the leaving particles (to each rank one of their grains goes to).
+  std::vector<std::vector<std::size_t>> pair_entries(static_cast<std::size_t>(nr)), wall_entries(static_cast<std::size_t>(nr));
+  if (!leaving.empty()) {
+    const auto& keys = history.pairs.keys();
+    for (std::size_t e = 0; e < keys.size(); ++e) {
+      const auto a = leaving.find(keys[e].a), b = leaving.find(keys[e].b);
+      if (a != leaving.end()) pair_entries[static_cast<std::size_t>(a->second)].push_back(e);
+      if (b != leaving.end() && (a == leaving.end() || a->second != b->second))
+        pair_entries[static_cast<std::size_t>(b->second)].push_back(e);
+    }
+    const auto& wkeys = history.walls.keys();
+    for (std::size_t e = 0; e < wkeys.size(); ++e) {
+      const auto a = leaving.find(wkeys[e].a);
+      if (a != leaving.end()) wall_entries[static_cast<std::size_t>(a->second)].push_back(e);
+    }
+  }
+  std::vector<std::vector<std::byte>> send(static_cast<std::size_t>(nr));
+  for (int r = 0; r < nr; ++r) {
+    const auto ru = static_cast<std::size_t>(r);
+    if (r == me) continue;
+    ByteWriter w(send[ru]);
+    w.put(static_cast<std::uint64_t>(out[ru].size()));
+    for (const auto i : out[ru]) pack_particle(p, i, Carry::all, w);
+    put_entries(w, history.pairs, pair_entries[ru]);
+    put_entries(w, history.walls, wall_entries[ru]);
+  }
+  const auto recv = comm_.exchange(send);
+
+  // Keep the staying particles (in their order), then append the arrivals in rank order.
+  std::vector<std::uint32_t> keep;
+  keep.reserve(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (dest[i] == me) keep.push_back(static_cast<std::uint32_t>(i));
+  std::int64_t left = static_cast<std::int64_t>(n - keep.size());
+  p.permute(keep);
+  p.set_owned(keep.size());
+  for (int r = 0; r < nr; ++r) {
+    if (r == me) continue;
+    const auto& buf = recv[static_cast<std::size_t>(r)];
+    if (buf.empty()) continue;
+    ByteReader in(buf);
+    const auto count = in.get<std::uint64_t>();
+    const std::size_t at = p.size();
+    p.resize(at + count);
+    for (std::uint64_t k = 0; k < count; ++k) unpack_particle(p, at + k, Carry::all, in);
+    p.set_owned(p.size());
+    get_entries(in, history.pairs);
+    get_entries(in, history.walls);
+  }
+  history.pairs.sort();
+  history.walls.sort();
+  stats_.migrated += comm_.sum(left);
+}
+
+void Halo::build_ghosts(System& sys) {
+  if (!active()) return;
+  auto& p = sys.particles;
+  const int nr = comm_.size(), me = comm_.rank();
+  const std::size_t n = p.owned();
+  send_.assign(static_cast<std::size_t>(nr), {});
+  recv_.assign(static_cast<std::size_t>(nr), {});
+  // A particle is a ghost on every other rank owning a cell next to (or at) its own.
+  std::vector<int> ranks;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = grid_.coords(p.position[i]);
+    ranks.clear();
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = c[0] + dx, y = c[1] + dy, z = c[2] + dz;
+          if (!grid_.contains(x, y, z)) continue;
+          const int r = decomp_.owner_of_cell(grid_.index(x, y, z));
+          if (r != me && std::find(ranks.begin(), ranks.end(), r) == ranks.end()) ranks.push_back(r);
+        }
+    for (const int r : ranks) send_[static_cast<std::size_t>(r)].push_back(static_cast<std::uint32_t>(i));
+  }
+  std::vector<std::vector<std::byte>> send(static_cast<std::size_t>(nr));
+  for (int r = 0; r < nr; ++r) {
+    ByteWriter w(send[static_cast<std::size_t>(r)]);
+    for (const auto i : send_[static_cast<std::size_t>(r)]) pack_particle(p, i, Carry::ghost_build, w);
+  }
+  const auto recv = comm_.exchange(send);
+  const std::size_t per = [&] {
+    std::size_t b = 0;
+    p.for_each_field([&](const FieldInfo& f, auto& field) {
+      if (carried(f.ghost, Carry::ghost_build)) b += sizeof(typename std::decay_t<decltype(field)>::value_type);
+    });
+    return b;
+  }();
+  // Arrivals in rank order; slot_of[k] is where the k-th arrival ends up after sorting.
+  std::vector<std::size_t> from_rank_begin(static_cast<std::size_t>(nr) + 1, n);
+  for (int r = 0; r < nr; ++r) {
+    const auto& buf = recv[static_cast<std::size_t>(r)];
+    const std::size_t count = r == me ? 0 : buf.size() / per;
+    const std::size_t at = p.size();
+    from_rank_begin[static_cast<std::size_t>(r)] = at;
+    p.resize(at + count);
+    if (count > 0) {
+      ByteReader in(buf);
+      for (std::size_t k = 0; k < count; ++k) unpack_particle(p, at + k, Carry::ghost_build, in);
+    }
+  }
+  from_rank_begin[static_cast<std::size_t>(nr)] = p.size();
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  const auto ghosts = cell_order(grid_, p, n, p.size());
+  order.insert(order.end(), ghosts.begin(), ghosts.end());
+  p.permute(order);
+  std::vector<std::uint32_t> slot_of(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) slot_of[order[k]] = static_cast<std::uint32_t>(k);
+  for (int r = 0; r < nr; ++r)
+    for (std::size_t a = from_rank_begin[static_cast<std::size_t>(r)]; a < from_rank_begin[static_cast<std::size_t>(r) + 1]; ++a)
+      recv_[static_cast<std::size_t>(r)].push_back(slot_of[a]);
+  const auto owned = comm_.sum(static_cast<std::int64_t>(n));
+  const auto ghost_count = comm_.sum(static_cast<std::int64_t>(p.ghosts()));
+  stats_.ghost_fraction = owned > 0 ? static_cast<double>(ghost_count) / static_cast<double>(owned) : 0.0;
+}
+
+void Halo::update_ghosts(ParticleStore& p) const {
+  if (!active()) return;
+  const int nr = comm_.size();
+  std::vector<std::vector<std::byte>> send(static_cast<std::size_t>(nr));
+  for (int r = 0; r < nr; ++r) {
+    ByteWriter w(send[static_cast<std::size_t>(r)]);
+    for (const auto i : send_[static_cast<std::size_t>(r)]) pack_particle(p, i, Carry::ghost_update, w);
+  }
+  const std::size_t per = update_bytes(p);
+  std::vector<std::size_t> expected(static_cast<std::size_t>(nr));
+  for (int r = 0; r < nr; ++r) expected[static_cast<std::size_t>(r)] = recv_[static_cast<std::size_t>(r)].size() * per;
+  const auto recv = comm_.exchange(send, expected);
+  for (int r = 0; r < nr; ++r) {
+    ByteReader in(recv[static_cast<std::size_t>(r)]);
+    for (const auto slot : recv_[static_cast<std::size_t>(r)]) unpack_particle(p, slot, Carry::ghost_update, in);
+  }
+}
+
+}  // namespace sable

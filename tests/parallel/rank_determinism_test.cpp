@@ -1,0 +1,154 @@
+// The same system on any number of ranks gives the same bits as on one: every particle's
+// position, velocity, spin, force and water, every contact history, the wall forces and the
+// energy balance, after many steps through rebuilds, while grains migrate between ranks and
+// liquid bridges form and break across rank boundaries. Run under mpirun by ctest over
+// ranks × threads (tests/CMakeLists.txt); each run compares itself with a one-rank run of the
+// same system that every rank makes on its own (Comm::self()).
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <map>
+
+#include "sable/scene/particle_generation.hpp"
+#include "sable/sim/measure.hpp"
+#include "sable/sim/wetting.hpp"
+#include "support/test_system.hpp"
+
+namespace sable {
+namespace {
+
+struct GrainState {
+  Vec3 x, v, w, f;
+  double water = 0.0;
+};
+
+struct Outcome {
+  std::map<std::int64_t, GrainState> grains;                // owned by this rank
+  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<double>> history;  // pairs with an owned grain
+  std::vector<Vec3> wall_force;
+  double balance = 0.0;
+  WaterBudget water;
+  std::int64_t total = 0;
+  HaloStats halo;
+};
+
+// Grains in a box with velocities that carry them across any partition, settling under gravity;
+// wet with water from the grains, so bridges form, break and hand water back.
+System wet_box(const Comm& comm, std::size_t grains, const std::string& normal, const std::string& cohesion) {
+  const double L = 0.02;
+  test::SystemBuilder b({test::glass(), test::steel()}, normal, "spring", cohesion);
+  b.all_pairs([](PairProperties& p) {
+    p.friction = 0.3;
+    p.bridge_volume = 5e-11;
+    p.bridge_water_from_grains = true;
+    p.cohesion_force = 5e-4;
+    p.cohesion_distance = 3e-4;
+  });
+  const auto spheres = generate_spheres(BoxRegion{{0, 0, 0}, {L, L, 1.5 * L}}, {0.8e-3, 1.2e-3}, grains, 7, 1000, "test");
+  for (std::size_t k = 0; k < spheres.size(); ++k) {
+    const double s = (k % 2 == 0) ? 1.0 : -1.0;
+    b.grain(0, spheres[k].radius, spheres[k].position, {0.4 * s, -0.3 * s, -0.2});
+  }
+  b.wall("floor", Plane{{0, 0, 0}, {0, 0, 1}}, 1).wall("x0", Plane{{0, 0, 0}, {1, 0, 0}}, 1);
+  b.wall("x1", Plane{{L, 0, 0}, {-1, 0, 0}}, 1).wall("y0", Plane{{0, 0, 0}, {0, 1, 0}}, 1);
+  b.wall("y1", Plane{{0, L, 0}, {0, -1, 0}}, 1);
+  System sys = b.build();
+  sys.domain_lo = {-1e-3, -1e-3, -1e-3};
+  sys.domain_hi = {L + 1e-3, L + 1e-3, 1.5 * L + 1e-3};
+  for (auto& w : sys.particles.water) w = 2e-11;
+  sys.gravity = {0, 0, -9.81};
+  sys.dt = normal == "hertz" ? 2e-7 : 5e-7;
+  sys.comm = comm;
+  return sys;
+}
+
+Outcome run(System sys, int steps) {
+  Simulation sim(std::move(sys), 4e-5);
+  sim.setup();
+  for (int s = 0; s < steps; ++s) sim.step();
+  Outcome o;
+  const auto& sy = sim.system();
+  const auto& p = sy.particles;
+  for (std::size_t i = 0; i < p.owned(); ++i)
+    o.grains[p.id[i]] = {p.position[i], p.velocity[i], p.angular_velocity[i], p.force[i], p.water[i]};
+  const auto& list = sim.neighbors().pairs();
+  for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
+    for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
+      const std::uint32_t j = list.partner[k];
+      if (!p.is_owned(i) && !p.is_owned(j)) continue;
+      std::vector<double> h(list.state(k), list.state(k) + list.width);
+      if (p.id[i] > p.id[j]) sy.laws.flip_pair_state(h.data());
+      o.history[{std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])}] = h;
+    }
+  for (const auto& w : sy.walls) o.wall_force.push_back(w.force);
+  o.balance = measure(sy, sim.neighbors()).energy.balance();
+  o.water = water_budget(sy, sim.neighbors());
+  o.total = sy.comm.sum(static_cast<std::int64_t>(p.owned()));
+  o.halo = sim.halo().stats();
+  return o;
+}
+
+bool same(const Vec3& a, const Vec3& b) { return std::memcmp(&a, &b, sizeof(Vec3)) == 0; }
+bool same(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+
+void expect_same_as_one_rank(const Outcome& one, const Outcome& many, const Comm& world) {
+  std::int64_t mismatches = 0;
+  for (const auto& [id, g] : many.grains) {
+    const auto it = one.grains.find(id);
+    if (it == one.grains.end() || !same(g.x, it->second.x) || !same(g.v, it->second.v) || !same(g.w, it->second.w) ||
+        !same(g.f, it->second.f) || !same(g.water, it->second.water))
+      ++mismatches;
+  }
+  for (const auto& [key, h] : many.history) {
+    const auto it = one.history.find(key);
+    if (it == one.history.end() || std::memcmp(h.data(), it->second.data(), h.size() * sizeof(double)) != 0)
+      ++mismatches;
+  }
+  EXPECT_EQ(world.sum(mismatches), 0) << "grains or contacts differ from the one-rank run";
+  EXPECT_EQ(many.total, static_cast<std::int64_t>(one.grains.size())) << "every grain owned by exactly one rank";
+  ASSERT_EQ(many.wall_force.size(), one.wall_force.size());
+  for (std::size_t w = 0; w < many.wall_force.size(); ++w) EXPECT_TRUE(same(many.wall_force[w], one.wall_force[w]));
+  EXPECT_TRUE(same(many.balance, one.balance));
+  EXPECT_TRUE(same(many.water.total(), one.water.total()));
+  EXPECT_EQ(many.water.bridges, one.water.bridges);
+}
+
+TEST(RankDeterminism, WetGrainsMigratingAcrossRanksGiveTheBitsOfOneRank) {
+  const Comm world = Comm::world();
+  const Outcome one = run(wet_box(Comm::self(), 1200, "linear", "capillary"), 8000);
+  const Outcome many = run(wet_box(world, 1200, "linear", "capillary"), 8000);
+  expect_same_as_one_rank(one, many, world);
+  EXPECT_GT(one.water.bridges, 50) << "bridges must exist for the test to mean anything";
+  if (world.size() > 1) {
+    EXPECT_GT(many.halo.migrated, 0) << "grains must change rank during the run";
+    EXPECT_GT(many.halo.ghost_fraction, 0.0);
+  }
+}
+
+TEST(RankDeterminism, HertzWithLinearCohesionGivesTheBitsOfOneRank) {
+  const Comm world = Comm::world();
+  const Outcome one = run(wet_box(Comm::self(), 800, "hertz", "linear"), 1200);
+  const Outcome many = run(wet_box(world, 800, "hertz", "linear"), 1200);
+  expect_same_as_one_rank(one, many, world);
+}
+
+// Three grains on four ranks: at least one rank owns nothing, and still takes part.
+TEST(RankDeterminism, RanksWithoutParticlesTakePart) {
+  const Comm world = Comm::world();
+  auto box = [](const Comm& c) {
+    test::SystemBuilder b({test::glass()}, "linear", "spring", "none");
+    b.grain(0, 1e-3, {0.002, 0.002, 0.004}, {0.1, 0, 0}).grain(0, 1e-3, {0.0042, 0.002, 0.004}).grain(0, 1e-3, {0.015, 0.015, 0.002});
+    b.cube_walls(0.02, 0);
+    System s = b.build();
+    s.gravity = {0, 0, -9.81};
+    s.comm = c;
+    return s;
+  };
+  const Outcome one = run(box(Comm::self()), 3000);
+  const Outcome many = run(box(world), 3000);
+  expect_same_as_one_rank(one, many, world);
+  EXPECT_EQ(many.total, 3);
+}
+
+}  // namespace
+}  // namespace sable
