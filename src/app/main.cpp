@@ -55,11 +55,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("sable ") + SABLE_VERSION);
   app.require_subcommand(1);
 
-  std::string scene_file, out_dir;
+  std::string scene_file, out_dir, restart;
   std::vector<std::string> sets;
   bool allow_unstable = false, no_progress = false;
   auto* run = app.add_subcommand("run", "run a scene file");
-  run->add_option("scene", scene_file, "scene file (YAML)")->required();
+  run->add_option("scene", scene_file, "scene file (YAML); with --restart optional (the snapshot holds its scene)");
+  run->add_option("--restart", restart, "continue the run a snapshot (results/<run>/snapshots/step_*.h5) was taken of");
   run->add_option("--set", sets, "override a key of the scene: key.path=value (repeatable)");
   run->add_option("--out", out_dir, "results folder (must be new or empty; default results/<name>[-N])");
   run->add_flag("--allow-unstable-dt", allow_unstable, "run even if the time step exceeds the stable limit");
@@ -75,6 +76,21 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
+    if (run->parsed() && !restart.empty()) {
+      if (!sets.empty()) throw sable::InputError("--set cannot change a run being continued from a snapshot");
+      sable::RunOptions opt;
+      opt.out_dir = out_dir;
+      opt.allow_unstable_dt = allow_unstable;
+      opt.progress_bar = !no_progress && isatty(STDERR_FILENO);
+      const auto s = sable::resume_run(restart, scene_file, opt);
+      if (sable::Comm::world().root()) {
+        std::printf("done: %lld more steps in %.2f s, %.3g particle-steps/s\n", static_cast<long long>(s.steps),
+                    s.wall_seconds, s.particle_steps_per_second);
+        std::printf("results: %s (series.csv from the restart on, snapshots/, scene.yaml)\n", s.out_dir.c_str());
+      }
+      return 0;
+    }
+    if (scene_file.empty()) throw sable::InputError("run: give a scene file (or --restart SNAPSHOT)");
     if (sable::scene_has_key(scene_file, "direct_shear")) {
       const sable::DirectShearScene ds = sable::load_direct_shear(scene_file, sets);
       if (sable::Comm::world().size() > 1 && run->parsed())
@@ -101,9 +117,11 @@ int main(int argc, char** argv) {
     opt.allow_unstable_dt = allow_unstable;
     opt.progress_bar = !no_progress && isatty(STDERR_FILENO);
     const auto s = sable::run_scene(scene, opt);
-    std::printf("done: %lld steps in %.2f s, %.3g particle-steps/s, %zu grains\n", static_cast<long long>(s.steps),
-                s.wall_seconds, s.particle_steps_per_second, scene.system.particles.size());
-    std::printf("results: %s (series.csv, snapshots/, scene.yaml)\n", s.out_dir.c_str());
+    if (sable::Comm::world().root()) {
+      std::printf("done: %lld steps in %.2f s, %.3g particle-steps/s, %zu grains\n", static_cast<long long>(s.steps),
+                  s.wall_seconds, s.particle_steps_per_second, scene.system.particles.size());
+      std::printf("results: %s (series.csv, snapshots/, scene.yaml, snapshots.xdmf)\n", s.out_dir.c_str());
+    }
     return 0;
   } catch (const sable::InputError& e) {
     // Input is read the same way on every rank: one report is enough.

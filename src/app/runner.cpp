@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "sable/app/progress.hpp"
+#include "sable/core/error.hpp"
+#include "sable/io/checkpoint.hpp"
 #include "sable/io/output_dir.hpp"
 #include "sable/io/series_writer.hpp"
 #include "sable/io/snapshot.hpp"
@@ -52,7 +54,7 @@ std::vector<Column> series_columns(const System& sys) {
       {"dissipated_damping", "J"}, {"dissipated_friction", "J"}, {"work_cohesion", "J"}, {"work_walls", "J"},
       {"energy_balance", "J"}, {"contacts", "-"}, {"wall_contacts", "-"}, {"cohesive_pairs", "-"},
       {"coordination", "-"}, {"mean_normal_force", "N"}, {"max_cohesion_force", "N"}, {"max_overlap_ratio", "-"},
-      {"max_speed", "m/s"}};
+      {"max_speed", "m/s"}, {"rank_imbalance", "-"}, {"ghost_fraction", "-"}};
   for (const auto& w : sys.walls) {
     for (const char* a : {"x", "y", "z"}) c.push_back({w.name + "_force_" + a, "N"});
     for (const char* a : {"x", "y", "z"}) c.push_back({w.name + "_displacement_" + a, "m"});
@@ -60,7 +62,7 @@ std::vector<Column> series_columns(const System& sys) {
   return c;
 }
 
-std::vector<double> series_row(const System& sys, std::size_t stage, const Measurement& m) {
+std::vector<double> series_row(const System& sys, std::size_t stage, const Measurement& m, const HaloStats& halo) {
   const auto& e = m.energy;
   const auto& c = m.contacts;
   std::vector<double> r = {static_cast<double>(sys.step), sys.time, static_cast<double>(stage),
@@ -68,7 +70,7 @@ std::vector<double> series_row(const System& sys, std::size_t stage, const Measu
                            e.dissipated_damping, e.dissipated_friction, e.work_cohesion, e.work_walls, e.balance(),
                            static_cast<double>(c.pair_contacts), static_cast<double>(c.wall_contacts),
                            static_cast<double>(c.cohesive_pairs), c.coordination(), c.mean_normal_force,
-                           c.max_cohesion_force, c.max_overlap_ratio, m.max_speed};
+                           c.max_cohesion_force, c.max_overlap_ratio, m.max_speed, halo.imbalance, halo.ghost_fraction};
   for (const auto& w : sys.walls) {
     for (int a = 0; a < 3; ++a) r.push_back(w.force[a]);
     for (int a = 0; a < 3; ++a) r.push_back(w.displacement[a]);
@@ -76,25 +78,58 @@ std::vector<double> series_row(const System& sys, std::size_t stage, const Measu
   return r;
 }
 
-}  // namespace
 
-RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
-  Simulation sim(scene.system, scene.skin);
-  return run_stages(scene, sim, opt);
+// The results folder, chosen on rank 0 (it must be new or empty) and the same for every rank.
+std::string shared_output_dir(const Comm& comm, const std::string& wanted, const std::string& scene_name) {
+  std::string dir, error;
+  if (comm.root()) {
+    try {
+      dir = prepare_output_dir(wanted, scene_name);
+      std::filesystem::create_directories(dir + "/snapshots");
+    } catch (const InputError& e) {
+      error = e.what();
+    }
+  }
+  comm.broadcast(dir, 0);
+  comm.broadcast(error, 0);
+  if (!error.empty()) throw InputError(error);
+  return dir;
 }
 
-RunSummary run_stages(const Scene& scene, Simulation& sim, const RunOptions& opt) {
+// Snapshots of the run so far, for the XDMF time series.
+struct SnapshotLog {
+  std::vector<std::string> files;
+  std::vector<double> times;
+  std::vector<std::int64_t> grains;
+};
+
+void snapshot(const std::string& dir, const Scene& scene, Simulation& sim, const RunPosition& at, SnapshotLog& log) {
+  auto t = sim.timer().time(Phase::output);
+  const System& sys = sim.system();
+  const std::string path = snapshot_path(dir, sys.step);
+  write_snapshot(path, sys, sim.neighbors(), scene.text, at);
+  log.files.push_back(std::filesystem::relative(path, dir).string());
+  log.times.push_back(sys.time);
+  log.grains.push_back(sys.comm.sum(static_cast<std::int64_t>(sys.particles.owned())));
+  if (sys.comm.root()) write_xdmf(dir, log.files, log.times, log.grains);
+}
+
+// From the start (resuming false) or from a restored state whose stage settings are applied.
+RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, const RunPosition& start, bool resuming) {
   check_time_step(scene, opt.allow_unstable_dt);
+  System& sys = sim.system();
+  const Comm comm = sys.comm;
   RunSummary summary;
   std::unique_ptr<SeriesWriter> series;
   if (opt.write_outputs) {
-    summary.out_dir = prepare_output_dir(opt.out_dir, scene.name);
-    std::filesystem::create_directories(summary.out_dir + "/snapshots");
-    write_file_atomically(summary.out_dir + "/scene.yaml", scene.text);
-    std::fprintf(stderr, "[sable] results go to %s\n", summary.out_dir.c_str());
+    summary.out_dir = shared_output_dir(comm, opt.out_dir, scene.name);
+    if (comm.root()) {
+      write_file_atomically(summary.out_dir + "/scene.yaml", scene.text);
+      std::fprintf(stderr, "[sable] results go to %s\n", summary.out_dir.c_str());
+      series = std::make_unique<SeriesWriter>(summary.out_dir + "/series.csv", series_columns(sys));
+    }
   }
-  System& sys = sim.system();
-  if (opt.write_outputs) series = std::make_unique<SeriesWriter>(summary.out_dir + "/series.csv", series_columns(sys));
+  const bool root = comm.root();
 
   std::int64_t total_steps = 0;
   std::vector<std::int64_t> stage_steps;
@@ -102,21 +137,29 @@ RunSummary run_stages(const Scene& scene, Simulation& sim, const RunOptions& opt
     stage_steps.push_back(std::max<std::int64_t>(1, std::llround(st.stop.duration / sys.dt)));
     total_steps += stage_steps.back();
   }
-  Progress progress(opt.progress_bar);
+  for (std::int64_t k = 0; k < start.stage; ++k) total_steps -= stage_steps[static_cast<std::size_t>(k)];
+  total_steps -= start.stage_step;
+  Progress progress(opt.progress_bar && root);
+  SnapshotLog log;
   const auto t0 = std::chrono::steady_clock::now();
-  apply_stage(scene, 0, sim);
-  sim.setup();
+  const auto first_stage = static_cast<std::size_t>(start.stage);
   std::int64_t done = 0;
-  for (std::size_t k = 0; k < scene.stages.size(); ++k) {
-    if (k > 0) apply_stage(scene, k, sim);
+  for (std::size_t k = first_stage; k < scene.stages.size(); ++k) {
+    const bool resumed_stage = resuming && k == first_stage;
+    if (!resumed_stage) {
+      apply_stage(scene, k, sim);
+      if (k == 0) sim.setup();
+    }
     const Stage& st = scene.stages[k];
     const std::string label = "stage " + std::to_string(k + 1) + "/" + std::to_string(scene.stages.size()) + " " + st.name;
-    for (std::int64_t s = 0; s < stage_steps[k]; ++s) {
+    const std::int64_t first_step = resumed_stage ? start.stage_step : 0;
+    for (std::int64_t s = first_step; s < stage_steps[k]; ++s) {
       sim.step();
       ++done;
-      const bool series_due = series && sys.step % scene.output.series_every == 0;
+      const bool series_due = opt.write_outputs && sys.step % scene.output.series_every == 0;
       const bool check_due = (st.stop.kinetic_energy_below || st.stop.max_speed_below) && (s + 1) % st.stop.check_every == 0;
       const bool progress_due = sys.step % 200 == 0;
+      const RunPosition here{static_cast<std::int64_t>(k), s + 1, sim.stage_start()};
       if (series_due || check_due || progress_due) {
         Measurement m;
         {
@@ -126,13 +169,13 @@ RunSummary run_stages(const Scene& scene, Simulation& sim, const RunOptions& opt
         if (!std::isfinite(m.energy.kinetic()))
           throw RunError("non-finite kinetic energy at step " + std::to_string(sys.step) + " (time " +
                          std::to_string(sys.time) + " s): the run diverged; lower the time step");
-        if (series_due) {
+        if (series_due && series) {
           auto t = sim.timer().time(Phase::output);
-          series->row(series_row(sys, k, m));
+          series->row(series_row(sys, k, m, sim.halo().stats()));
         }
         char fig[160];
         std::snprintf(fig, sizeof fig, "t=%.4g s KE=%.3g J Z=%.2f", sys.time, m.energy.kinetic(), m.contacts.coordination());
-        progress.update(static_cast<double>(done) / static_cast<double>(total_steps), label, fig);
+        if (root) progress.update(static_cast<double>(done) / static_cast<double>(total_steps), label, fig);
         if (check_due) {
           const bool ke_ok = !st.stop.kinetic_energy_below || m.energy.kinetic() < *st.stop.kinetic_energy_below;
           const bool v_ok = !st.stop.max_speed_below || m.max_speed < *st.stop.max_speed_below;
@@ -142,24 +185,64 @@ RunSummary run_stages(const Scene& scene, Simulation& sim, const RunOptions& opt
           }
         }
       }
-      if (opt.write_outputs && scene.output.snapshot_every > 0 && sys.step % scene.output.snapshot_every == 0) {
-        auto t = sim.timer().time(Phase::output);
-        write_snapshot(snapshot_path(summary.out_dir, sys.step), sys, sim.neighbors(), scene.text);
-      }
+      if (opt.write_outputs && scene.output.snapshot_every > 0 && sys.step % scene.output.snapshot_every == 0)
+        snapshot(summary.out_dir, scene, sim, here, log);
     }
     if (opt.write_outputs) {
-      auto t = sim.timer().time(Phase::output);
-      write_snapshot(snapshot_path(summary.out_dir, sys.step), sys, sim.neighbors(), scene.text);
-      if (series && sys.step % scene.output.series_every != 0) series->row(series_row(sys, k, measure(sys, sim.neighbors())));
+      // The end of a stage: the next one starts from here.
+      const RunPosition next{static_cast<std::int64_t>(k + 1), 0, sys.time};
+      if (log.files.empty() || log.files.back() != std::filesystem::relative(snapshot_path(summary.out_dir, sys.step), summary.out_dir).string())
+        snapshot(summary.out_dir, scene, sim, next, log);
+      const Measurement m = measure(sys, sim.neighbors());
+      if (series && sys.step % scene.output.series_every != 0) series->row(series_row(sys, k, m, sim.halo().stats()));
     }
   }
-  progress.finish();
+  if (root) progress.finish();
   summary.steps = done;
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  summary.particle_steps_per_second =
-      static_cast<double>(sys.particles.owned()) * static_cast<double>(done) / summary.wall_seconds;
+  const auto grains = comm.sum(static_cast<std::int64_t>(sys.particles.owned()));
+  summary.particle_steps_per_second = static_cast<double>(grains) * static_cast<double>(done) / summary.wall_seconds;
   summary.final_state = measure(sys, sim.neighbors());
   return summary;
+}
+
+}  // namespace
+
+RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
+  Simulation sim(scene.system, scene.skin, Distribution::replicated, scene.parallel);
+  return run_stages(scene, sim, opt);
+}
+
+RunSummary run_stages(const Scene& scene, Simulation& sim, const RunOptions& opt) { return run_from(scene, sim, opt, {}, false); }
+
+RunSummary resume_run(const std::string& snapshot_file, const std::string& scene_file, const RunOptions& opt) {
+  const Comm comm = Comm::world();
+  Checkpoint cp = read_checkpoint(snapshot_file, comm);
+  Scene scene = load_scene_text(cp.scene_text, snapshot_file + ":scene");
+  if (!scene_file.empty() && read_scene_file(scene_file) != cp.scene_text &&
+      load_scene(scene_file).text != cp.scene_text)
+    throw InputError("--restart " + snapshot_file + ": the snapshot was run with another scene than " + scene_file +
+                     " (compare its 'scene' attribute); give no scene to continue with the snapshot's own");
+  if (cp.at.stage >= static_cast<std::int64_t>(scene.stages.size()))
+    throw InputError("--restart " + snapshot_file + ": the run it was taken of had finished (stage " +
+                     std::to_string(cp.at.stage) + " of " + std::to_string(scene.stages.size()) + "); nothing to continue");
+  System sys = scene.system;
+  // The stage's settings first (interactions, wall motions, gravity), then the saved state over them.
+  restore_checkpoint(cp, sys);
+  const std::vector<WallState> walls = cp.walls;
+  Simulation sim(std::move(sys), scene.skin, Distribution::partitioned, scene.parallel);
+  apply_stage(scene, static_cast<std::size_t>(cp.at.stage), sim);
+  // Inside a stage the walls keep their saved velocities; a stage starting now starts them as
+  // apply_stage does (a load-controlled wall from rest).
+  if (cp.at.stage_step > 0)
+    for (std::size_t k = 0; k < walls.size(); ++k) sim.system().walls[k].velocity = walls[k].velocity;
+  sim.set_stage_start(cp.at.stage_start);
+  sim.resume(std::move(cp.history));
+  if (comm.root())
+    std::fprintf(stderr, "[sable] continuing %s from step %lld (stage %lld, %lld steps into it)\n", snapshot_file.c_str(),
+                 static_cast<long long>(cp.step), static_cast<long long>(cp.at.stage) + 1,
+                 static_cast<long long>(cp.at.stage_step));
+  return run_from(scene, sim, opt, cp.at, true);
 }
 
 }  // namespace sable

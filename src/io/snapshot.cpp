@@ -2,13 +2,18 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <type_traits>
 
-#include "sable/io/hdf5_handle.hpp"
+#include "sable/io/output_dir.hpp"
+#include "sable/io/parallel_h5.hpp"
 #include "sable/sim/contact_probe.hpp"
 
 namespace sable {
 
 namespace {
+
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 is written as three doubles");
 
 void push(std::vector<double>& v, const Vec3& x) {
   v.push_back(x.x);
@@ -16,10 +21,19 @@ void push(std::vector<double>& v, const Vec3& x) {
   v.push_back(x.z);
 }
 
+// One field's owned rows; Vec3 as three columns.
+template <class T>
+void write_field(hid_t g, const std::string& name, const std::vector<T>& field, std::size_t n, const Comm& comm) {
+  if constexpr (std::is_same_v<T, Vec3>)
+    h5::write_rows<double>(g, name, reinterpret_cast<const double*>(field.data()), n, 3, comm);
+  else
+    h5::write_rows<T>(g, name, field.data(), n, 1, comm);
+}
+
 struct ContactColumns {
-  std::vector<long long> a, b;
+  std::vector<std::int64_t> a, b;
   std::vector<double> normal, fn, ft, fcoh, overlap, history;
-  void add(long long ia, long long ib, const ContactView& v) {
+  void add(std::int64_t ia, std::int64_t ib, const ContactView& v) {
     const PairOutcome& o = *v.outcome;
     a.push_back(ia);
     b.push_back(ib);
@@ -30,19 +44,56 @@ struct ContactColumns {
     overlap.push_back(o.g.overlap());
     history.insert(history.end(), v.history, v.history + v.history_width);
   }
-  void write(hid_t file, const std::string& group, const char* a_name, const char* b_name, int width) {
+  void write(hid_t file, const std::string& group, const char* a_name, const char* b_name, int width, const Comm& comm) {
     h5::Handle g = h5::create_group(file, group);
-    h5::write_int64(g.get(), a_name, a, 1);
-    h5::write_int64(g.get(), b_name, b, 1);
-    h5::write_doubles(g.get(), "normal", normal, 3);
-    h5::write_doubles(g.get(), "normal_force", fn, 1);
-    h5::write_doubles(g.get(), "tangential_force", ft, 3);
-    h5::write_doubles(g.get(), "cohesion_force", fcoh, 1);
-    h5::write_doubles(g.get(), "overlap", overlap, 1);
-    if (width > 0) h5::write_doubles(g.get(), "history", history, static_cast<std::size_t>(width));
+    const std::size_t n = a.size();
+    h5::write_rows(g.get(), a_name, a.data(), n, 1, comm);
+    h5::write_rows(g.get(), b_name, b.data(), n, 1, comm);
+    h5::write_rows(g.get(), "normal", normal.data(), n, 3, comm);
+    h5::write_rows(g.get(), "normal_force", fn.data(), n, 1, comm);
+    h5::write_rows(g.get(), "tangential_force", ft.data(), n, 3, comm);
+    h5::write_rows(g.get(), "cohesion_force", fcoh.data(), n, 1, comm);
+    h5::write_rows(g.get(), "overlap", overlap.data(), n, 1, comm);
+    if (width > 0) h5::write_rows(g.get(), "history", history.data(), n, static_cast<std::size_t>(width), comm);
     h5::write_attribute(g.get(), "history_width", static_cast<long long>(width));
   }
 };
+
+// The active history entries this rank counts (each pair once over the ranks), by global ids.
+void write_history(hid_t file, const System& sys, const NeighborSearch& nb) {
+  const auto& p = sys.particles;
+  h5::Handle g = h5::create_group(file, "history");
+  auto one = [&](const PairList& list, bool walls) {
+    std::vector<std::int64_t> a, b;
+    std::vector<double> state;
+    std::vector<double> s(static_cast<std::size_t>(list.width));
+    if (list.width > 0) {
+      for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
+        for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
+          const std::uint32_t j = list.partner[k];
+          if (!is_active(list.state(k), list.width)) continue;
+          if (walls ? !p.is_owned(i) : !p.counts_pair(i, j)) continue;
+          std::copy_n(list.state(k), list.width, s.begin());
+          if (walls) {
+            a.push_back(p.id[i]);
+            b.push_back(j);
+          } else {
+            if (p.id[i] > p.id[j]) sys.laws.flip_pair_state(s.data());
+            a.push_back(std::min(p.id[i], p.id[j]));
+            b.push_back(std::max(p.id[i], p.id[j]));
+          }
+          state.insert(state.end(), s.begin(), s.end());
+        }
+    }
+    h5::Handle sub = h5::create_group(g.get(), walls ? "walls" : "pairs");
+    h5::write_rows(sub.get(), walls ? "particle" : "a", a.data(), a.size(), 1, sys.comm);
+    h5::write_rows(sub.get(), walls ? "wall" : "b", b.data(), b.size(), 1, sys.comm);
+    h5::write_rows(sub.get(), "state", state.data(), a.size(), static_cast<std::size_t>(std::max(1, list.width)), sys.comm);
+    h5::write_attribute(sub.get(), "width", static_cast<long long>(list.width));
+  };
+  one(nb.pairs(), false);
+  one(nb.walls(), true);
+}
 
 }  // namespace
 
@@ -52,45 +103,32 @@ std::string snapshot_path(const std::string& run_dir, std::int64_t step) {
   return run_dir + buf;
 }
 
-void write_snapshot(const std::string& path, const System& sys, const NeighborSearch& nb, const std::string& scene_text) {
+void write_snapshot(const std::string& path, const System& sys, const NeighborSearch& nb, const std::string& scene_text,
+                    const RunPosition& at) {
+  const Comm& comm = sys.comm;
   const std::string tmp = path + ".tmp";
   {
-    h5::Handle file = h5::create_file(tmp);
+    h5::Handle file = h5::create_parallel_file(tmp, comm);
     const hid_t f = file.get();
+    const auto& p = sys.particles;
+    const std::size_t n = p.owned();
+    h5::write_attribute(f, "format", std::string(kSnapshotFormat));
+    h5::write_attribute(f, "version", std::string(SABLE_VERSION));
     h5::write_attribute(f, "step", static_cast<long long>(sys.step));
     h5::write_attribute(f, "time", sys.time);
     h5::write_attribute(f, "dt", sys.dt);
-    h5::write_attribute(f, "version", std::string(SABLE_VERSION));
-    h5::write_attribute(f, "format", std::string("sable-snapshot-1"));
     h5::write_attribute(f, "scene", scene_text);
     h5::write_attribute(f, "laws", sys.law_names.normal + "/" + sys.law_names.tangential + "/" + sys.law_names.cohesion);
-
-    const auto& p = sys.particles;
-    const std::size_t n = p.owned();
+    h5::write_attribute(f, "stage", static_cast<long long>(at.stage));
+    h5::write_attribute(f, "stage_step", static_cast<long long>(at.stage_step));
+    h5::write_attribute(f, "stage_start", at.stage_start);
+    h5::write_attribute(f, "grains", static_cast<long long>(comm.sum(static_cast<std::int64_t>(n))));
+    h5::write_attribute(f, "ranks", static_cast<long long>(comm.size()));
     {
       h5::Handle g = h5::create_group(f, "particles");
-      std::vector<long long> id(n), mat(n);
-      std::vector<double> r(n), water(n), x, v, w, force, torque;
-      for (std::size_t i = 0; i < n; ++i) {
-        id[i] = p.id[i];
-        mat[i] = p.material[i];
-        r[i] = p.radius[i];
-        water[i] = p.water[i];
-        push(x, p.position[i]);
-        push(v, p.velocity[i]);
-        push(w, p.angular_velocity[i]);
-        push(force, p.force[i]);
-        push(torque, p.torque[i]);
-      }
-      h5::write_int64(g.get(), "id", id, 1);
-      h5::write_int64(g.get(), "material", mat, 1);
-      h5::write_doubles(g.get(), "radius", r, 1);
-      h5::write_doubles(g.get(), "position", x, 3);
-      h5::write_doubles(g.get(), "velocity", v, 3);
-      h5::write_doubles(g.get(), "angular_velocity", w, 3);
-      h5::write_doubles(g.get(), "force", force, 3);
-      h5::write_doubles(g.get(), "torque", torque, 3);
-      h5::write_doubles(g.get(), "water", water, 1);
+      p.for_each_field([&](const FieldInfo& info, const auto& field) {
+        if (info.saved) write_field(g.get(), std::string(info.name), field, n, comm);
+      });
     }
     ContactColumns pairs, walls;
     for_each_contact(sys, nb, [&](const ContactView& c) {
@@ -99,29 +137,68 @@ void write_snapshot(const std::string& path, const System& sys, const NeighborSe
       else
         pairs.add(p.id[c.i], p.id[c.j], c);
     });
-    pairs.write(f, "contacts", "i", "j", nb.pairs().width);
-    walls.write(f, "wall_contacts", "particle", "wall", nb.walls().width);
+    pairs.write(f, "contacts", "i", "j", nb.pairs().width, comm);
+    walls.write(f, "wall_contacts", "particle", "wall", nb.walls().width, comm);
+    write_history(f, sys, nb);
     {
+      // Walls are the same on every rank: rank 0 writes them.
       h5::Handle g = h5::create_group(f, "walls");
-      std::vector<double> disp, vel, force, torque, work;
+      std::vector<double> disp, vel, force, torque, work, shift;
       std::string names;
       for (const auto& w : sys.walls) {
         push(disp, w.displacement);
         push(vel, w.velocity);
         push(force, w.force);
         push(torque, w.torque);
+        push(shift, w.shift_at_build);
         work.push_back(w.work);
         names += (names.empty() ? "" : ",") + w.name;
       }
-      h5::write_doubles(g.get(), "displacement", disp, 3);
-      h5::write_doubles(g.get(), "velocity", vel, 3);
-      h5::write_doubles(g.get(), "force", force, 3);
-      h5::write_doubles(g.get(), "torque", torque, 3);
-      h5::write_doubles(g.get(), "work", work, 1);
+      const std::size_t rows = comm.root() ? sys.walls.size() : 0;
+      h5::write_rows(g.get(), "displacement", disp.data(), rows, 3, comm);
+      h5::write_rows(g.get(), "velocity", vel.data(), rows, 3, comm);
+      h5::write_rows(g.get(), "force", force.data(), rows, 3, comm);
+      h5::write_rows(g.get(), "torque", torque.data(), rows, 3, comm);
+      h5::write_rows(g.get(), "shift_at_build", shift.data(), rows, 3, comm);
+      h5::write_rows(g.get(), "work", work.data(), rows, 1, comm);
       h5::write_attribute(g.get(), "names", names);
     }
   }
-  std::filesystem::rename(tmp, path);
+  // The file is complete on disk once every rank has closed it.
+  comm.barrier();
+  if (comm.root()) std::filesystem::rename(tmp, path);
+  comm.barrier();
+}
+
+void write_xdmf(const std::string& run_dir, const std::vector<std::string>& snapshots, const std::vector<double>& times,
+                const std::vector<std::int64_t>& grains) {
+  std::string x = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+                  "  <Grid Name=\"grains\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  char buf[512];
+  for (std::size_t k = 0; k < snapshots.size(); ++k) {
+    const long long n = grains[k];
+    const std::string& f = snapshots[k];
+    std::snprintf(buf, sizeof buf, "   <Grid Name=\"step\" GridType=\"Uniform\">\n    <Time Value=\"%.17g\"/>\n"
+                  "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%lld\"/>\n", times[k], n);
+    x += buf;
+    std::snprintf(buf, sizeof buf, "    <Geometry GeometryType=\"XYZ\">\n     <DataItem Dimensions=\"%lld 3\" "
+                  "NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/particles/position</DataItem>\n    </Geometry>\n", n, f.c_str());
+    x += buf;
+    const char* fields[][3] = {{"radius", "Scalar", ""}, {"velocity", "Vector", " 3"}, {"angular_velocity", "Vector", " 3"},
+                               {"force", "Vector", " 3"}};
+    for (const auto& a : fields) {
+      std::snprintf(buf, sizeof buf, "    <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"Node\">\n     <DataItem "
+                    "Dimensions=\"%lld%s\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/particles/%s</DataItem>\n"
+                    "    </Attribute>\n", a[0], a[1], n, a[2], f.c_str(), a[0]);
+      x += buf;
+    }
+    std::snprintf(buf, sizeof buf, "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">\n     <DataItem "
+                  "Dimensions=\"%lld\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">%s:/particles/id</DataItem>\n"
+                  "    </Attribute>\n   </Grid>\n", n, f.c_str());
+    x += buf;
+  }
+  x += "  </Grid>\n </Domain>\n</Xdmf>\n";
+  write_file_atomically(run_dir + "/snapshots.xdmf", x);
 }
 
 }  // namespace sable

@@ -316,10 +316,10 @@ Scene load_scene_text(const std::string& text, const std::string& file, const st
   YamlNode root(tree, "", fname);
   if (section)
     root.allow_keys({"name", "domain", "gravity", "time_step", "skin", "materials", "laws", "interactions",
-                     "particles", "walls", "output", section->key.c_str()});
+                     "particles", "walls", "output", "parallel", section->key.c_str()});
   else
     root.allow_keys({"name", "domain", "gravity", "time_step", "skin", "materials", "laws", "interactions",
-                     "particles", "walls", "stages", "output"});
+                     "particles", "walls", "stages", "output", "parallel"});
   System& sys = scene.system;
   scene.name = root.string("name", "scene");
 
@@ -423,6 +423,12 @@ Scene load_scene_text(const std::string& text, const std::string& file, const st
     scene.stages.push_back(std::move(st));
   }
 
+  if (auto par = root.find("parallel")) {
+    par->allow_keys({"rebalance_threshold"});
+    // Repartitioning costs a migration of many grains: not for small gains (docs/scene-reference.md).
+    scene.parallel.rebalance_threshold =
+        par->number("rebalance_threshold", scene.parallel.rebalance_threshold, Range{1.0, std::numeric_limits<double>::infinity(), false, false});
+  }
   if (auto out = root.find("output")) {
     out->allow_keys({"series_every", "snapshot_every"});
     scene.output.series_every = out->integer("series_every", scene.output.series_every, 1, std::int64_t{1} << 40);

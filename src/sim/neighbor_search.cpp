@@ -113,7 +113,7 @@ void NeighborSearch::sort_owned(System& sys) const {
   p.permute(order);
 }
 
-void NeighborSearch::build_lists(System& sys, const HistoryArchives& history) {
+void NeighborSearch::build_lists(System& sys, const HistoryArchives& history, bool keep_build_positions) {
   auto& p = sys.particles;
   const HistoryArchive& old_pairs = history.pairs;
   const HistoryArchive& old_walls = history.walls;
@@ -151,9 +151,10 @@ void NeighborSearch::build_lists(System& sys, const HistoryArchives& history) {
         if (const double* s = old_walls.find({p.id[i], walls_.partner[k]})) std::copy_n(s, walls_.width, walls_.state(k));
   }
 
+  ++rebuilds_;
+  if (keep_build_positions) return;
   for (std::size_t i = 0; i < n; ++i) p.position_at_build[i] = p.position[i];
   for (auto& w : sys.walls) w.shift_at_build = w.displacement;
-  ++rebuilds_;
 }
 
 }  // namespace sable

@@ -37,7 +37,7 @@ void Simulation::forces() {
   apply_water_change(sys_);
 }
 
-void Simulation::rebuild(HistoryArchives history) {
+void Simulation::rebuild(HistoryArchives history, bool at_build_positions) {
   {
     auto t = timer_.time(Phase::neighbor);
     nb_.check_domain(sys_);
@@ -56,7 +56,20 @@ void Simulation::rebuild(HistoryArchives history) {
     halo_.build_ghosts(sys_);
   }
   auto t = timer_.time(Phase::neighbor);
-  nb_.build_lists(sys_, history);
+  nb_.build_lists(sys_, history, at_build_positions);
+}
+
+void Simulation::resume(HistoryArchives history) {
+  // Grains and walls go where they were at the last rebuild for the binning and the lists, then
+  // back to where they are; position_at_build travels with each grain through the migration.
+  auto& p = sys_.particles;
+  auto swap_positions = [this, &p] {
+    for (std::size_t i = 0; i < p.size(); ++i) std::swap(p.position[i], p.position_at_build[i]);
+    for (auto& w : sys_.walls) std::swap(w.displacement, w.shift_at_build);
+  };
+  swap_positions();
+  rebuild(std::move(history), true);
+  swap_positions();
 }
 
 void Simulation::setup() {

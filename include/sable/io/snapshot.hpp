@@ -1,23 +1,42 @@
-// HDF5 snapshots of the full state, in the layout of docs/output-format.md:
-//   /particles/{id, material, radius, position, velocity, angular_velocity, force, torque, water}
+// HDF5 snapshots of the full state, written by all ranks into one file (docs/output-format.md):
+//   /particles/<field>     every saved field of ParticleStore (id, material, radius, position, ...)
 //   /contacts/{i, j, normal, normal_force, tangential_force, cohesion_force, overlap, history}
 //   /wall_contacts/{particle, wall, ...same...}
-//   /walls/{name, displacement, velocity, force, torque}
-//   attributes on /: step, time, dt, version, scene (the scene text), laws.
-// Written under a temporary name and renamed when complete.
+//   /history/pairs/{a, b, state}, /history/walls/{particle, wall, state}: what a restart needs
+//   /walls/{displacement, velocity, force, torque, work, shift_at_build}, attribute names
+//   attributes on /: format, version, step, time, dt, scene (the scene text), laws, stage, ...
+// Rows are stacked in rank order; use /particles/id to identify grains. Written under a
+// temporary name and renamed when complete, so a crash leaves the previous snapshot valid.
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "sable/sim/neighbor_search.hpp"
 #include "sable/sim/system.hpp"
 
 namespace sable {
 
+inline constexpr const char* kSnapshotFormat = "sable-snapshot-2";
+
+// Where a run stands when a snapshot is taken (for a restart).
+struct RunPosition {
+  std::int64_t stage = 0;       // index of the stage being run
+  std::int64_t stage_step = 0;  // steps of that stage done
+  double stage_start = 0.0;     // s, the time the stage started
+};
+
 // The path of the snapshot of a step in a run folder: DIR/snapshots/step_NNNNNNNNNN.h5
 std::string snapshot_path(const std::string& run_dir, std::int64_t step);
 
-void write_snapshot(const std::string& path, const System& sys, const NeighborSearch& nb, const std::string& scene_text);
+// Collective over sys.comm.
+void write_snapshot(const std::string& path, const System& sys, const NeighborSearch& nb, const std::string& scene_text,
+                    const RunPosition& at = {});
+
+// Rewrites DIR/snapshots.xdmf listing the given snapshot files (relative to DIR) as a time series
+// of points with their radius, velocity and id, for ParaView. Rank 0 only.
+void write_xdmf(const std::string& run_dir, const std::vector<std::string>& snapshots, const std::vector<double>& times,
+                const std::vector<std::int64_t>& grains);
 
 }  // namespace sable

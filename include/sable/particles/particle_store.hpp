@@ -25,6 +25,7 @@ struct FieldInfo {
   std::string_view name;
   std::string_view unit;
   GhostCarry ghost;
+  bool saved = true;  // part of the state a snapshot keeps (false: scratch of one force evaluation)
 };
 
 class ParticleStore {
@@ -60,6 +61,11 @@ class ParticleStore {
   std::vector<std::int32_t> contact_count;
   std::vector<std::int32_t> contact_count_next;
 
+  // Every field with its description; the const overload visits the same list read-only.
+  template <class F>
+  void for_each_field(F&& f) const {
+    const_cast<ParticleStore&>(*this).for_each_field([&](const FieldInfo& info, const auto& field) { f(info, field); });
+  }
   template <class F>
   void for_each_field(F&& f) {
     f(FieldInfo{"id", "-", GhostCarry::on_rebuild}, id);
@@ -77,10 +83,10 @@ class ParticleStore {
     f(FieldInfo{"work_tangential", "J", GhostCarry::never}, work_tangential);
     f(FieldInfo{"work_cohesion", "J", GhostCarry::never}, work_cohesion);
     f(FieldInfo{"water", "m3", GhostCarry::every_step}, water);
-    f(FieldInfo{"water_change", "m3", GhostCarry::never}, water_change);
+    f(FieldInfo{"water_change", "m3", GhostCarry::never, false}, water_change);
     f(FieldInfo{"water_created", "m3", GhostCarry::never}, water_created);
     f(FieldInfo{"contact_count", "-", GhostCarry::every_step}, contact_count);
-    f(FieldInfo{"contact_count_next", "-", GhostCarry::never}, contact_count_next);
+    f(FieldInfo{"contact_count_next", "-", GhostCarry::never, false}, contact_count_next);
   }
 
   std::size_t size() const { return id.size(); }  // owned + ghosts

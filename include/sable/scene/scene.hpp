@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sable/scene/particle_generation.hpp"
+#include "sable/sim/simulation.hpp"
 #include "sable/sim/system.hpp"
 
 namespace sable {
@@ -42,6 +43,7 @@ struct Scene {
   double skin = 0.0;          // m
   std::vector<Stage> stages;
   OutputSpec output;
+  ParallelSettings parallel;  // how the ranks share the work (ignored on one rank)
 };
 
 class YamlNode;

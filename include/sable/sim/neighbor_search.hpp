@@ -32,8 +32,10 @@ class NeighborSearch {
   void check_domain(const System& sys) const;
   // Sorts the owned particles by (cell, id).
   void sort_owned(System& sys) const;
-  // Bins owned particles and ghosts, builds both lists and restores their history.
-  void build_lists(System& sys, const HistoryArchives& history);
+  // Bins owned particles and ghosts, builds both lists and restores their history. Then the
+  // positions become the positions at build, unless keep_build_positions (a restart, whose
+  // particles already carry theirs).
+  void build_lists(System& sys, const HistoryArchives& history, bool keep_build_positions = false);
 
   const CellGrid& grid() const { return grid_; }
   const CellBinning& bins() const { return bins_; }

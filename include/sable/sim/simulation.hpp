@@ -44,10 +44,14 @@ class Simulation {
 
   // History to restore at setup (a restart); must be given before setup().
   void set_initial_history(HistoryArchives h) { initial_history_ = std::move(h); }
+  // Instead of setup(), for a system restored from a snapshot: rebuilds the lists exactly as they
+  // were at the last rebuild before the snapshot (binning the grains and walls where they were
+  // then) and keeps the saved forces, so that the run continues with the same bits.
+  void resume(HistoryArchives history);
 
  private:
   void forces();
-  void rebuild(HistoryArchives history);
+  void rebuild(HistoryArchives history, bool at_build_positions = false);
 
   System sys_;
   NeighborSearch nb_;
