@@ -51,3 +51,10 @@ foreach(ranks 1 2 3 4)
                          ENVIRONMENT "${SABLE_MPI_ENV};OMP_NUM_THREADS=${threads}" PROCESSORS ${ranks})
   endforeach()
 endforeach()
+foreach(ranks 2 3)
+  add_test(NAME mpi.cli.np${ranks}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/mpi_cli_test.sh $<TARGET_FILE:sable> ${MPIEXEC_EXECUTABLE}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/two_stages.yaml ${ranks})
+  set_tests_properties(mpi.cli.np${ranks} PROPERTIES LABELS "mpi" TIMEOUT 600 PROCESSORS 2
+                       ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+endforeach()

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "sable/app/runner.hpp"
+#include "sable/io/snapshot_compare.hpp"
 #include "sable/parallel/comm.hpp"
 #include "sable/core/error.hpp"
 #include "sable/scene/scene.hpp"
@@ -70,12 +71,28 @@ int main(int argc, char** argv) {
   check->add_option("scene", scene_file, "scene file (YAML)")->required();
   check->add_option("--set", sets, "override a key of the scene: key.path=value (repeatable)");
 
+  std::vector<std::string> compared;
+  auto* compare = app.add_subcommand("compare", "compare two snapshots grain by grain; exit 0 if every saved field has the same bits");
+  compare->add_option("snapshots", compared, "two snapshot files (HDF5)")->required()->expected(2);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   try {
+    if (compare->parsed()) {
+      const auto c = sable::compare_snapshots(compared[0], compared[1]);
+      if (!c.same_grains) {
+        std::printf("different grains: the snapshots do not hold the same ids\n");
+        return 1;
+      }
+      for (const auto& d : c.differences)
+        std::printf("%-20s %zu of %zu grains differ, largest difference %.3g\n", d.field.c_str(), d.grains_differing,
+                    c.grains, d.largest);
+      if (c.identical()) std::printf("identical: %zu grains, every saved field bit for bit\n", c.grains);
+      return c.identical() ? 0 : 1;
+    }
     if (run->parsed() && !restart.empty()) {
       if (!sets.empty()) throw sable::InputError("--set cannot change a run being continued from a snapshot");
       sable::RunOptions opt;

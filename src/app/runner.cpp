@@ -105,6 +105,7 @@ struct SnapshotLog {
 
 void snapshot(const std::string& dir, const Scene& scene, Simulation& sim, const RunPosition& at, SnapshotLog& log) {
   auto t = sim.timer().time(Phase::output);
+  sim.sync_ghosts();
   const System& sys = sim.system();
   const std::string path = snapshot_path(dir, sys.step);
   write_snapshot(path, sys, sim.neighbors(), scene.text, at);
@@ -159,10 +160,13 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
       const bool series_due = opt.write_outputs && sys.step % scene.output.series_every == 0;
       const bool check_due = (st.stop.kinetic_energy_below || st.stop.max_speed_below) && (s + 1) % st.stop.check_every == 0;
       const bool progress_due = sys.step % 200 == 0;
-      const RunPosition here{static_cast<std::int64_t>(k), s + 1, sim.stage_start()};
+      // A snapshot at the last step of a stage is the start of the next one.
+      const RunPosition here = s + 1 < stage_steps[k] ? RunPosition{static_cast<std::int64_t>(k), s + 1, sim.stage_start()}
+                                                      : RunPosition{static_cast<std::int64_t>(k + 1), 0, sys.time};
       if (series_due || check_due || progress_due) {
         Measurement m;
         {
+          sim.sync_ghosts();
           auto t = sim.timer().time(Phase::measure);
           m = measure(sys, sim.neighbors());
         }
@@ -193,6 +197,7 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
       const RunPosition next{static_cast<std::int64_t>(k + 1), 0, sys.time};
       if (log.files.empty() || log.files.back() != std::filesystem::relative(snapshot_path(summary.out_dir, sys.step), summary.out_dir).string())
         snapshot(summary.out_dir, scene, sim, next, log);
+      sim.sync_ghosts();
       const Measurement m = measure(sys, sim.neighbors());
       if (series && sys.step % scene.output.series_every != 0) series->row(series_row(sys, k, m, sim.halo().stats()));
     }
@@ -202,6 +207,7 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto grains = comm.sum(static_cast<std::int64_t>(sys.particles.owned()));
   summary.particle_steps_per_second = static_cast<double>(grains) * static_cast<double>(done) / summary.wall_seconds;
+  sim.sync_ghosts();
   summary.final_state = measure(sys, sim.neighbors());
   return summary;
 }

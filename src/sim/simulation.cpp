@@ -70,6 +70,7 @@ void Simulation::resume(HistoryArchives history) {
   swap_positions();
   rebuild(std::move(history), true);
   swap_positions();
+  ghosts_synced_ = false;
 }
 
 void Simulation::setup() {
@@ -80,6 +81,14 @@ void Simulation::setup() {
   initial_history_ = HistoryArchives();
   rebuild(std::move(h));
   forces();
+  ghosts_synced_ = false;
+}
+
+void Simulation::sync_ghosts() {
+  if (ghosts_synced_) return;
+  auto t = timer_.time(Phase::exchange);
+  halo_.update_ghosts(sys_.particles);
+  ghosts_synced_ = true;
 }
 
 void Simulation::step() {
@@ -110,6 +119,7 @@ void Simulation::step() {
   }
   sys_.time += dt;
   ++sys_.step;
+  ghosts_synced_ = false;
 }
 
 }  // namespace sable

@@ -27,6 +27,7 @@ struct Outcome {
   std::map<std::pair<std::int64_t, std::int64_t>, std::vector<double>> history;  // pairs with an owned grain
   std::vector<Vec3> wall_force;
   double balance = 0.0;
+  double mean_normal_force = 0.0;  // probes the contacts with ghosts: they must be in sync
   WaterBudget water;
   std::int64_t total = 0;
   HaloStats halo;
@@ -66,6 +67,7 @@ Outcome run(System sys, int steps) {
   Simulation sim(std::move(sys), 4e-5);
   sim.setup();
   for (int s = 0; s < steps; ++s) sim.step();
+  sim.sync_ghosts();
   Outcome o;
   const auto& sy = sim.system();
   const auto& p = sy.particles;
@@ -81,7 +83,9 @@ Outcome run(System sys, int steps) {
       o.history[{std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])}] = h;
     }
   for (const auto& w : sy.walls) o.wall_force.push_back(w.force);
-  o.balance = measure(sy, sim.neighbors()).energy.balance();
+  const Measurement m = measure(sy, sim.neighbors());
+  o.balance = m.energy.balance();
+  o.mean_normal_force = m.contacts.mean_normal_force;
   o.water = water_budget(sy, sim.neighbors());
   o.total = sy.comm.sum(static_cast<std::int64_t>(p.owned()));
   o.halo = sim.halo().stats();
@@ -109,6 +113,7 @@ void expect_same_as_one_rank(const Outcome& one, const Outcome& many, const Comm
   ASSERT_EQ(many.wall_force.size(), one.wall_force.size());
   for (std::size_t w = 0; w < many.wall_force.size(); ++w) EXPECT_TRUE(same(many.wall_force[w], one.wall_force[w]));
   EXPECT_TRUE(same(many.balance, one.balance));
+  EXPECT_TRUE(same(many.mean_normal_force, one.mean_normal_force));
   EXPECT_TRUE(same(many.water.total(), one.water.total()));
   EXPECT_EQ(many.water.bridges, one.water.bridges);
 }

@@ -42,6 +42,11 @@ class Simulation {
   PhaseTimer& timer() { return timer_; }
   const PhaseTimer& timer() const { return timer_; }
 
+  // Brings the ghosts up to date with their owners' state at the end of the step (velocities
+  // after the last kick, contact counts, water). Call before probing contacts (measurements,
+  // snapshots); the step itself does not need it. Free on one rank and when already done.
+  void sync_ghosts();
+
   // History to restore at setup (a restart); must be given before setup().
   void set_initial_history(HistoryArchives h) { initial_history_ = std::move(h); }
   // Instead of setup(), for a system restored from a snapshot: rebuilds the lists exactly as they
@@ -58,6 +63,7 @@ class Simulation {
   Halo halo_;
   PhaseTimer timer_;
   double stage_start_ = 0.0;
+  bool ghosts_synced_ = false;
   HistoryArchives initial_history_;
 };
 

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# `mpirun -np N sable run` as a user types it: the run on N ranks and a continuation on N ranks of
+# a one-rank run's snapshot both end in the bits of the one-rank run (sable compare).
+# Usage: mpi_cli_test.sh SABLE MPIEXEC SCENE RANKS
+set -euo pipefail
+sable=$1 mpiexec=$2 scene=$3 ranks=$4
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+mpi() { "$mpiexec" -np "$ranks" --oversubscribe --bind-to none -x OMP_NUM_THREADS -x OMP_WAIT_POLICY "$@"; }
+"$sable" run "$scene" --out "$dir/one" --no-progress > "$dir/one.log" 2>&1
+mpi "$sable" run "$scene" --out "$dir/many" --no-progress > "$dir/many.log" 2>&1
+mpi "$sable" run --restart "$dir/one/snapshots/step_0000007500.h5" --out "$dir/cont" --no-progress > "$dir/cont.log" 2>&1
+"$sable" compare "$dir/one/snapshots/step_0000012000.h5" "$dir/many/snapshots/step_0000012000.h5"
+"$sable" compare "$dir/one/snapshots/step_0000012000.h5" "$dir/cont/snapshots/step_0000012000.h5"
+# The series (all but the last two columns, the rank balance figures) are the same too.
+cut -d, -f1-20 "$dir/one/series.csv" > "$dir/a" && cut -d, -f1-20 "$dir/many/series.csv" > "$dir/b"
+cmp "$dir/a" "$dir/b"
+test -f "$dir/many/snapshots.xdmf"
+echo "mpi cli: $ranks ranks give the bits of one"
