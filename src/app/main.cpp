@@ -14,6 +14,13 @@
 #include "sable/sim/phase_timer.hpp"
 #include "sable/sim/time_step.hpp"
 
+
+#if defined(__SANITIZE_ADDRESS__)
+// Open MPI keeps allocations until the process ends; LeakSanitizer would fail every exit on them
+// (the CI runs ASan with detect_leaks=0 for the same reason).
+extern "C" const char* __asan_default_options() { return "detect_leaks=0"; }
+#endif
+
 namespace {
 
 int check_command(const sable::Scene& scene) {

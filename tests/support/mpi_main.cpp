@@ -7,6 +7,13 @@
 
 #include "sable/parallel/comm.hpp"
 
+
+#if defined(__SANITIZE_ADDRESS__)
+// Open MPI keeps allocations until the process ends; LeakSanitizer would fail every exit on them
+// (the CI runs ASan with detect_leaks=0 for the same reason).
+extern "C" const char* __asan_default_options() { return "detect_leaks=0"; }
+#endif
+
 int main(int argc, char** argv) {
   sable::MpiSession mpi(&argc, &argv);
   ::testing::InitGoogleTest(&argc, argv);
