@@ -58,3 +58,8 @@ foreach(ranks 2 3)
   set_tests_properties(mpi.cli.np${ranks} PROPERTIES LABELS "mpi" TIMEOUT 600 PROCESSORS 2
                        ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 endforeach()
+add_test(NAME mpi.direct_shear.np2
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shear/mpi_direct_shear_test.sh $<TARGET_FILE:sable> ${MPIEXEC_EXECUTABLE}
+                 ${PROJECT_SOURCE_DIR}/scenes/casagrande-coh1.yaml 2)
+set_tests_properties(mpi.direct_shear.np2 PROPERTIES LABELS "mpi" TIMEOUT 900 PROCESSORS 2
+                     ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")

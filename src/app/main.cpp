@@ -117,16 +117,13 @@ int main(int argc, char** argv) {
     if (scene_file.empty()) throw sable::InputError("run: give a scene file (or --restart SNAPSHOT)");
     if (sable::scene_has_key(scene_file, "direct_shear")) {
       const sable::DirectShearScene ds = sable::load_direct_shear(scene_file, sets);
-      if (sable::Comm::world().size() > 1 && run->parsed())
-        throw sable::InputError(scene_file + ": key 'direct_shear': the direct shear driver runs on one rank for now "
-                                "(its sample files and measurements are serial); run it without mpirun, threaded "
-                                "with OMP_NUM_THREADS");
       if (check->parsed()) return check_command(ds.scene);
       sable::DirectShearOptions opt;
       opt.out_dir = out_dir;
       opt.progress_bar = !no_progress && isatty(STDERR_FILENO);
       if (allow_unstable) throw sable::InputError("--allow-unstable-dt is not available for direct_shear scenes");
       const auto s = sable::run_direct_shear(ds, opt);
+      if (!sable::Comm::world().root()) return 0;
       std::printf("done: %lld shear steps, %.1f s in all; solid fraction %.4f (preparation friction %.4f)\n",
                   static_cast<long long>(s.steps), s.wall_seconds, s.solid_fraction, s.preparation_friction);
       std::printf("peak shear stress %.2f kPa, residual %.2f kPa, final height change %+.4f mm\n",

@@ -79,23 +79,6 @@ std::vector<double> series_row(const System& sys, std::size_t stage, const Measu
 }
 
 
-// The results folder, chosen on rank 0 (it must be new or empty) and the same for every rank.
-std::string shared_output_dir(const Comm& comm, const std::string& wanted, const std::string& scene_name) {
-  std::string dir, error;
-  if (comm.root()) {
-    try {
-      dir = prepare_output_dir(wanted, scene_name);
-      std::filesystem::create_directories(dir + "/snapshots");
-    } catch (const InputError& e) {
-      error = e.what();
-    }
-  }
-  comm.broadcast(dir, 0);
-  comm.broadcast(error, 0);
-  if (!error.empty()) throw InputError(error);
-  return dir;
-}
-
 // Snapshots of the run so far, for the XDMF time series.
 struct SnapshotLog {
   std::vector<std::string> files;
@@ -123,7 +106,7 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
   RunSummary summary;
   std::unique_ptr<SeriesWriter> series;
   if (opt.write_outputs) {
-    summary.out_dir = shared_output_dir(comm, opt.out_dir, scene.name);
+    summary.out_dir = prepare_output_dir(comm, opt.out_dir, scene.name);
     if (comm.root()) {
       write_file_atomically(summary.out_dir + "/scene.yaml", scene.text);
       std::fprintf(stderr, "[sable] results go to %s\n", summary.out_dir.c_str());

@@ -36,6 +36,22 @@ std::string prepare_output_dir(const std::string& explicit_dir, const std::strin
   return d.string();
 }
 
+std::string prepare_output_dir(const Comm& comm, const std::string& explicit_dir, const std::string& scene_name) {
+  std::string dir, error;
+  if (comm.root()) {
+    try {
+      dir = prepare_output_dir(explicit_dir, scene_name);
+      fs::create_directories(dir + "/snapshots");
+    } catch (const InputError& e) {
+      error = e.what();
+    }
+  }
+  comm.broadcast(dir, 0);
+  comm.broadcast(error, 0);
+  if (!error.empty()) throw InputError(error);
+  return dir;
+}
+
 void write_file_atomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
   {

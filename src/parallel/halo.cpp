@@ -62,10 +62,13 @@ void Halo::migrate(System& sys, HistoryArchives& history) {
   const int nr = comm_.size(), me = comm_.rank();
   const auto work = block_work(sys);
   stats_.imbalance = decomp_.partitioned() ? decomp_.imbalance(work) : 0.0;
-  if (!decomp_.partitioned() || stats_.imbalance > threshold_) {
+  // Repartition above the threshold, unless the last partition was no better than this (METIS
+  // cannot always reach the threshold, and repartitioning at every rebuild would thrash).
+  if (!decomp_.partitioned() || (stats_.imbalance > threshold_ && stats_.imbalance > 1.05 * balanced_to_)) {
     decomp_.partition(work, comm_);
     ++stats_.repartitions;
     stats_.imbalance = decomp_.imbalance(work);
+    balanced_to_ = stats_.imbalance;
   }
 
   // Destination of every owned particle.

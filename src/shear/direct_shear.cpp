@@ -62,17 +62,20 @@ std::int64_t settle(Simulation& sim, const DirectShearScene& ds, const std::stri
   System& sys = sim.system();
   sim.start_stage();
   const double load = normal_load(ds);
-  double mass = 0.0;
-  for (std::size_t i = 0; i < sys.particles.owned(); ++i) mass += sys.particles.mass(i);
+  ExactSum masses[1];
+  for (std::size_t i = 0; i < sys.particles.owned(); ++i) masses[0].add(sys.particles.mass(i));
+  sys.comm.sum(std::span<ExactSum>(masses));  // over all ranks, exactly: the rest test depends on it
+  const double mass = masses[0].value();
   const auto max_steps = static_cast<std::int64_t>(std::ceil(q.max_duration / sys.dt));
   const double g = norm(sys.gravity);
   const double fall_time = g > 0.0 ? std::sqrt(2.0 * read_box(sys, ds.box).height / g) : 0.0;
-  Progress progress(progress_bar);
+  Progress progress(progress_bar && sys.comm.root());
   std::int64_t s = 0;
   while (true) {
     sim.step();
     ++s;
     if (s % q.check_every != 0) continue;
+    sim.sync_ghosts();
     const Measurement m = measure(sys, sim.neighbors());
     const BoxReadings b = read_box(sys, ds.box);
     if (!std::isfinite(m.energy.kinetic()))
@@ -92,7 +95,7 @@ std::int64_t settle(Simulation& sim, const DirectShearScene& ds, const std::stri
       at_rest = ke < factor * q.kinetic_ratio * m.energy.elastic && std::abs(b.lid_velocity) < factor * q.lid_speed &&
                 std::abs(b.lid_force / load - 1.0) < q.load_tolerance;
     }
-    progress.update(std::min(1.0, static_cast<double>(s) / static_cast<double>(max_steps)), label, fig);
+    if (sys.comm.root()) progress.update(std::min(1.0, static_cast<double>(s) / static_cast<double>(max_steps)), label, fig);
     if (at_rest) break;
     if (s >= max_steps) {
       progress.finish();
@@ -109,6 +112,7 @@ void lower_lid_onto(System& sys, const SplitBox& box, double gap) {
   const auto& p = sys.particles;
   double top = 0.0;
   for (std::size_t i = 0; i < p.owned(); ++i) top = std::max(top, p.position[i].z + p.radius[i]);
+  top = sys.comm.max(top);
   Wall& lid = sys.walls[box.lid];
   lid.displacement.z = top + gap - std::get<Plane>(lid.shape).point.z;
   lid.velocity = {};
@@ -121,7 +125,7 @@ std::int64_t restore_friction(Simulation& sim, const DirectShearScene& ds, doubl
   constexpr int stages = 20;
   System& sys = sim.system();
   const auto per_stage = static_cast<std::int64_t>(std::ceil(duration / stages / sys.dt));
-  Progress progress(progress_bar);
+  Progress progress(progress_bar && sys.comm.root());
   for (int k = 1; k <= stages; ++k) {
     const double mu = mu_from + (mu_to - mu_from) * k / stages;
     sys.pair_properties = k == stages ? ds.scene.base_interactions : with_grain_friction(ds, mu);
@@ -129,7 +133,7 @@ std::int64_t restore_friction(Simulation& sim, const DirectShearScene& ds, doubl
     for (std::int64_t s = 0; s < per_stage; ++s) sim.step();
     char fig[96];
     std::snprintf(fig, sizeof fig, "friction %.4f c=%.4f", mu, solid_fraction(sys, ds.box));
-    progress.update(static_cast<double>(k) / stages, label, fig);
+    if (sys.comm.root()) progress.update(static_cast<double>(k) / stages, label, fig);
   }
   progress.finish();
   return per_stage * stages;
@@ -175,7 +179,8 @@ TrialResult run_trial(const DirectShearScene& ds, double mu, int k, bool progres
   r.trial.steps += settle(sim, ds, label, progress_bar, Rest::loaded, 1.0);
   r.trial.solid_fraction = solid_fraction(sim.system(), ds.box);
   r.state = capture_sample(sim.system());
-  std::fprintf(stderr, "[sable] trial %d: preparation friction %.4f -> solid fraction %.4f (%lld steps)\n", k, mu,
+  if (sim.system().comm.root())
+    std::fprintf(stderr, "[sable] trial %d: preparation friction %.4f -> solid fraction %.4f (%lld steps)\n", k, mu,
                r.trial.solid_fraction, static_cast<long long>(r.trial.steps));
   return r;
 }
@@ -227,7 +232,8 @@ struct ShearRow {
   double displacement, tau, height_change;
 };
 
-ShearRow shear_row(const DirectShearScene& ds, const Simulation& sim, double h0, double inertial) {
+ShearRow shear_row(const DirectShearScene& ds, Simulation& sim, double h0, double inertial) {
+  sim.sync_ghosts();
   const System& sys = sim.system();
   const BoxReadings b = read_box(sys, ds.box);
   const double S = ds.box.section();
@@ -239,7 +245,7 @@ ShearRow shear_row(const DirectShearScene& ds, const Simulation& sim, double h0,
   const double tau = b.shear_force_upper / area;
   const double alpha = major_direction_inclination(net.fabric, {1, 0, 0}, {0, 0, 1});
   const double anisotropy = in_plane_anisotropy(net.fabric, {1, 0, 0}, {0, 0, 1});
-  const double grains = static_cast<double>(sys.particles.owned());
+  const double grains = static_cast<double>(sys.comm.sum(static_cast<std::int64_t>(sys.particles.owned())));
   ShearRow r;
   r.displacement = b.shear_displacement;
   r.tau = tau;
@@ -331,18 +337,25 @@ PreparedSample prepare_sample(const DirectShearScene& ds, const DirectShearOptio
   if (opt.use_cache && std::filesystem::exists(out.file)) {
     state = read_sample(out.file, ds.preparation_key);
     out.from_cache = true;
-    std::fprintf(stderr, "[sable] prepared sample read from %s (solid fraction %.4f, preparation friction %.4f)\n",
+    if (ds.scene.system.comm.root())
+      std::fprintf(stderr, "[sable] prepared sample read from %s (solid fraction %.4f, preparation friction %.4f)\n",
                  out.file.c_str(), state.solid_fraction, state.preparation_friction);
   } else {
-    std::fprintf(stderr, "[sable] preparing the sample: %lld grains%s\n", static_cast<long long>(ds.spec.sample.count),
+    if (ds.scene.system.comm.root())
+      std::fprintf(stderr, "[sable] preparing the sample: %lld grains%s\n", static_cast<long long>(ds.spec.sample.count),
                  ds.spec.preparation.target_solid_fraction
                      ? (", target solid fraction " + std::to_string(*ds.spec.preparation.target_solid_fraction)).c_str()
                      : "");
     state = search_preparation(ds, opt.progress_bar);
     if (opt.use_cache) {
-      std::filesystem::create_directories(ds.spec.preparation.cache_dir);
-      write_sample(out.file, state);
-      std::fprintf(stderr, "[sable] prepared sample saved to %s\n", out.file.c_str());
+      // Every rank holds the whole sample; rank 0 writes it, the others wait until it is there.
+      const Comm& comm = ds.scene.system.comm;
+      if (comm.root()) {
+        std::filesystem::create_directories(ds.spec.preparation.cache_dir);
+        write_sample(out.file, state);
+        std::fprintf(stderr, "[sable] prepared sample saved to %s\n", out.file.c_str());
+      }
+      comm.barrier();
     }
   }
   for (std::size_t k = 0; k < state.trial_friction.size(); ++k)
@@ -356,14 +369,18 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   check_time_step(ds.scene, false);
   DirectShearSummary summary;
   const auto t0 = std::chrono::steady_clock::now();
+  // Rank 0 writes the files; snapshots are written by all ranks together.
+  const Comm comm = ds.scene.system.comm;
+  const bool root = comm.root();
   if (opt.write_outputs) {
-    summary.out_dir = prepare_output_dir(opt.out_dir, ds.scene.name);
-    std::filesystem::create_directories(summary.out_dir + "/snapshots");
-    write_file_atomically(summary.out_dir + "/scene.yaml", ds.scene.text);
-    std::fprintf(stderr, "[sable] results go to %s\n", summary.out_dir.c_str());
+    summary.out_dir = prepare_output_dir(comm, opt.out_dir, ds.scene.name);
+    if (root) {
+      write_file_atomically(summary.out_dir + "/scene.yaml", ds.scene.text);
+      std::fprintf(stderr, "[sable] results go to %s\n", summary.out_dir.c_str());
+    }
   }
   PreparedSample prepared = prepare_sample(ds, opt);
-  if (opt.write_outputs) {
+  if (opt.write_outputs && root) {
     std::string csv = "trial [-],preparation_friction [-],solid_fraction [-]\n";
     for (std::size_t k = 0; k < prepared.trials.size(); ++k) {
       char b[96];
@@ -384,17 +401,20 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   sys.walls[ds.box.upper_ring].motion = VelocityProfile::constant({});
   set_lid(sys, ds, ds.spec.lid_damping);
   if (ds.spec.shear.time_step) sys.dt = *ds.spec.shear.time_step;
-  summary.solid_fraction = solid_fraction(sys, ds.box);
   summary.creep_height_change = sys.walls[ds.box.lid].velocity.z * ds.spec.shear.displacement / ds.spec.shear.velocity;
-  std::fprintf(stderr, "[sable] shear from solid fraction %.4f; the lid still creeps at %.3g m/s (%.3g mm over the shear)\n",
-               summary.solid_fraction, sys.walls[ds.box.lid].velocity.z, 1e3 * summary.creep_height_change);
   Simulation sim(std::move(sys), ds.scene.skin);
+  // Measured on the simulation's system: before it, every rank holds every grain.
+  summary.solid_fraction = solid_fraction(sim.system(), ds.box);
+  if (root)
+    std::fprintf(stderr, "[sable] shear from solid fraction %.4f; the lid still creeps at %.3g m/s (%.3g mm over the shear)\n",
+                 summary.solid_fraction, sim.system().walls[ds.box.lid].velocity.z, 1e3 * summary.creep_height_change);
   sim.setup();
   if (ds.spec.wetting.water) {
     const auto n = wet_contacts(sim.system(), sim.neighbors(), *ds.spec.wetting.water,
                                 ds.scene.file + ": key 'direct_shear.wetting.water'");
     sim.setup();  // forces with the bridges
-    std::fprintf(stderr, "[sable] wet sample: %.4g m3 of water in %lld bridges (%.4g m3 each)\n",
+    if (root)
+      std::fprintf(stderr, "[sable] wet sample: %.4g m3 of water in %lld bridges (%.4g m3 each)\n",
                  *ds.spec.wetting.water, static_cast<long long>(n), *ds.spec.wetting.water / static_cast<double>(n));
   }
   sim.start_stage();
@@ -404,7 +424,7 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   const double inertial = ds.spec.shear.velocity / ds.spec.shear.band_thickness * std::sqrt(rho / ds.spec.normal_stress);
   const auto n_steps = static_cast<std::int64_t>(std::ceil(ds.spec.shear.displacement / (ds.spec.shear.velocity * s.dt)));
   std::unique_ptr<SeriesWriter> series;
-  if (opt.write_outputs) series = std::make_unique<SeriesWriter>(summary.out_dir + "/series.csv", shear_columns());
+  if (opt.write_outputs && root) series = std::make_unique<SeriesWriter>(summary.out_dir + "/series.csv", shear_columns());
   const double h0 = start.height;
   std::vector<ShearRow> rows;
   auto record = [&]() {
@@ -413,7 +433,7 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
     rows.push_back(std::move(r));
   };
   record();
-  Progress progress(opt.progress_bar);
+  Progress progress(opt.progress_bar && root);
   const std::int64_t every = ds.scene.output.series_every;
   for (std::int64_t k = 1; k <= n_steps; ++k) {
     sim.step();
@@ -424,13 +444,18 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
       char fig[160];
       std::snprintf(fig, sizeof fig, "dl=%.3f mm tau=%.1f kPa dh=%+.3f mm", 1e3 * r.displacement, 1e-3 * r.tau,
                     1e3 * r.height_change);
-      progress.update(static_cast<double>(k) / static_cast<double>(n_steps), "shear", fig);
+      if (root) progress.update(static_cast<double>(k) / static_cast<double>(n_steps), "shear", fig);
     }
-    if (opt.write_outputs && ds.scene.output.snapshot_every > 0 && k % ds.scene.output.snapshot_every == 0)
+    if (opt.write_outputs && ds.scene.output.snapshot_every > 0 && k % ds.scene.output.snapshot_every == 0) {
+      sim.sync_ghosts();
       write_snapshot(snapshot_path(summary.out_dir, s.step), s, sim.neighbors(), ds.scene.text);
+    }
   }
-  progress.finish();
-  if (opt.write_outputs) write_snapshot(snapshot_path(summary.out_dir, s.step), s, sim.neighbors(), ds.scene.text);
+  if (root) progress.finish();
+  if (opt.write_outputs) {
+    sim.sync_ghosts();
+    write_snapshot(snapshot_path(summary.out_dir, s.step), s, sim.neighbors(), ds.scene.text);
+  }
 
   double residual = 0.0;
   int n_res = 0;
@@ -445,7 +470,7 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   summary.final_height_change = rows.back().height_change;
   summary.steps = n_steps;
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (opt.write_outputs) {
+  if (opt.write_outputs && root) {
     // Written last: its presence marks a finished run (scripts/study.py resumes from it).
     char json[1024];
     std::snprintf(json, sizeof json,

@@ -1,9 +1,11 @@
 #include "sable/shear/sample_file.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "sable/core/error.hpp"
 #include "sable/io/hdf5_handle.hpp"
+#include "sable/parallel/particle_packing.hpp"
 
 namespace sable {
 
@@ -37,19 +39,57 @@ std::vector<long long> as_ll(const std::vector<T>& v) {
 }  // namespace
 
 SampleState capture_sample(const System& sys) {
-  SampleState s;
+  // Every rank sends its grains to every rank (a prepared sample is a few thousand grains), and
+  // all hold the whole sample, ordered by id: the same on any number of ranks.
   const auto& p = sys.particles;
-  const std::size_t n = p.owned();
-  s.id.assign(p.id.begin(), p.id.begin() + static_cast<long>(n));
-  s.material.assign(p.material.begin(), p.material.begin() + static_cast<long>(n));
-  s.contact_count.assign(p.contact_count.begin(), p.contact_count.begin() + static_cast<long>(n));
-  s.radius.assign(p.radius.begin(), p.radius.begin() + static_cast<long>(n));
-  s.position.assign(p.position.begin(), p.position.begin() + static_cast<long>(n));
-  s.velocity.assign(p.velocity.begin(), p.velocity.begin() + static_cast<long>(n));
-  s.angular_velocity.assign(p.angular_velocity.begin(), p.angular_velocity.begin() + static_cast<long>(n));
-  for (const auto& w : sys.walls) {
-    s.wall_displacement.push_back(w.displacement);
-    s.wall_velocity.push_back(w.velocity);
+  std::vector<std::byte> mine;
+  ByteWriter w(mine);
+  for (std::size_t i = 0; i < p.owned(); ++i) {
+    w.put(p.id[i]);
+    w.put(p.material[i]);
+    w.put(p.contact_count[i]);
+    w.put(p.radius[i]);
+    w.put(p.position[i]);
+    w.put(p.velocity[i]);
+    w.put(p.angular_velocity[i]);
+  }
+  const std::vector<std::vector<std::byte>> send(static_cast<std::size_t>(sys.comm.size()), mine);
+  const auto all = sys.comm.exchange(send);
+  struct Grain {
+    std::int64_t id;
+    std::int32_t material, contacts;
+    double radius;
+    Vec3 x, v, w;
+  };
+  std::vector<Grain> grains;
+  for (const auto& buf : all) {
+    ByteReader in(buf);
+    while (!in.done()) {
+      Grain g;
+      g.id = in.get<std::int64_t>();
+      g.material = in.get<std::int32_t>();
+      g.contacts = in.get<std::int32_t>();
+      g.radius = in.get<double>();
+      g.x = in.get<Vec3>();
+      g.v = in.get<Vec3>();
+      g.w = in.get<Vec3>();
+      grains.push_back(g);
+    }
+  }
+  std::sort(grains.begin(), grains.end(), [](const Grain& a, const Grain& b) { return a.id < b.id; });
+  SampleState s;
+  for (const auto& g : grains) {
+    s.id.push_back(g.id);
+    s.material.push_back(g.material);
+    s.contact_count.push_back(g.contacts);
+    s.radius.push_back(g.radius);
+    s.position.push_back(g.x);
+    s.velocity.push_back(g.v);
+    s.angular_velocity.push_back(g.w);
+  }
+  for (const auto& wall : sys.walls) {
+    s.wall_displacement.push_back(wall.displacement);
+    s.wall_velocity.push_back(wall.velocity);
   }
   return s;
 }

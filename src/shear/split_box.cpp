@@ -64,6 +64,9 @@ double solid_fraction(const System& sys, const SplitBox& box) {
   const auto& p = sys.particles;
   ExactSum v;
   for (std::size_t i = 0; i < p.owned(); ++i) v.add(4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3));
+  ExactSum all[] = {v};
+  sys.comm.sum(std::span<ExactSum>(all));  // grains of every rank
+  v = all[0];
   const double h = read_box(sys, box).height;
   return h > 0.0 ? v.value() / (box.section() * h) : 0.0;
 }

@@ -71,6 +71,20 @@ NetworkStats network_stats(const System& sys, const NeighborSearch& nb) {
     fn_sum.add(o.normal_force());
     s.max_normal_force = std::max(s.max_normal_force, o.normal_force());
   });
+  // Over all ranks (each pair counted once, by the rank owning its grain of smaller id).
+  const Comm& comm = sys.comm;
+  std::vector<ExactSum> sums;
+  for (auto& row : fabric.c)
+    for (auto& e : row) sums.push_back(e);
+  sums.push_back(fn_sum);
+  comm.sum(std::span<ExactSum>(sums));
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) fabric.c[a][b] = sums[static_cast<std::size_t>(3 * a + b)];
+  fn_sum = sums.back();
+  s.contacts = comm.sum(s.contacts);
+  s.bridges = comm.sum(s.bridges);
+  s.max_cohesion_force = comm.max(s.max_cohesion_force);
+  s.max_normal_force = comm.max(s.max_normal_force);
   s.fabric = fabric.mean(s.contacts);
   if (s.contacts == 0) return s;
   s.mean_normal_force = fn_sum.value() / static_cast<double>(s.contacts);
@@ -83,6 +97,10 @@ NetworkStats network_stats(const System& sys, const NeighborSearch& nb) {
       strong_sum.add(fn);
     }
   });
+  ExactSum strong[] = {strong_sum};
+  comm.sum(std::span<ExactSum>(strong));
+  strong_sum = strong[0];
+  s.strong_contacts = comm.sum(s.strong_contacts);
   if (s.strong_contacts > 0) s.strong_mean_normal_force = strong_sum.value() / static_cast<double>(s.strong_contacts);
   return s;
 }

@@ -6,6 +6,7 @@
 // same system that every rank makes on its own (Comm::self()).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
 #include <map>
 
@@ -63,8 +64,8 @@ System wet_box(const Comm& comm, std::size_t grains, const std::string& normal, 
   return sys;
 }
 
-Outcome run(System sys, int steps) {
-  Simulation sim(std::move(sys), 4e-5);
+Outcome run(System sys, int steps, ParallelSettings par = {}) {
+  Simulation sim(std::move(sys), 4e-5, Distribution::replicated, par);
   sim.setup();
   for (int s = 0; s < steps; ++s) sim.step();
   sim.sync_ghosts();
@@ -121,12 +122,16 @@ void expect_same_as_one_rank(const Outcome& one, const Outcome& many, const Comm
 TEST(RankDeterminism, WetGrainsMigratingAcrossRanksGiveTheBitsOfOneRank) {
   const Comm world = Comm::world();
   const Outcome one = run(wet_box(Comm::self(), 1200, "linear", "capillary"), 8000);
-  const Outcome many = run(wet_box(world, 1200, "linear", "capillary"), 8000);
+  // A tight threshold: the grains settle to the floor and the blocks are repartitioned on the way.
+  const Outcome many = run(wet_box(world, 1200, "linear", "capillary"), 8000, ParallelSettings{1.03});
   expect_same_as_one_rank(one, many, world);
   EXPECT_GT(one.water.bridges, 50) << "bridges must exist for the test to mean anything";
   if (world.size() > 1) {
     EXPECT_GT(many.halo.migrated, 0) << "grains must change rank during the run";
     EXPECT_GT(many.halo.ghost_fraction, 0.0);
+    EXPECT_GT(many.halo.repartitions, 1) << "the run must repartition after the first partition";
+    EXPECT_LT(many.halo.imbalance, 1.5);
+    if (world.root()) std::printf("[halo] repartitions %lld, imbalance %.3f, ghost fraction %.3f, migrated %lld\n", static_cast<long long>(many.halo.repartitions), many.halo.imbalance, many.halo.ghost_fraction, static_cast<long long>(many.halo.migrated));
   }
 }
 

@@ -54,6 +54,7 @@ class Halo {
   CellGrid grid_;
   Decomposition decomp_;
   double threshold_ = 1.2;
+  double balanced_to_ = 1.0;  // imbalance right after the last partition
   HaloStats stats_;
   // Exchange plan, valid between rebuilds: owned indices sent to each rank, ghost slots filled from it.
   std::vector<std::vector<std::uint32_t>> send_;
