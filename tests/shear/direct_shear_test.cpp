@@ -1,6 +1,7 @@
 #include "sable/shear/direct_shear.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -88,7 +89,7 @@ TEST(SampleFile, RoundTripKeepsEveryGrainBitForBitAndRefusesAnotherScene) {
   s.key = ds.preparation_key;
   s.preparation_friction = 0.1;
   s.solid_fraction = 0.6;
-  const auto dir = std::filesystem::temp_directory_path() / "sable_sample_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("sable_sample_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "s.h5").string();
   write_sample(path, s);
@@ -187,7 +188,7 @@ double mean(const std::vector<double>& v) {
 // measure the same mean T (action and reaction through the sample); the test is quasi-static.
 TEST(DirectShearSmoke, FewHundredGrainsShearPlausiblyAndACachedRerunGivesTheSameBits) {
   const auto ds = small_scene();
-  const auto dir = std::filesystem::temp_directory_path() / "sable_shear_smoke";
+  const auto dir = std::filesystem::temp_directory_path() / ("sable_shear_smoke_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   auto ds_cached = ds;
   ds_cached.spec.preparation.cache_dir = (dir / "samples").string();
@@ -225,7 +226,7 @@ TEST(DirectShearSmoke, FewHundredGrainsShearPlausiblyAndACachedRerunGivesTheSame
 // water, hold about F(0) of Soulié's law, and the total stays what was put in.
 TEST(DirectShearSmoke, WetSampleKeepsItsWaterInBridgesAndOnGrains) {
   auto ds = small_scene({"direct_shear.wetting.water=1.5e-7"}, kWetScene);
-  const auto dir = std::filesystem::temp_directory_path() / "sable_shear_wet";
+  const auto dir = std::filesystem::temp_directory_path() / ("sable_shear_wet_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   DirectShearOptions opt;
   opt.out_dir = dir.string();
