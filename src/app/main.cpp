@@ -26,6 +26,7 @@ namespace {
 int check_command(const sable::Scene& scene) {
   const auto& sys = scene.system;
   const auto r = sable::time_step_report(sys);
+  if (!sable::Comm::world().root()) return sys.dt <= r.stable_limit ? 0 : 3;  // one report under mpirun
   std::printf("scene            %s (%s)\n", scene.name.c_str(), scene.file.c_str());
   std::printf("grains           %zu, walls %zu, materials %zu\n", sys.particles.size(), sys.walls.size(),
               sys.materials.size());

@@ -1,5 +1,7 @@
 // The command line as a user meets it: exit codes, messages, results folders, the demo scene.
 #include <gtest/gtest.h>
+
+#include "support/run_sable.hpp"
 #include <sys/wait.h>
 
 #include <array>
@@ -13,22 +15,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int code;
-  std::string output;
-};
-
-Outcome sable(const std::string& args) {
-  const std::string cmd = std::string(SABLE_BINARY) + " " + args + " 2>&1";
-  Outcome o{-1, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return o;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) o.output += buf.data();
-  const int status = pclose(p);
-  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return o;
-}
+using sable::test::Outcome;
+Outcome sable(const std::string& args) { return sable::test::run_sable(args); }
 
 const std::string kDemo = std::string(SABLE_SOURCE_DIR) + "/scenes/settle.yaml";
 

@@ -14,28 +14,15 @@
 
 #include "sable/io/hdf5_handle.hpp"
 #include "sable/io/parallel_h5.hpp"
+#include "support/run_sable.hpp"
 
 namespace sable {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int code;
-  std::string output;
-};
-
-Outcome run_sable(const std::string& args) {
-  const std::string cmd = std::string(SABLE_BINARY) + " " + args + " --no-progress 2>&1";
-  Outcome o{-1, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return o;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) o.output += buf.data();
-  const int status = pclose(p);
-  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return o;
-}
+using test::Outcome;
+Outcome run_sable(const std::string& args) { return test::run_sable(args + " --no-progress"); }
 
 // Two stages, the second with a load-controlled lid; wet grains; a snapshot every 1500 steps.
 const std::string kSceneFile = std::string(SABLE_SOURCE_DIR) + "/tests/data/two_stages.yaml";
