@@ -30,14 +30,6 @@ void get_entries(ByteReader& in, HistoryArchive& a) {
   }
 }
 
-std::size_t update_bytes(ParticleStore& p) {
-  std::size_t b = 0;
-  p.for_each_field([&](const FieldInfo& f, auto& field) {
-    if (carried(f.ghost, Carry::ghost_update)) b += sizeof(typename std::decay_t<decltype(field)>::value_type);
-  });
-  return b;
-}
-
 }  // namespace
 
 Halo::Halo(const Comm& comm, const CellGrid& grid, double rebalance_threshold)
@@ -165,13 +157,7 @@ void Halo::build_ghosts(System& sys) {
     for (const auto i : send_[static_cast<std::size_t>(r)]) pack_particle(p, i, Carry::ghost_build, w);
   }
   const auto recv = comm_.exchange(send);
-  const std::size_t per = [&] {
-    std::size_t b = 0;
-    p.for_each_field([&](const FieldInfo& f, auto& field) {
-      if (carried(f.ghost, Carry::ghost_build)) b += sizeof(typename std::decay_t<decltype(field)>::value_type);
-    });
-    return b;
-  }();
+  const std::size_t per = packed_bytes(p, Carry::ghost_build);
   // Arrivals in rank order; slot_of[k] is where the k-th arrival ends up after sorting.
   std::vector<std::size_t> from_rank_begin(static_cast<std::size_t>(nr) + 1, n);
   for (int r = 0; r < nr; ++r) {
@@ -209,7 +195,7 @@ void Halo::update_ghosts(ParticleStore& p) const {
     ByteWriter w(send[static_cast<std::size_t>(r)]);
     for (const auto i : send_[static_cast<std::size_t>(r)]) pack_particle(p, i, Carry::ghost_update, w);
   }
-  const std::size_t per = update_bytes(p);
+  const std::size_t per = packed_bytes(p, Carry::ghost_update);
   std::vector<std::size_t> expected(static_cast<std::size_t>(nr));
   for (int r = 0; r < nr; ++r) expected[static_cast<std::size_t>(r)] = recv_[static_cast<std::size_t>(r)].size() * per;
   const auto recv = comm_.exchange(send, expected);

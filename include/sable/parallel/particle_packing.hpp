@@ -71,6 +71,15 @@ inline bool carried(GhostCarry g, Carry c) {
   return false;
 }
 
+// Bytes one particle takes in a message of the given kind.
+inline std::size_t packed_bytes(const ParticleStore& p, Carry c) {
+  std::size_t b = 0;
+  p.for_each_field([&](const FieldInfo& f, const auto& field) {
+    if (carried(f.ghost, c)) b += sizeof(typename std::decay_t<decltype(field)>::value_type);
+  });
+  return b;
+}
+
 inline void pack_particle(ParticleStore& p, std::size_t i, Carry c, ByteWriter& out) {
   p.for_each_field([&](const FieldInfo& f, auto& field) {
     if (carried(f.ghost, c)) out.put(field[i]);
