@@ -18,15 +18,18 @@ std::vector<std::uint32_t> cell_order(const CellGrid& grid, const ParticleStore&
     ++start[cell[k] + 1];
   }
   std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<std::uint32_t> order(n);
+  std::vector<std::uint32_t> by_cell(n);
   std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-  for (std::size_t k = 0; k < n; ++k) order[fill[cell[k]]++] = static_cast<std::uint32_t>(first + k);
-  // Inside a cell, by global id: the order then depends only on the state.
-  for (std::size_t c = 0; c < n_cells; ++c) {
-    if (start[c + 1] - start[c] > 1)
-      std::sort(order.begin() + start[c], order.begin() + start[c + 1],
-                [&p](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
-  }
+  for (std::size_t k = 0; k < n; ++k) by_cell[fill[cell[k]]++] = static_cast<std::uint32_t>(first + k);
+  // Cells in traversal order, and by global id inside a cell: the order depends only on the state.
+  std::vector<std::uint32_t> order;
+  order.reserve(n);
+  grid.for_each_cell_in_blocks([&](int c, bool) {
+    const auto b = by_cell.begin() + start[static_cast<std::size_t>(c)];
+    const auto e = by_cell.begin() + start[static_cast<std::size_t>(c) + 1];
+    if (e - b > 1) std::sort(b, e, [&p](std::uint32_t x, std::uint32_t y) { return p.id[x] < p.id[y]; });
+    order.insert(order.end(), b, e);
+  });
   return order;
 }
 
@@ -35,20 +38,32 @@ CellBinning bin_sorted(const CellGrid& grid, const ParticleStore& p, std::size_t
   const std::size_t n_cells = grid.cells();
   b.cell_begin.assign(n_cells, 0);
   b.cell_end.assign(n_cells, 0);
-  std::vector<int> filled;
   for (std::size_t i = 0; i < n; ++i) {
     const auto c = static_cast<std::size_t>(grid.index(p.position[i]));
     const auto u = static_cast<std::uint32_t>(i);
     if (b.cell_end[c] == 0) {
       b.cell_begin[c] = u;
-      filled.push_back(static_cast<int>(c));
     } else if (b.cell_end[c] != u) {
       throw RunError("cell binning: the particles of a cell are not contiguous (internal error)");
     }
     b.cell_end[c] = u + 1;
   }
-  std::sort(filled.begin(), filled.end());
-  for (const int c : filled) b.cells_of_color[static_cast<std::size_t>(cell_color(grid.coords_of(c)))].push_back(c);
+  // Non-empty cells block by block; a block's run of them goes to its color.
+  int color = 0;
+  std::uint32_t block_first = 0;
+  auto flush = [&] {
+    const auto last = static_cast<std::uint32_t>(b.cells.size());
+    if (last > block_first) b.blocks_of_color[static_cast<std::size_t>(color)].push_back({block_first, last});
+    block_first = last;
+  };
+  grid.for_each_cell_in_blocks([&](int c, bool first_of_block) {
+    if (first_of_block) {
+      flush();
+      color = grid.block_color(c);
+    }
+    if (b.cell_end[static_cast<std::size_t>(c)] != 0) b.cells.push_back(c);  // end ≥ 1 once filled
+  });
+  flush();
   return b;
 }
 

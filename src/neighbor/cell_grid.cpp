@@ -8,8 +8,10 @@ namespace sable {
 namespace {
 int cells_along(double length, double min_cell) {
   // Cap the count so that a tiny cutoff in a huge domain cannot exhaust memory.
-  const double n = std::floor(length / min_cell);
-  return static_cast<int>(std::clamp(n, 1.0, 2048.0));
+  int n = static_cast<int>(std::clamp(std::floor(length / min_cell), 1.0, 2048.0));
+  // length / n must not round below min_cell: the search relies on cells at least that wide.
+  while (n > 1 && length / n < min_cell) --n;
+  return n;
 }
 }  // namespace
 

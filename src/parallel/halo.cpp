@@ -32,8 +32,8 @@ void get_entries(ByteReader& in, HistoryArchive& a) {
 
 }  // namespace
 
-Halo::Halo(const Comm& comm, const CellGrid& grid, double rebalance_threshold)
-    : comm_(comm), grid_(grid), decomp_(grid, comm.size()), threshold_(rebalance_threshold) {}
+Halo::Halo(const Comm& comm, const CellGrid& grid, const SearchRange& range, double rebalance_threshold)
+    : comm_(comm), grid_(grid), range_(range), decomp_(grid, comm.size()), threshold_(rebalance_threshold) {}
 
 void Halo::drop_ghosts(ParticleStore& p) const { p.resize(p.owned()); }
 
@@ -136,14 +136,16 @@ void Halo::build_ghosts(System& sys) {
   const std::size_t n = p.owned();
   send_.assign(static_cast<std::size_t>(nr), {});
   recv_.assign(static_cast<std::size_t>(nr), {});
-  // A particle is a ghost on every other rank owning a cell next to (or at) its own.
+  // A particle is a ghost on every other rank owning a cell within its search span (the next
+  // cells for a one-size sample).
   std::vector<int> ranks;
   for (std::size_t i = 0; i < n; ++i) {
     const auto c = grid_.coords(p.position[i]);
+    const int s = range_.span(p.radius[i]);
     ranks.clear();
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
+    for (int dz = -s; dz <= s; ++dz)
+      for (int dy = -s; dy <= s; ++dy)
+        for (int dx = -s; dx <= s; ++dx) {
           const int x = c[0] + dx, y = c[1] + dy, z = c[2] + dz;
           if (!grid_.contains(x, y, z)) continue;
           const int r = decomp_.owner_of_cell(grid_.index(x, y, z));

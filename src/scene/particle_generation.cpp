@@ -21,6 +21,14 @@ double region_volume(const Region& region) {
   return std::numbers::pi * c.radius * c.radius * c.height;
 }
 
+double diameter_at(const SizeDistribution& sizes, double u) {
+  const double a = sizes.min_diameter, b = sizes.max_diameter;
+  if (sizes.by == SizeDistribution::Weighting::number || !(b > a)) return a + u * (b - a);
+  // Number density ∝ d⁻³ (mass density d³ · d⁻³ uniform): F(d) = (a⁻² − d⁻²) / (a⁻² − b⁻²).
+  const double ia2 = 1.0 / (a * a), ib2 = 1.0 / (b * b);
+  return std::min(b, 1.0 / std::sqrt(ia2 - u * (ia2 - ib2)));
+}
+
 namespace {
 
 // A uniform point in the region shrunk by r (so the sphere fits), or false if it cannot fit.
@@ -62,7 +70,7 @@ std::vector<PlacedSphere> generate_spheres(const Region& region, const SizeDistr
                                            std::uint64_t seed, int attempts, const std::string& where) {
   RandomStream rng(seed);
   std::vector<double> radii(static_cast<std::size_t>(count));
-  for (auto& r : radii) r = 0.5 * rng.uniform(sizes.min_diameter, sizes.max_diameter);
+  for (auto& r : radii) r = 0.5 * diameter_at(sizes, rng.uniform());
   // Largest first: small grains fill the gaps the large ones leave.
   std::vector<std::size_t> order(radii.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;

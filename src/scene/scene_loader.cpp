@@ -327,10 +327,15 @@ SizeDistribution read_diameters(const YamlNode& d) {
   if (d.is_scalar()) {
     sizes.min_diameter = sizes.max_diameter = d.as_number(Range::positive());
   } else {
-    d.allow_keys({"min", "max"});
+    d.allow_keys({"min", "max", "by"});
     sizes.min_diameter = d.number("min", Range::positive());
     sizes.max_diameter = d.number("max", Range::positive());
     if (sizes.max_diameter < sizes.min_diameter) d.child("max").fail("must be ≥ min");
+    if (const auto by = d.find("by")) {
+      const std::string w = by->as_string();
+      if (w == "mass") sizes.by = SizeDistribution::Weighting::mass;
+      else if (w != "number") by->fail("'" + w + "' is not a weighting; allowed: number, mass");
+    }
   }
   return sizes;
 }

@@ -1,6 +1,8 @@
 #include "sable/sim/neighbor_search.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "sable/core/parallel.hpp"
 #include "sable/neighbor/contact_history.hpp"
@@ -14,13 +16,40 @@ double largest_radius(const ParticleStore& p) {
   return r;
 }
 
+double smallest_radius(const ParticleStore& p) {
+  double r = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) r = std::min(r, p.radius[i]);
+  return r;
+}
+
+int traversal_block_edge(const CellGrid& grid, const SearchRange& range) {
+  // The least edge that keeps 8 colors race-free is twice the write span (cell_grid.hpp). Blocks of
+  // 4 cells stream better at 1e5 grains (+30 % on one core, docs/performance.md) but split a small
+  // packing into too few pieces per color to balance two threads, so they are used only where a
+  // color has 64 of them. The choice depends on the grid alone: the same on every rank and for any
+  // thread count, as the summation order must be.
+  const int needed = 2 * range.write_span();
+  const int wide = std::max(needed, 4);
+  const auto d = grid.dims();
+  auto blocks = [&](int e) {
+    return static_cast<long>((d[0] + e - 1) / e) * ((d[1] + e - 1) / e) * ((d[2] + e - 1) / e);
+  };
+  return blocks(wide) >= 64L * kColors ? wide : needed;
+}
+
 NeighborSearch::NeighborSearch(const System& sys, double skin) : skin_(skin) {
   reach_ = sys.laws.cohesion_range() + skin;
-  const double cell = 2.0 * sys.comm.max(largest_radius(sys.particles)) + reach_;
+  const double r_max = sys.comm.max(largest_radius(sys.particles));
+  const double r_min = -sys.comm.max(-smallest_radius(sys.particles));
+  range_ = SearchRange::for_sizes(std::isfinite(r_min) ? r_min : 0.0, r_max, reach_);
   // Up to 8 cells per grain (and 4096 in any case): dense packings have 3–4 grains per cell.
   const auto grains = static_cast<std::size_t>(sys.comm.sum(static_cast<std::int64_t>(sys.particles.owned())));
   const std::size_t max_cells = std::max<std::size_t>(4096, 8 * grains);
+  const double cell = range_.min_cell();
   grid_ = CellGrid(sys.domain_lo, sys.domain_hi, cell > 0.0 ? cell : 1.0, max_cells);
+  const Vec3 h = grid_.cell_size();
+  range_.cell = std::min({h.x, h.y, h.z});
+  grid_.set_block_edge(traversal_block_edge(grid_, range_));
   pairs_.width = sys.laws.pair_history_width();
   walls_.width = sys.laws.wall_history_width();
   pairs_.row_start.assign(1, 0);
@@ -95,7 +124,7 @@ void NeighborSearch::build_lists(System& sys, const HistoryArchives& history, bo
   const std::size_t n = p.owned();
   const std::size_t all = p.size();
   bins_ = bin_sorted(grid_, p, all);
-  pairs_ = build_pair_list(grid_, bins_, p, all, reach_, pairs_.width, n);
+  pairs_ = build_pair_list(grid_, bins_, p, all, range_, pairs_.width, n);
 
   // Wall candidates: every wall whose gap is below the skin.
   walls_.row_start.assign(n + 1, 0);

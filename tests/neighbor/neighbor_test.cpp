@@ -12,10 +12,12 @@
 namespace sable {
 namespace {
 
-// A polydisperse random cloud (size ratio `ratio`), sorted into cell order.
+// A polydisperse random cloud (size ratio `ratio`), sorted into cell order on a grid set up as the
+// simulation sets it up (cells for the small grains, blocks twice the write span).
 struct Cloud {
   ParticleStore p;
   CellGrid grid;
+  SearchRange range;
   CellBinning bins;
 };
 
@@ -26,8 +28,12 @@ Cloud make_cloud(std::size_t n, double r_min, double ratio, double box, double r
     const double r = r_min * (1.0 + (ratio - 1.0) * rng.uniform());
     c.p.add(static_cast<std::int64_t>(k), 0, r, 1000.0, {rng.uniform(0, box), rng.uniform(0, box), rng.uniform(0, box)});
   }
-  const double cell = 2.0 * r_min * ratio + reach;
-  c.grid = CellGrid({0, 0, 0}, {box, box, box}, cell);
+  double lo = 1.0, hi = 0.0;
+  for (const double r : c.p.radius) lo = std::min(lo, r), hi = std::max(hi, r);
+  c.range = SearchRange::for_sizes(lo, hi, reach);
+  c.grid = CellGrid({0, 0, 0}, {box, box, box}, c.range.min_cell());
+  c.range.cell = c.grid.cell_size().x;
+  c.grid.set_block_edge(2 * c.range.write_span());
   c.p.permute(cell_order(c.grid, c.p, n));
   c.bins = bin_sorted(c.grid, c.p, n);
   return c;
@@ -49,7 +55,7 @@ TEST_P(PairListVsBruteForce, ListsExactlyThePairsWithinReach) {
   const double ratio = GetParam(), reach = 2e-4;
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     const Cloud c = make_cloud(1500, 5e-4, ratio, 0.03, reach, seed);
-    const PairList list = build_pair_list(c.grid, c.bins, c.p, c.p.size(), reach, 0);
+    const PairList list = build_pair_list(c.grid, c.bins, c.p, c.p.size(), c.range, 0);
     std::set<std::pair<std::int64_t, std::int64_t>> brute;
     for (std::size_t i = 0; i < c.p.size(); ++i)
       for (std::size_t j = i + 1; j < c.p.size(); ++j) {
@@ -64,59 +70,104 @@ TEST_P(PairListVsBruteForce, ListsExactlyThePairsWithinReach) {
 
 INSTANTIATE_TEST_SUITE_P(SizeRatios, PairListVsBruteForce, ::testing::Values(1.0, 1.07, 3.0, 10.0));
 
-TEST(CellColoring, FootprintsOfSameColorCellsAreDisjointOnEveryGrid) {
-  // Brute force on small grids of every shape: a cell writes itself and its half-stencil cells.
-  for (int nx = 1; nx <= 7; ++nx)
-    for (int ny = 1; ny <= 7; ny += 2)
-      for (int nz = 1; nz <= 5; ++nz) {
-        const CellGrid g({0, 0, 0}, {nx * 1.0, ny * 1.0, nz * 1.0}, 1.0);
-        std::vector<std::vector<int>> owner(kColors, std::vector<int>(g.cells(), -1));
-        for (int c = 0; c < static_cast<int>(g.cells()); ++c) {
-          const auto cc = g.coords_of(c);
-          const int color = cell_color(cc);
-          auto claim = [&](int x, int y, int z) {
-            if (!g.contains(x, y, z)) return;
-            int& o = owner[static_cast<std::size_t>(color)][static_cast<std::size_t>(g.index(x, y, z))];
-            EXPECT_TRUE(o == -1 || o == c) << "cells " << o << " and " << c << " of color " << color << " both write "
-                                           << g.index(x, y, z);
-            o = c;
-          };
-          claim(cc[0], cc[1], cc[2]);
-          for (const auto& s : kHalfStencil) claim(cc[0] + s[0], cc[1] + s[1], cc[2] + s[2]);
-        }
-      }
+TEST(CellColoring, FootprintsOfSameColorBlocksAreDisjointOnEveryGrid) {
+  // Brute force on small grids of every shape: a cell writes the cube of `span` cells around it (a
+  // superset of the half stencil); blocks of edge ≥ 2 span of one color never write the same cell.
+  for (int span = 1; span <= 3; ++span)
+    for (int edge = 2 * span; edge <= 2 * span + 1; ++edge)
+      for (int nx = 1; nx <= 4 * edge + 1; nx += edge - 1)
+        for (int ny = 1; ny <= 3 * edge; ny += edge)
+          for (int nz = 1; nz <= 3 * edge; nz += edge + 1) {
+            CellGrid g({0, 0, 0}, {nx * 1.0, ny * 1.0, nz * 1.0}, 1.0);
+            g.set_block_edge(edge);
+            std::vector<std::vector<int>> owner(kColors, std::vector<int>(g.cells(), -1));
+            for (int c = 0; c < static_cast<int>(g.cells()); ++c) {
+              const auto cc = g.coords_of(c);
+              const int color = g.block_color(c);
+              const int block = cc[0] / edge + 1000 * (cc[1] / edge) + 1000000 * (cc[2] / edge);
+              for (int dz = -span; dz <= span; ++dz)
+                for (int dy = -span; dy <= span; ++dy)
+                  for (int dx = -span; dx <= span; ++dx) {
+                    if (!g.contains(cc[0] + dx, cc[1] + dy, cc[2] + dz)) continue;
+                    int& o = owner[static_cast<std::size_t>(color)][static_cast<std::size_t>(
+                        g.index(cc[0] + dx, cc[1] + dy, cc[2] + dz))];
+                    EXPECT_TRUE(o == -1 || o == block) << "blocks " << o << " and " << block << " of color " << color
+                                                       << " both write a cell (edge " << edge << ", span " << span << ")";
+                    o = block;
+                  }
+            }
+          }
 }
 
-TEST(CellColoring, ParityColoringWouldConflict) {
-  // The trap of parallel-notes.md: (0,0,0) and (2,0,0) share a parity class and both write (1,1,0).
-  EXPECT_NE(cell_color({0, 0, 0}), cell_color({2, 0, 0}));
-  EXPECT_EQ(cell_color({0, 0, 0}), cell_color({3, 0, 0}));
+TEST(CellColoring, EightParityColorsOfSingleCellsWouldConflict) {
+  // The trap of parallel-notes.md: with blocks of one cell, (0,0,0) and (2,0,0) share a parity
+  // color and both write (1,1,0); blocks of two cells put them in different colors.
+  CellGrid g({0, 0, 0}, {6, 6, 6}, 1.0);
+  g.set_block_edge(1);
+  EXPECT_EQ(g.block_color(g.index(0, 0, 0)), g.block_color(g.index(2, 0, 0)));
+  g.set_block_edge(2);
+  EXPECT_NE(g.block_color(g.index(0, 0, 0)), g.block_color(g.index(2, 0, 0)));
+  EXPECT_EQ(g.block_color(g.index(0, 0, 0)), g.block_color(g.index(4, 0, 0)));
 }
 
-TEST(CellColoring, NoParticleIsWrittenByTwoCellsOfOneColorThroughTheActualLists) {
+class ColoringThroughTheLists : public ::testing::TestWithParam<double> {};
+
+TEST_P(ColoringThroughTheLists, NoParticleIsWrittenByTwoBlocksOfOneColor) {
   const double reach = 3e-4;
-  const Cloud c = make_cloud(4000, 5e-4, 4.0, 0.03, reach, 7);
-  const PairList list = build_pair_list(c.grid, c.bins, c.p, c.p.size(), reach, 0);
+  const Cloud c = make_cloud(4000, 5e-4, GetParam(), 0.03, reach, 7);
+  const PairList list = build_pair_list(c.grid, c.bins, c.p, c.p.size(), c.range, 0);
   for (int color = 0; color < kColors; ++color) {
-    std::vector<int> writer(c.p.size(), -1);
-    for (const int cell : c.bins.cells_of_color[static_cast<std::size_t>(color)])
-      for (std::uint32_t i = c.bins.begin(cell); i < c.bins.end(cell); ++i) {
-        auto write = [&](std::uint32_t q) {
-          EXPECT_TRUE(writer[q] == -1 || writer[q] == cell) << "particle " << q << " written by cells " << writer[q]
-                                                            << " and " << cell;
-          writer[q] = cell;
-        };
-        write(i);
-        for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) write(list.partner[k]);
+    std::vector<long> writer(c.p.size(), -1);
+    const auto& blocks = c.bins.blocks_of_color[static_cast<std::size_t>(color)];
+    for (std::size_t b = 0; b < blocks.size(); ++b)
+      for (std::uint32_t ci = blocks[b].first; ci < blocks[b].last; ++ci) {
+        const int cell = c.bins.cells[ci];
+        for (std::uint32_t i = c.bins.begin(cell); i < c.bins.end(cell); ++i) {
+          auto write = [&](std::uint32_t q) {
+            EXPECT_TRUE(writer[q] == -1 || writer[q] == static_cast<long>(b))
+                << "particle " << q << " written by blocks " << writer[q] << " and " << b;
+            writer[q] = static_cast<long>(b);
+          };
+          write(i);
+          for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) write(list.partner[k]);
+        }
       }
   }
 }
 
-TEST(CellBinning, ParticlesAreSortedByCellThenId) {
-  const Cloud c = make_cloud(2000, 5e-4, 2.0, 0.02, 1e-4, 11);
-  for (std::size_t i = 1; i < c.p.size(); ++i) {
-    const int a = c.grid.index(c.p.position[i - 1]), b = c.grid.index(c.p.position[i]);
-    EXPECT_TRUE(a < b || (a == b && c.p.id[i - 1] < c.p.id[i]));
+INSTANTIATE_TEST_SUITE_P(SizeRatios, ColoringThroughTheLists, ::testing::Values(1.0, 4.0, 10.0));
+
+TEST(SearchRange, ANarrowDistributionSearchesAsOneSize) {
+  // The study's beads, 3.0 ± 0.1 mm: every grain small, the half stencil only.
+  const SearchRange s = SearchRange::for_sizes(1.45e-3, 1.55e-3, 3e-4);
+  EXPECT_TRUE(s.is_small(1.55e-3));
+  EXPECT_EQ(s.write_span(), 1);
+  EXPECT_EQ(s.span(1.45e-3), 1);
+  EXPECT_DOUBLE_EQ(s.min_cell(), 2 * 1.55e-3 + 3e-4);
+}
+
+TEST(SearchRange, ASizeRatioOfTenKeepsCellsAtTheSmallGrains) {
+  const SearchRange s = SearchRange::for_sizes(1e-4, 1e-3, 0.0);
+  EXPECT_DOUBLE_EQ(s.min_cell(), 4e-4);  // 2 × (2 r_min), not 2 r_max = 2e-3
+  EXPECT_TRUE(s.is_small(2e-4));
+  EXPECT_FALSE(s.is_small(2.01e-4));
+  EXPECT_EQ(s.span(1e-3), 5);  // (1e-3 + 1e-3) / 4e-4 cells
+  EXPECT_EQ(s.span(1e-4), 3);  // a small grain may touch a large one 2.75 cells away
+  EXPECT_EQ(s.write_span(), 5);
+}
+
+TEST(CellBinning, ParticlesAreSortedByCellInTraversalOrderThenId) {
+  for (const double ratio : {2.0, 10.0}) {
+    const Cloud c = make_cloud(2000, 5e-4, ratio, 0.02, 1e-4, 11);
+    std::vector<int> rank(c.grid.cells());
+    int next = 0;
+    c.grid.for_each_cell_in_blocks([&](int cell, bool) { rank[static_cast<std::size_t>(cell)] = next++; });
+    EXPECT_EQ(next, static_cast<int>(c.grid.cells()));
+    for (std::size_t i = 1; i < c.p.size(); ++i) {
+      const int a = rank[static_cast<std::size_t>(c.grid.index(c.p.position[i - 1]))];
+      const int b = rank[static_cast<std::size_t>(c.grid.index(c.p.position[i]))];
+      EXPECT_TRUE(a < b || (a == b && c.p.id[i - 1] < c.p.id[i]));
+    }
   }
 }
 

@@ -13,6 +13,7 @@
 
 #include "sable/scene/particle_generation.hpp"
 #include "sable/sim/measure.hpp"
+#include "sable/sim/time_step.hpp"
 #include "sable/sim/wetting.hpp"
 #include "support/test_system.hpp"
 
@@ -141,6 +142,34 @@ TEST(RankDeterminism, HertzWithLinearCohesionGivesTheBitsOfOneRank) {
   const Outcome one = run(wet_box(Comm::self(), 800, "hertz", "linear"), 1200);
   const Outcome many = run(wet_box(world, 800, "hertz", "linear"), 1200);
   expect_same_as_one_rank(one, many, world);
+}
+
+// A 1:10 grading by mass (mostly small grains, a few large ones searching five cells to each side,
+// neighbor/search_range.hpp) thrown across the partition and settling: the deeper ghost layer of
+// the large grains and their pair rows by id give the bits of one rank.
+TEST(RankDeterminism, AOneToTenGradingGivesTheBitsOfOneRank) {
+  const Comm world = Comm::world();
+  auto box = [](const Comm& c) {
+    const double L = 0.02;
+    test::SystemBuilder b({test::glass()}, "linear", "spring", "none");
+    b.all_pairs([](PairProperties& p) { p.friction = 0.3; });
+    const SizeDistribution sizes{0.4e-3, 4e-3, SizeDistribution::Weighting::mass};
+    const auto spheres = generate_spheres(BoxRegion{{0, 0, 0}, {L, L, 0.4 * L}}, sizes, 1500, 3, 1000, "test");
+    for (std::size_t k = 0; k < spheres.size(); ++k) {
+      const double s = (k % 2 == 0) ? 1.0 : -1.0;
+      b.grain(0, spheres[k].radius, spheres[k].position, {0.3 * s, 0.2 * s, -0.1});
+    }
+    b.cube_walls(L, 0);
+    System sys = b.build();
+    sys.gravity = {0, 0, -9.81};
+    sys.dt = 0.3 * time_step_report(sys).stable_limit;
+    sys.comm = c;
+    return sys;
+  };
+  const Outcome one = run(box(Comm::self()), 6000);
+  const Outcome many = run(box(world), 6000);
+  expect_same_as_one_rank(one, many, world);
+  EXPECT_GT(one.history.size(), 200u) << "contacts must form for the test to mean anything";
 }
 
 // Three grains on four ranks: at least one rank owns nothing, and still takes part.

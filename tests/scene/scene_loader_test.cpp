@@ -130,6 +130,32 @@ INSTANTIATE_TEST_SUITE_P(
                       OutOfRange{"count: 20", "count: 0", "count", "ZeroCount"}),
     [](const ::testing::TestParamInfo<OutOfRange>& info) { return std::string(info.param.label); });
 
+TEST(SceneLoader, DiametersUniformByMassGiveMostlySmallGrains) {
+  const Scene s = load_scene_text(replaced(kMinimal, "diameter: {min: 2.9e-3, max: 3.1e-3}",
+                                           "diameter: {min: 0.6e-3, max: 3.0e-3, by: mass}"),
+                                  "graded.yaml");
+  const auto& p = s.system.particles;
+  ASSERT_EQ(p.size(), 21u);
+  int small = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.id[i] >= 20) continue;  // the one listed grain
+    const double d = 2 * p.radius[i];
+    EXPECT_GE(d, 0.6e-3);
+    EXPECT_LE(d, 3.0e-3);
+    if (d < 1.8e-3) ++small;
+  }
+  // By number, the lower half of the diameter range holds 1 − (1/1.8² − 1/3²)/(1/0.6² − 1/3²) ≈ 85 %
+  // of the grains (half by number would be 10 of 20).
+  EXPECT_GE(small, 14);
+}
+
+TEST(SceneLoaderErrors, AnUnknownSizeWeightingNamesTheAllowedOnes) {
+  const auto e = error_of(replaced(kMinimal, "max: 3.1e-3}", "max: 3.1e-3, by: volume}"));
+  EXPECT_NE(e.find("by"), std::string::npos) << e;
+  EXPECT_NE(e.find("allowed: number, mass"), std::string::npos) << e;
+  EXPECT_NE(e.find("bad.yaml:"), std::string::npos) << e;
+}
+
 TEST(SceneLoaderErrors, UnknownLawListsTheKnownOnes) {
   const auto e = error_of(replaced(kMinimal, "normal: hertz", "normal: herz"));
   EXPECT_NE(e.find("unknown law 'herz'"), std::string::npos) << e;

@@ -2,6 +2,7 @@
 // origin, cell size and counts, so a cell index means the same region everywhere.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -36,10 +37,37 @@ class CellGrid {
     return ix >= 0 && iy >= 0 && iz >= 0 && ix < nx_ && iy < ny_ && iz < nz_;
   }
 
+  // Traversal blocks: cubes of block_edge cells, in lexicographic block order, each visited cell
+  // by cell in lexicographic order inside it. Particles are stored in this order, so that a block's
+  // grains are contiguous and a block sweep streams through memory.
+  void set_block_edge(int edge) { block_ = edge < 1 ? 1 : edge; }
+  int block_edge() const { return block_; }
+  // The 2 × 2 × 2 parity color of a cell's block.
+  int block_color(int cell) const {
+    const auto c = coords_of(cell);
+    return (c[0] / block_) % 2 + 2 * ((c[1] / block_) % 2) + 4 * ((c[2] / block_) % 2);
+  }
+  // f(cell, first_of_block) for every cell in traversal order.
+  template <class F>
+  void for_each_cell_in_blocks(F&& f) const {
+    for (int bz = 0; bz < nz_; bz += block_)
+      for (int by = 0; by < ny_; by += block_)
+        for (int bx = 0; bx < nx_; bx += block_) {
+          bool first = true;
+          for (int z = bz; z < std::min(bz + block_, nz_); ++z)
+            for (int y = by; y < std::min(by + block_, ny_); ++y)
+              for (int x = bx; x < std::min(bx + block_, nx_); ++x) {
+                f(index(x, y, z), first);
+                first = false;
+              }
+        }
+  }
+
  private:
   Vec3 lo_;
   Vec3 size_;
   int nx_ = 1, ny_ = 1, nz_ = 1;
+  int block_ = 2;
 };
 
 // The half stencil: a cell pairs with itself and with these 13 neighbours (dz > 0, or dz = 0 and
@@ -52,11 +80,12 @@ inline constexpr std::array<std::array<int, 3>, 13> kHalfStencil = {{
     {-1, 1, 1}, {0, 1, 1}, {1, 1, 1},
 }};
 
-// Colors such that two cells of one color never write the same cell through the half stencil.
-// A cell's write footprint spans dx, dy ∈ {−1, 0, 1}, dz ∈ {0, 1}; footprints of two cells are
-// disjoint when they differ by ≥ 3 in x or y or ≥ 2 in z, hence 3 × 3 × 2 = 18 colors
-// (parallel-notes.md: 8 parity colors are not enough).
-inline constexpr int kColors = 18;
-inline int cell_color(const std::array<int, 3>& c) { return c[0] % 3 + 3 * (c[1] % 3) + 9 * (c[2] % 2); }
+// Colors of traversal blocks such that two blocks of one color never write the same particle. A
+// grain writes the grains of the cells up to `s` cells away (s = 1 through the half stencil, more
+// for a large grain of a polydisperse sample, neighbor/search_range.hpp); a block of edge B then
+// writes its cells widened by s on every side. Two blocks of one parity color are B cells apart,
+// so their footprints are disjoint when B ≥ 2 s. (Single cells would need 3 × 3 × 2 = 18 colors,
+// parallel-notes.md: 8 parity colors of cells are not enough; blocks of edge ≥ 2 make 8 enough.)
+inline constexpr int kColors = 8;
 
 }  // namespace sable

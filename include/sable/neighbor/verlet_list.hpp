@@ -1,6 +1,8 @@
 // Half Verlet lists in compressed rows: the partners j of particle i are those within the pair
-// cutoff plus the skin at the last rebuild, found in i's own cell (j after i) and in the 13 cells of
-// the half stencil. Each entry carries the contact history of the laws in use (`width` doubles).
+// cutoff plus the skin at the last rebuild. A small grain finds its small partners in its own cell
+// (j after i) and in the 13 cells of the half stencil; a large grain finds all its small partners
+// and the large ones of higher id in the cube of its span (neighbor/search_range.hpp). Each entry
+// carries the contact history of the laws in use (`width` doubles).
 #pragma once
 
 #include <cstdint>
@@ -8,6 +10,7 @@
 #include <vector>
 
 #include "sable/neighbor/cell_binning.hpp"
+#include "sable/neighbor/search_range.hpp"
 
 namespace sable {
 
@@ -22,14 +25,15 @@ struct PairList {
   const double* state(std::size_t k) const { return history.data() + k * static_cast<std::size_t>(width); }
 };
 
-// Builds the list of particles [0, n) for pairs with gap < reach (reach = largest interaction gap
-// plus skin). Requires particles in cell order with `bins` made from them. Particles from
-// n_owned on are ghosts: a pair of two ghosts is left out (another rank computes it).
+// Builds the list of particles [0, n) for pairs with gap < range.reach (largest interaction gap
+// plus skin). Requires particles in cell order with `bins` made from them, and a grid whose cells
+// are at least range.cell wide. Particles from n_owned on are ghosts: a pair of two ghosts is left
+// out (another rank computes it).
 PairList build_pair_list(const CellGrid& grid, const CellBinning& bins, const ParticleStore& p,
-                         std::size_t n, double reach, int width, std::size_t n_owned);
+                         std::size_t n, const SearchRange& range, int width, std::size_t n_owned);
 inline PairList build_pair_list(const CellGrid& grid, const CellBinning& bins, const ParticleStore& p,
-                                std::size_t n, double reach, int width) {
-  return build_pair_list(grid, bins, p, n, reach, width, n);
+                                std::size_t n, const SearchRange& range, int width) {
+  return build_pair_list(grid, bins, p, n, range, width, n);
 }
 
 }  // namespace sable

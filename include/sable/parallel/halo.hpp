@@ -5,8 +5,8 @@
 //
 // Why the results are the same bits on any number of ranks: a ghost is a bitwise copy of its
 // owner's particle, every pair with an owned particle is present on its rank (ghosts cover all
-// cells next to owned ones, and a cell is at least one pair cutoff wide), and the pair loop visits
-// a particle's pairs in the order (color, cell, id) of the one global grid (docs/ARCHITECTURE.md).
+// cells within a grain's search span of owned ones), and the pair loop visits a particle's pairs in
+// the order (color, block, cell, id) of the one global grid (docs/ARCHITECTURE.md).
 #pragma once
 
 #include <cstdint>
@@ -14,6 +14,7 @@
 
 #include "sable/neighbor/cell_grid.hpp"
 #include "sable/neighbor/contact_history.hpp"
+#include "sable/neighbor/search_range.hpp"
 #include "sable/parallel/comm.hpp"
 #include "sable/parallel/decomposition.hpp"
 #include "sable/sim/system.hpp"
@@ -31,7 +32,8 @@ class Halo {
  public:
   Halo() = default;
   // rebalance_threshold: repartition at a rebuild when the imbalance exceeds it.
-  Halo(const Comm& comm, const CellGrid& grid, double rebalance_threshold);
+  // range: how far from its cell a grain can have partners (the ghost layer's depth per grain).
+  Halo(const Comm& comm, const CellGrid& grid, const SearchRange& range, double rebalance_threshold);
 
   bool active() const { return comm_.size() > 1; }
   // Forgets the ghosts (before migration).
@@ -52,6 +54,7 @@ class Halo {
 
   Comm comm_ = Comm::self();
   CellGrid grid_;
+  SearchRange range_;
   Decomposition decomp_;
   double threshold_ = 1.2;
   double balanced_to_ = 1.0;  // imbalance right after the last partition

@@ -23,9 +23,17 @@ struct CylinderRegion {
 using Region = std::variant<BoxRegion, CylinderRegion>;
 
 struct SizeDistribution {
+  // What is uniform over [min, max]: the number of grains per diameter interval, or their mass —
+  // a straight grading curve (the cumulative mass passing rises linearly with the diameter), as in
+  // the sieve curves of soil mechanics; by number density that is ∝ d⁻³, mostly small grains.
+  enum class Weighting { number, mass };
   double min_diameter = 0.0;  // m
-  double max_diameter = 0.0;  // m; uniform in [min, max]
+  double max_diameter = 0.0;  // m
+  Weighting by = Weighting::number;
 };
+
+// The diameter at the quantile u ∈ [0, 1) of the number distribution (inverse transform).
+double diameter_at(const SizeDistribution& sizes, double u);
 
 struct PlacedSphere {
   Vec3 position;

@@ -10,6 +10,7 @@
 #include "sable/neighbor/cell_binning.hpp"
 #include "sable/neighbor/cell_grid.hpp"
 #include "sable/neighbor/contact_history.hpp"
+#include "sable/neighbor/search_range.hpp"
 #include "sable/neighbor/verlet_list.hpp"
 #include "sable/sim/system.hpp"
 
@@ -45,6 +46,7 @@ class NeighborSearch {
   const PairList& walls() const { return walls_; }
   double skin() const { return skin_; }
   double reach() const { return reach_; }
+  const SearchRange& range() const { return range_; }
   std::int64_t rebuild_count() const { return rebuilds_; }
 
  private:
@@ -57,10 +59,15 @@ class NeighborSearch {
   PairList walls_;
   double skin_ = 0.0;
   double reach_ = 0.0;  // largest interaction gap + skin
+  SearchRange range_;
   std::int64_t rebuilds_ = 0;
 };
 
 // Largest particle radius (m), 0 for an empty store.
 double largest_radius(const ParticleStore& p);
+// Smallest particle radius (m), +∞ for an empty store.
+double smallest_radius(const ParticleStore& p);
+// Edge (in cells) of the traversal blocks for this grid and search range.
+int traversal_block_edge(const CellGrid& grid, const SearchRange& range);
 
 }  // namespace sable
