@@ -12,8 +12,14 @@ count (the best of --repeat interleaved runs: the machine is shared), the ratio 
 memory per particle, and the agreement of the two runs over the timed window (translational kinetic
 energy, the floor's force), which says the work is the same.
 
-Usage: /usr/bin/python3 bench/peers.py [--steps 2000] [--cores 1,2] [--out build/peers]
-Installs Debian's lammps package if `lmp` is missing (apt-get; needs root).
+Usage: /usr/bin/python3 bench/peers.py [--steps 2000] [--cores 1,2] [--peers lammps,liggghts] [--out build/peers]
+Installs Debian's lammps and liggghts packages if `lmp` or `liggghts` is missing (apt-get; needs root).
+
+LIGGGHTS 3.8 (Debian) runs the same packing with its own Hertz model (`pair_style gran model hertz
+tangential history`, walls `fix wall/gran ... primitive`, `hard_particles yes` for Y = 62 GPa): its
+damping and tangential stiffness follow its own formulas from (Y, nu, e, mu), so only the kinetic
+energy is compared, as a check that it runs the same scene (its wall forces are not exposed as
+simply as LAMMPS' and sable's).
 """
 import argparse
 import csv
@@ -34,12 +40,12 @@ def sh(cmd, **kw):
     return subprocess.run(cmd, check=True, text=True, capture_output=True, **kw)
 
 
-def ensure_lammps():
-    if shutil.which("lmp"):
+def ensure_installed(program, package):
+    if shutil.which(program):
         return
-    print("[peers] installing Debian's lammps package", file=sys.stderr)
+    print(f"[peers] installing Debian's {package} package", file=sys.stderr)
     env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
-    subprocess.run(["apt-get", "install", "-y", "-q", "lammps"], check=True, env=env)
+    subprocess.run(["apt-get", "install", "-y", "-q", package], check=True, env=env)
 
 
 def packing(build):
@@ -101,8 +107,10 @@ run {steps}
 """)
 
 
-def run_lammps(work, cores, steps):
-    cmd = ["lmp", "-in", "in.beads", "-log", "none"]
+def run_peer(program_and_input, work, cores, steps, sample):
+    """Runs a LAMMPS-family code (LAMMPS, LIGGGHTS) on `cores` ranks; sample(fields of a thermo line)
+    gives (kinetic energy, floor force x, floor force z) or None for other lines."""
+    cmd = program_and_input + ["-log", "none"]
     if cores > 1:
         cmd = ["mpirun", "--allow-run-as-root", "-np", str(cores), "--bind-to", "core"] + cmd
     env = dict(os.environ, OMP_NUM_THREADS="1", OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
@@ -112,10 +120,62 @@ def run_lammps(work, cores, steps):
     series = {}
     for line in text.splitlines():
         f = line.split()
-        if len(f) == 5 and f[0].isdigit():
-            # c_floor is the floor's force on the grains; sable reports the grains' force on the floor.
-            series[int(f[0])] = (float(f[1]), -float(f[2]), -float(f[4]))
+        q = sample(f) if f and f[0].isdigit() else None
+        if q:
+            series[int(f[0])] = q
     return atoms * steps / loop, rss, series
+
+
+def run_lammps(work, cores, steps):
+    # c_floor is the floor's force on the grains; sable reports the grains' force on the floor.
+    return run_peer(["lmp", "-in", "in.beads"], work, cores, steps,
+                    lambda f: (float(f[1]), -float(f[2]), -float(f[4])) if len(f) == 5 else None)
+
+
+# ---- LIGGGHTS ----------------------------------------------------------------------------------
+
+def liggghts_inputs(work, grains, steps, lx, ly):
+    with open(os.path.join(work, "beads.liggghts.data"), "w") as f:
+        f.write(f"beads for sable/bench/peers.py\n\n{len(grains)} atoms\n1 atom types\n\n")
+        f.write(f"-0.002 {lx + 0.002} xlo xhi\n-0.002 {ly + 0.002} ylo yhi\n-0.002 0.08 zlo zhi\n\nAtoms\n\n")
+        for k, (x, y, z, r) in enumerate(grains):
+            f.write(f"{k + 1} 1 {2 * r:.17g} {RHO:.17g} {x:.17g} {y:.17g} {z:.17g}\n")
+    model = "model hertz tangential history"
+    walls = "\n".join(f"fix {name} all wall/gran {model} primitive type 1 {plane}" for name, plane in (
+        ("floor", f"zplane 0.0 shear x {SHEAR:g}"), ("x0", "xplane 0.0"), ("x1", f"xplane {lx:g}"),
+        ("y0", "yplane 0.0"), ("y1", f"yplane {ly:g}")))
+    with open(os.path.join(work, "in.beads.liggghts"), "w") as f:
+        f.write(f"""atom_style granular
+atom_modify map array
+boundary f f f
+newton off
+communicate single vel yes
+units si
+hard_particles yes
+read_data beads.liggghts.data
+neighbor {SKIN:g} bin
+neigh_modify delay 0
+fix m1 all property/global youngsModulus peratomtype {YOUNG:g}
+fix m2 all property/global poissonsRatio peratomtype {POISSON:g}
+fix m3 all property/global coefficientRestitution peratomtypepair 1 {E_REST:g}
+fix m4 all property/global coefficientFriction peratomtypepair 1 {MU:g}
+pair_style gran {model}
+pair_coeff * *
+timestep {DT:g}
+fix g all gravity 9.81 vector 0 0 -1
+{walls}
+fix integrate all nve/sphere
+compute ke all ke
+thermo_style custom step atoms c_ke
+thermo_modify format float %.10g
+thermo {EVERY}
+run {steps}
+""")
+
+
+def run_liggghts(work, cores, steps):
+    return run_peer(["liggghts", "-in", "in.beads.liggghts"], work, cores, steps,
+                    lambda f: (float(f[2]), float("nan"), float("nan")) if len(f) == 3 and f[1].isdigit() else None)
 
 
 # ---- sable -------------------------------------------------------------------------------------
@@ -187,10 +247,20 @@ def agreement(a, b):
     return steps, out
 
 
-def compare_case(name, grains, lx, ly, steps, cores_list, build, out_root, repeat):
+def print_agreement(peer, sable_series, peer_series):
+    steps_seen, agree = agreement(sable_series, peer_series)
+    print(f"  same work as {peer}? means over {len(steps_seen)} samples, steps {steps_seen[0]}..{steps_seen[-1]} "
+          f"(sable, {peer}, relative difference):")
+    for q, (ms, ml, d) in zip(["kinetic energy [J]", "floor force x [N]", "floor force z [N]"], agree):
+        if ml == ml:  # not NaN: the peer reports it
+            print(f"    {q:<20} {ms:>12.5g} {ml:>12.5g} {d:>8.2%}")
+
+
+def compare_case(name, grains, lx, ly, steps, cores_list, build, out_root, repeat, peers):
     work = os.path.join(out_root, name)
     os.makedirs(work, exist_ok=True)
     lammps_inputs(work, grains, steps, lx, ly)
+    liggghts_inputs(work, grains, steps, lx, ly)
     scene = sable_scene(work, grains, steps, lx, ly)
     sable = os.path.join(build, "sable")
     rows = []
@@ -201,10 +271,13 @@ def compare_case(name, grains, lx, ly, steps, cores_list, build, out_root, repea
         configs = [(cores, 1)] + ([(cores, cores)] if cores > 1 else [])
         # The machine is shared and noisy: the runs are interleaved and each code keeps its best.
         best = {}
-        lmp_series = sable_series = None
+        lmp_series = lig_series = sable_series = None
         for _ in range(repeat):
             pss, rss, lmp_series = run_lammps(work, cores, steps)
             best["lammps"] = max(best.get("lammps", (0, 0)), (pss, rss))
+            if "liggghts" in peers:
+                pss, rss, lig_series = run_liggghts(work, cores, steps)
+                best["liggghts"] = max(best.get("liggghts", (0, 0)), (pss, rss))
             for c, ranks in configs:
                 pss, rss, series = run_sable(sable, scene, os.path.join(work, f"sable-{ranks}x{c // ranks}"), c, ranks,
                                              steps)
@@ -212,6 +285,8 @@ def compare_case(name, grains, lx, ly, steps, cores_list, build, out_root, repea
                 best[(c, ranks)] = max(best.get((c, ranks), (0, 0)), (pss, rss))
         lmp_pss, lmp_rss = best["lammps"]
         results = [("LAMMPS granular hertz/material", lmp_pss, lmp_rss)]
+        if "liggghts" in peers:
+            results.append(("LIGGGHTS gran hertz history",) + best["liggghts"])
         for c, ranks in configs:
             results.append((f"sable {ranks} rank(s) x {c // ranks} thread(s)",) + best[(c, ranks)])
         for label, pss, rss in results:
@@ -219,11 +294,9 @@ def compare_case(name, grains, lx, ly, steps, cores_list, build, out_root, repea
                   f"{pss / lmp_pss:>6.2f} {rss / lmp_rss:>7.2f}")
             rows.append({"case": name, "grains": len(grains), "code": label, "cores": cores,
                          "particle_steps_per_s": pss, "ratio_to_lammps": pss / lmp_pss, "peak_rss_bytes": rss})
-        steps_seen, agree = agreement(sable_series, lmp_series)
-        print(f"  same work? means over {len(steps_seen)} samples, steps {steps_seen[0]}..{steps_seen[-1]} "
-              "(sable, LAMMPS, relative difference):")
-        for q, (ms, ml, d) in zip(["kinetic energy [J]", "floor force x [N]", "floor force z [N]"], agree):
-            print(f"    {q:<20} {ms:>12.5g} {ml:>12.5g} {d:>8.2%}")
+        print_agreement("LAMMPS", sable_series, lmp_series)
+        if lig_series:
+            print_agreement("LIGGGHTS", sable_series, lig_series)
     return rows
 
 
@@ -236,17 +309,21 @@ def main():
     ap.add_argument("--repeat", type=int, default=3, help="runs of each code, interleaved; the best counts")
     ap.add_argument("--build", default=os.path.join(ROOT, "build", "release"))
     ap.add_argument("--out", default=os.path.join(ROOT, "build", "peers"))
+    ap.add_argument("--peers", default="lammps,liggghts", help="lammps always runs (the ratios' reference)")
     args = ap.parse_args()
-    ensure_lammps()
+    ensure_installed("lmp", "lammps")
+    if "liggghts" in args.peers:
+        ensure_installed("liggghts", "liggghts")
     grains = packing(args.build)
     cores = [int(c) for c in args.cores.split(",")]
     rows = []
     if "beads" in args.cases:
-        rows += compare_case("beads", grains, SIDE, SIDE, args.steps, cores, args.build, args.out, args.repeat)
+        rows += compare_case("beads", grains, SIDE, SIDE, args.steps, cores, args.build, args.out, args.repeat,
+                             args.peers)
     if "large" in args.cases:
         nx, ny = (int(v) for v in args.tiles.split("x"))
         rows += compare_case("large", tiled(grains, nx, ny), nx * SIDE, ny * SIDE, max(100, args.steps // 10), cores,
-                             args.build, args.out, args.repeat)
+                             args.build, args.out, args.repeat, args.peers)
     # Memory per grain without the fixed cost of each program (libraries, buffers): the slope
     # between the two cases, per code, at the first core count.
     by = {(r["case"], r["code"], r["cores"]): r for r in rows}
