@@ -30,44 +30,70 @@ void write_field(hid_t g, const std::string& name, const std::vector<T>& field, 
     h5::write_rows<T>(g, name, field.data(), n, 1, comm);
 }
 
-struct ContactColumns {
-  std::vector<std::int64_t> a, b;
-  std::vector<double> normal, fn, ft, fcoh, overlap, history;
-  void add(std::int64_t ia, std::int64_t ib, const ContactView& v) {
-    const PairOutcome& o = *v.outcome;
-    a.push_back(ia);
-    b.push_back(ib);
-    push(normal, o.g.normal);
-    fn.push_back(o.normal.total());
-    push(ft, o.tangential);
-    fcoh.push_back(o.cohesion);
-    overlap.push_back(o.g.overlap());
-    history.insert(history.end(), v.history, v.history + v.history_width);
+// A table written one column at a time: visit(f) calls f(row) for every row in a fixed order, and
+// each column is gathered by a pass of its own. Only one column is held on top of the run's memory
+// (the whole table at once doubled the peak memory of a snapshot of 1e5 grains, docs/performance.md).
+template <class Visit>
+class ColumnWriter {
+ public:
+  ColumnWriter(hid_t group, Visit visit, const Comm& comm) : g_(group), visit_(std::move(visit)), comm_(comm) {
+    visit_([&](const auto&) { ++rows_; });
   }
-  void write(hid_t file, const std::string& group, const char* a_name, const char* b_name, int width, const Comm& comm) {
-    h5::Handle g = h5::create_group(file, group);
-    const std::size_t n = a.size();
-    h5::write_rows(g.get(), a_name, a.data(), n, 1, comm);
-    h5::write_rows(g.get(), b_name, b.data(), n, 1, comm);
-    h5::write_rows(g.get(), "normal", normal.data(), n, 3, comm);
-    h5::write_rows(g.get(), "normal_force", fn.data(), n, 1, comm);
-    h5::write_rows(g.get(), "tangential_force", ft.data(), n, 3, comm);
-    h5::write_rows(g.get(), "cohesion_force", fcoh.data(), n, 1, comm);
-    h5::write_rows(g.get(), "overlap", overlap.data(), n, 1, comm);
-    if (width > 0) h5::write_rows(g.get(), "history", history.data(), n, static_cast<std::size_t>(width), comm);
-    h5::write_attribute(g.get(), "history_width", static_cast<long long>(width));
+  // get(row, out) appends `width` values of type T.
+  template <class T, class Get>
+  void column(const char* name, std::size_t width, Get get) {
+    std::vector<T> buf;
+    buf.reserve(rows_ * width);
+    visit_([&](const auto& row) { get(row, buf); });
+    h5::write_rows<T>(g_, name, buf.data(), rows_, width, comm_);
   }
+
+ private:
+  hid_t g_;
+  Visit visit_;
+  const Comm& comm_;
+  std::size_t rows_ = 0;
 };
+
+// Grain–grain or grain–wall contacts of this rank (each counted once over the ranks).
+void write_contacts(hid_t file, const System& sys, const NeighborSearch& nb, bool walls) {
+  const auto& p = sys.particles;
+  const int width = walls ? nb.walls().width : nb.pairs().width;
+  h5::Handle g = h5::create_group(file, walls ? "wall_contacts" : "contacts");
+  auto visit = [&](auto&& f) {
+    for_each_contact(sys, nb, [&](const ContactView& c) {
+      if (c.is_wall == walls) f(c);
+    });
+  };
+  ColumnWriter table(g.get(), visit, sys.comm);
+  table.column<std::int64_t>(walls ? "particle" : "i", 1, [&](const ContactView& c, auto& out) { out.push_back(p.id[c.i]); });
+  table.column<std::int64_t>(walls ? "wall" : "j", 1, [&](const ContactView& c, auto& out) {
+    out.push_back(walls ? static_cast<std::int64_t>(c.j) : p.id[c.j]);
+  });
+  table.column<double>("normal", 3, [](const ContactView& c, auto& out) { push(out, c.outcome->g.normal); });
+  table.column<double>("normal_force", 1, [](const ContactView& c, auto& out) { out.push_back(c.outcome->normal.total()); });
+  table.column<double>("tangential_force", 3, [](const ContactView& c, auto& out) { push(out, c.outcome->tangential); });
+  table.column<double>("cohesion_force", 1, [](const ContactView& c, auto& out) { out.push_back(c.outcome->cohesion); });
+  table.column<double>("overlap", 1, [](const ContactView& c, auto& out) { out.push_back(c.outcome->g.overlap()); });
+  if (width > 0)
+    table.column<double>("history", static_cast<std::size_t>(width), [](const ContactView& c, auto& out) {
+      out.insert(out.end(), c.history, c.history + c.history_width);
+    });
+  h5::write_attribute(g.get(), "history_width", static_cast<long long>(width));
+}
 
 // The active history entries this rank counts (each pair once over the ranks), by global ids.
 void write_history(hid_t file, const System& sys, const NeighborSearch& nb) {
   const auto& p = sys.particles;
   h5::Handle g = h5::create_group(file, "history");
+  struct Entry {
+    std::int64_t a, b;
+    const double* state;
+  };
   auto one = [&](const PairList& list, bool walls) {
-    std::vector<std::int64_t> a, b;
-    std::vector<double> state;
-    std::vector<double> s(static_cast<std::size_t>(list.width));
-    if (list.width > 0) {
+    auto visit = [&](auto&& f) {
+      if (list.width == 0) return;
+      std::vector<double> s(static_cast<std::size_t>(list.width));
       for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
         for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
           const std::uint32_t j = list.partner[k];
@@ -75,20 +101,22 @@ void write_history(hid_t file, const System& sys, const NeighborSearch& nb) {
           if (walls ? !p.is_owned(i) : !p.counts_pair(i, j)) continue;
           std::copy_n(list.state(k), list.width, s.begin());
           if (walls) {
-            a.push_back(p.id[i]);
-            b.push_back(j);
+            f(Entry{p.id[i], j, s.data()});
           } else {
             if (p.id[i] > p.id[j]) sys.laws.flip_pair_state(s.data());
-            a.push_back(std::min(p.id[i], p.id[j]));
-            b.push_back(std::max(p.id[i], p.id[j]));
+            f(Entry{std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j]), s.data()});
           }
-          state.insert(state.end(), s.begin(), s.end());
         }
-    }
+    };
     h5::Handle sub = h5::create_group(g.get(), walls ? "walls" : "pairs");
-    h5::write_rows(sub.get(), walls ? "particle" : "a", a.data(), a.size(), 1, sys.comm);
-    h5::write_rows(sub.get(), walls ? "wall" : "b", b.data(), b.size(), 1, sys.comm);
-    h5::write_rows(sub.get(), "state", state.data(), a.size(), static_cast<std::size_t>(std::max(1, list.width)), sys.comm);
+    ColumnWriter table(sub.get(), visit, sys.comm);
+    table.column<std::int64_t>(walls ? "particle" : "a", 1, [](const Entry& e, auto& out) { out.push_back(e.a); });
+    table.column<std::int64_t>(walls ? "wall" : "b", 1, [](const Entry& e, auto& out) { out.push_back(e.b); });
+    const auto w = static_cast<std::size_t>(std::max(1, list.width));
+    table.column<double>("state", w, [&](const Entry& e, auto& out) {
+      if (list.width == 0) out.push_back(0.0);
+      else out.insert(out.end(), e.state, e.state + list.width);
+    });
     h5::write_attribute(sub.get(), "width", static_cast<long long>(list.width));
   };
   one(nb.pairs(), false);
@@ -139,15 +167,8 @@ void write_snapshot(const std::string& path, const System& sys, const NeighborSe
         if (info.saved) write_field(g.get(), std::string(info.name), field, n, comm);
       });
     }
-    ContactColumns pairs, walls;
-    for_each_contact(sys, nb, [&](const ContactView& c) {
-      if (c.is_wall)
-        walls.add(p.id[c.i], c.j, c);
-      else
-        pairs.add(p.id[c.i], p.id[c.j], c);
-    });
-    pairs.write(f, "contacts", "i", "j", nb.pairs().width, comm);
-    walls.write(f, "wall_contacts", "particle", "wall", nb.walls().width, comm);
+    write_contacts(f, sys, nb, false);
+    write_contacts(f, sys, nb, true);
     write_history(f, sys, nb);
     {
       // Walls are the same on every rank: rank 0 writes them.

@@ -27,6 +27,10 @@ void ParticleStore::resize(std::size_t n) {
   if (n_owned_ > n) n_owned_ = n;
 }
 
+void ParticleStore::shrink_to_fit() {
+  for_each_field([](const FieldInfo&, auto& field) { field.shrink_to_fit(); });
+}
+
 void ParticleStore::permute(std::span<const std::uint32_t> order) {
   for_each_field([order](const FieldInfo&, auto& field) {
     auto old = field;

@@ -429,7 +429,10 @@ Scene read_scene(const std::string& text, const std::string& file, const std::ve
         if (sys.walls[q].name == sys.walls.back().name) walls->at(k).child("name").fail("duplicate wall name");
     }
   }
-  if (!section || root.has("particles")) read_particles(root.child("particles"), sys, directory_of(file));
+  if (!section || root.has("particles")) {
+    read_particles(root.child("particles"), sys, directory_of(file));
+    sys.particles.shrink_to_fit();
+  }
   check_initial_placement(sys, file);
 
   double mean_d = 0.0;

@@ -101,6 +101,9 @@ class ParticleStore {
   std::size_t add(std::int64_t gid, std::int32_t mat, double r, double density, const Vec3& x,
                   const Vec3& v = {}, const Vec3& w = {});
   void resize(std::size_t n);
+  // Gives back the capacity beyond the size (a scene's grains are appended one by one, which leaves
+  // up to twice the memory they need).
+  void shrink_to_fit();
   // Reorders every field: new index k holds the particle that was at order[k].
   void permute(std::span<const std::uint32_t> order);
   void set_owned(std::size_t n) { n_owned_ = n; }
