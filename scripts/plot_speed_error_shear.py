@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Speed against error for the Casagrande test: the finished runs of `scripts/study.py speed-error`
-against their law's reference (dt = 0.5e-6 s), as a table and a Pareto plot.
+against their law's reference (its finest time step at V = 0.02 m/s), as a table and a Pareto plot.
 
     /usr/bin/python3 scripts/plot_speed_error_shear.py results/studies/speed-error [--figure PATH]
 
@@ -45,20 +45,28 @@ def main():
                 runs[name] = json.load(f)
     if not runs:
         sys.exit(f"{a.root}: no finished runs")
+    # Each law's reference: its finest time step at the study's shear velocity.
+    refs = {}
+    for name, s in runs.items():
+        law = name.split("-")[0]
+        if "noise" in name or abs(s["shear_velocity"] - 0.02) > 1e-12:
+            continue
+        if law not in refs or s["time_step"] < runs[refs[law]]["time_step"]:
+            refs[law] = name
     limits = {}
     rows = []
     for name, s in runs.items():
         law = name.split("-")[0]
-        ref = runs.get(f"{law}-dt0.5")
-        if ref is None:
+        if law not in refs:
             continue
+        ref = runs[refs[law]]
         normal = s["laws"].split("/")[0]
         if normal not in limits:
             limits[normal] = stable_limit(a.sable, normal)
         errs = [abs(s[k] - ref[k]) / abs(ref[k]) for k, _ in QUANTITIES]
         rows.append({"run": name, "law": law, "dt": s["time_step"], "fraction": s["time_step"] / limits[normal],
                      "v": s["shear_velocity"], "steps": s["steps"], "seconds": s["wall_seconds"],
-                     "values": [s[k] for k, _ in QUANTITIES], "errors": errs, "reference": name == f"{law}-dt0.5"})
+                     "values": [s[k] for k, _ in QUANTITIES], "errors": errs, "reference": name == refs[law]})
     rows.sort(key=lambda r: (r["law"], -r["seconds"]))
     floor = None
     if "CTC2-noise" in runs and "CTC2-dt1" in runs:
@@ -103,7 +111,7 @@ def main():
         ax.axhline(100 * max(floor), color="grey", ls="--", lw=1, label="chaos floor (one sample)")
     ax.set_xscale("log")
     ax.set_xlabel("time to solution of the shear (s, one core)")
-    ax.set_ylabel("error against the law's dt = 0.5e-6 s run (%)")
+    ax.set_ylabel("error against the law's finest-step run (%)")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
     fig.tight_layout()

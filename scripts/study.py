@@ -72,7 +72,7 @@ def studies():
                         [run(f"seed{k}", LAWS["CTC2"] + [f"direct_shear.sample.seed={k}"], f"seed{k}")
                          for k in (2, 3)])
     # Speed against error (issue 5): the shear's time step, the shear velocity and the contact law,
-    # each run on its law's cached sample, against that law's run at dt = 0.5e-6 s (the reference).
+    # each run on its law's cached sample, against that law's run at dt = 0.25e-6 s (the reference).
     # CTC2-noise differs from CTC2-dt1 by 5e-9 of the shear velocity: the chaos floor under which
     # no difference means anything. Table and Pareto plot: scripts/plot_speed_error_shear.py.
     def shear(dt=None, v=None):
@@ -85,6 +85,7 @@ def studies():
     # Listed so that two process slots stay busy: a short run first for each sample (the others wait
     # for it to load the cache), then the longest.
     points = [("CTC2", "v0.1", shear(v="0.1")), ("CTC1", "v0.05", shear(v="0.05")),
+              ("CTC2", "dt0.25", shear(dt="0.25e-6")), ("CTC1", "dt0.25", shear(dt="0.25e-6")),
               ("CTC2", "dt0.5", shear(dt="0.5e-6")), ("CTC1", "dt0.5", shear(dt="0.5e-6")), ("CTC1", "dt1", []),
               ("CTC2", "dt1", []), ("CTC2", "noise", shear(v="0.0200000001")), ("CTC2", "dt2", shear(dt="2.0e-6")),
               ("CTC2", "v0.05", shear(v="0.05")), ("CTC2", "dt4", shear(dt="4.0e-6")),

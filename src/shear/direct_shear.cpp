@@ -1,7 +1,10 @@
 #include "sable/shear/direct_shear.hpp"
 
+#include "sable/sim/time_step.hpp"
+
 #include <algorithm>
 #include <chrono>
+#include <sstream>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -388,8 +391,23 @@ PreparedSample prepare_sample(const DirectShearScene& ds, const DirectShearOptio
   return out;
 }
 
+// The shear's own time step against the packing's stable limit (the scene's step is checked by
+// check_time_step): before the preparation, so that a bad value costs nothing.
+void check_shear_time_step(const DirectShearScene& ds) {
+  if (!ds.spec.shear.time_step) return;
+  const double limit = time_step_report(ds.scene.system).stable_limit;
+  if (*ds.spec.shear.time_step > limit) {
+    std::ostringstream m;
+    m.precision(4);
+    m << ds.scene.file << ": key 'direct_shear.shear.time_step': " << *ds.spec.shear.time_step
+      << " s is above the stable limit " << limit << " s; allowed: (0, " << limit << "]";
+    throw InputError(m.str());
+  }
+}
+
 DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShearOptions& opt) {
   check_time_step(ds.scene, false);
+  check_shear_time_step(ds);
   DirectShearSummary summary;
   const auto t0 = std::chrono::steady_clock::now();
   // Rank 0 writes the files; snapshots are written by all ranks together.

@@ -84,7 +84,9 @@ void read_spec(const YamlNode& n, const System& sys, DirectShearSpec& spec) {
   if (auto sh = n.find("shear")) {
     sh->allow_keys({"velocity", "displacement", "corrected_area", "band_thickness", "time_step"});
     // At most the scene's (already checked against the stability limit): the same sample sheared finer.
-    if (sh->has("time_step")) spec.shear.time_step = sh->number("time_step", Range{0.0, sys.dt, true, false});
+    // Finer than the preparation's for convergence, or coarser for speed (up to the stable limit,
+    // checked when the shear starts: the speed-against-error study of docs/performance.md).
+    if (sh->has("time_step")) spec.shear.time_step = sh->number("time_step", Range::positive());
     spec.shear.velocity = sh->number("velocity", spec.shear.velocity, Range{0.0, 10.0, true, false});
     spec.shear.displacement = sh->number("displacement", spec.shear.displacement, Range::positive());
     spec.shear.corrected_area = sh->boolean("corrected_area", spec.shear.corrected_area);

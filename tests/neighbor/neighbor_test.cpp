@@ -156,6 +156,15 @@ TEST(SearchRange, ASizeRatioOfTenKeepsCellsAtTheSmallGrains) {
   EXPECT_EQ(s.write_span(), 5);
 }
 
+TEST(SearchRange, AVeryWideDistributionKeepsTheSearchWithinEightCells) {
+  // 1:100: cells sized for twice the smallest grain would make the largest search 50 cells to each
+  // side (101³ cells per rebuild); the cells grow instead.
+  const SearchRange s = SearchRange::for_sizes(1e-5, 1e-3, 1e-5);
+  EXPECT_LE(s.write_span(), SearchRange::kMaxSpan);
+  EXPECT_GT(s.small_radius, 2e-5);
+  EXPECT_LT(s.small_radius, 1e-3);
+}
+
 TEST(CellBinning, ParticlesAreSortedByCellInTraversalOrderThenId) {
   for (const double ratio : {2.0, 10.0}) {
     const Cloud c = make_cloud(2000, 5e-4, ratio, 0.02, 1e-4, 11);

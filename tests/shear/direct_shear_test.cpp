@@ -137,15 +137,27 @@ TEST(DirectShearScene, TargetNoneMeansOnePreparationWithTheGivenFriction) {
   EXPECT_THROW(small_scene({"direct_shear.preparation.target_solid_fraction=nine"}), InputError);
 }
 
-TEST(DirectShearScene, ShearTimeStepAboveTheScenesIsRefused) {
+TEST(DirectShearScene, ShearTimeStepMayBeFinerOrCoarserButNotAboveTheStableLimit) {
   EXPECT_DOUBLE_EQ(*small_scene({"direct_shear.shear.time_step=0.5e-6"}).spec.shear.time_step, 0.5e-6);
+  EXPECT_DOUBLE_EQ(*small_scene({"direct_shear.shear.time_step=2e-6"}).spec.shear.time_step, 2e-6);
+  EXPECT_THROW(small_scene({"direct_shear.shear.time_step=-1e-6"}), InputError);
+  // Above the stable limit (CTC2 beads: 6.5e-6 s): refused before any preparation or output.
+  const auto ds = small_scene({"direct_shear.shear.time_step=1e-4"});
+  const auto dir = std::filesystem::temp_directory_path() / ("sable_shear_dt_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  DirectShearOptions opt;
+  opt.out_dir = dir.string();
+  opt.use_cache = false;
   try {
-    small_scene({"direct_shear.shear.time_step=2e-6"});
+    run_direct_shear(ds, opt);
     FAIL() << "no error";
   } catch (const InputError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("time_step"), std::string::npos) << m;
+    EXPECT_NE(m.find("direct_shear.shear.time_step"), std::string::npos) << m;
+    EXPECT_NE(m.find("stable limit"), std::string::npos) << m;
+    EXPECT_NE(m.find("allowed: (0, "), std::string::npos) << m;
   }
+  EXPECT_FALSE(std::filesystem::exists(dir)) << "nothing written for a refused scene";
 }
 
 TEST(DirectShearScene, ShearLongerThanTheRingThicknessIsRefused) {

@@ -19,13 +19,19 @@ struct SearchRange {
   double largest_radius = 0.0;  // over all ranks (m)
   double cell = 1.0;            // smallest edge of the grid's cells (m), ≥ 2 small_radius + reach
 
+  // The farthest a large grain searches, in cells: beyond it the cells grow with the largest grain
+  // (a size ratio above ~16), so that a rebuild never scans more than 17³ cells per large grain.
+  static constexpr int kMaxSpan = 8;
+
   // Grains up to twice the smallest radius share the fine cells; a narrow distribution (the
   // study's 3.0 ± 0.1 mm) has no large grains at all and searches exactly as a one-size grid.
   static SearchRange for_sizes(double smallest, double largest, double reach) {
     SearchRange s;
     s.reach = reach;
     s.largest_radius = largest;
-    s.small_radius = std::min(largest, 2.0 * smallest);
+    // span(largest) = ⌈(2 R_max + reach) / cell⌉ ≤ kMaxSpan, with half a cell to spare for rounding
+    const double for_span = 0.5 * ((2.0 * largest + reach) / (kMaxSpan - 0.5) - reach);
+    s.small_radius = std::min(largest, std::max(2.0 * smallest, for_span));
     s.cell = 2.0 * s.small_radius + reach;
     return s;
   }
