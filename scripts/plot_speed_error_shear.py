@@ -64,7 +64,9 @@ def main():
         if normal not in limits:
             limits[normal] = stable_limit(a.sable, normal)
         errs = [abs(s[k] - ref[k]) / abs(ref[k]) for k, _ in QUANTITIES]
+        packing = s.get("packing_step")  # runs before it was recorded lack it
         rows.append({"run": name, "law": law, "dt": s["time_step"], "fraction": s["time_step"] / limits[normal],
+                     "packing": s["time_step"] / packing if packing else None,
                      "v": s["shear_velocity"], "steps": s["steps"], "seconds": s["wall_seconds"],
                      "values": [s[k] for k, _ in QUANTITIES], "errors": errs, "reference": name == refs[law]})
     rows.sort(key=lambda r: (r["law"], -r["seconds"]))
@@ -72,15 +74,16 @@ def main():
     if "CTC2-noise" in runs and "CTC2-dt1" in runs:
         floor = [abs(runs["CTC2-noise"][k] - runs["CTC2-dt1"][k]) / abs(runs["CTC2-dt1"][k]) for k, _ in QUANTITIES]
 
-    head = ("| run | dt (s) | dt / stable limit | V (m/s) | steps | time to solution (s) | peak τ (kPa) | "
-            "residual τ (kPa) | Δh (mm) | error peak | error residual | error Δh |")
-    lines = [head, "|" + "---|" * 12]
+    head = ("| run | dt (s) | dt / stable limit | dt / packing step | V (m/s) | steps | time to solution (s) | "
+            "peak τ (kPa) | residual τ (kPa) | Δh (mm) | error peak | error residual | error Δh |")
+    lines = [head, "|" + "---|" * 13]
     csv = ["run,law,time_step,fraction_of_stable_limit,shear_velocity,steps,wall_seconds,peak,residual,height_change,"
            "error_peak,error_residual,error_height_change"]
     for r in rows:
         v = r["values"]
         e = ["reference"] * 3 if r["reference"] else [f"{100 * x:.1f} %" for x in r["errors"]]
-        lines.append(f"| {r['run']} | {r['dt']:.2g} | {r['fraction']:.2f} | {r['v']:g} | {r['steps']} | "
+        packing = f"{r['packing']:.2f}" if r["packing"] else "—"
+        lines.append(f"| {r['run']} | {r['dt']:.2g} | {r['fraction']:.2f} | {packing} | {r['v']:g} | {r['steps']} | "
                      f"{r['seconds']:.0f} | {1e-3 * v[0]:.1f} | {1e-3 * v[1]:.1f} | {1e3 * v[2]:.3f} | "
                      f"{e[0]} | {e[1]} | {e[2]} |")
         csv.append(",".join(str(x) for x in [r["run"], r["law"], r["dt"], r["fraction"], r["v"], r["steps"],
@@ -110,6 +113,7 @@ def main():
     if floor:
         ax.axhline(100 * max(floor), color="grey", ls="--", lw=1, label="chaos floor (one sample)")
     ax.set_xscale("log")
+    ax.set_yscale("log")  # from the chaos floor (~1 %) to a failed run (~100 %)
     ax.set_xlabel("time to solution of the shear (s, one core)")
     ax.set_ylabel("error against the law's finest-step run (%)")
     ax.grid(alpha=0.3, which="both")

@@ -470,6 +470,16 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   sim.start_stage();
 
   const System& s = sim.system();
+  // `sable check` accepts the pair's stable limit, not the loaded packing's: at 0.6 of the pair
+  // limit the study's linear packing shears at half its strength and dilates the wrong way
+  // (docs/performance.md, speed against error). Warn, and keep the figure in summary.json.
+  summary.packing_step = measure(s, sim.neighbors()).contacts.packing_step;
+  if (root && s.dt > summary.packing_step)
+    std::fprintf(stderr,
+                 "[sable] warning: the shear's time step %.3g s is above the loaded packing's stable step %.3g s "
+                 "(2/sqrt(2 Z_max k/m), docs/physics.md): its results are not to be trusted; lower "
+                 "direct_shear.shear.time_step\n",
+                 s.dt, summary.packing_step);
   double rho = s.materials[static_cast<std::size_t>(ds.spec.sample.material)].density;
   const double inertial = ds.spec.shear.velocity / ds.spec.shear.band_thickness * std::sqrt(rho / ds.spec.normal_stress);
   const auto n_steps = static_cast<std::int64_t>(std::ceil(ds.spec.shear.displacement / (ds.spec.shear.velocity * s.dt)));
@@ -537,18 +547,20 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (opt.write_outputs && root) {
     // Written last: its presence marks a finished run (scripts/study.py resumes from it).
+    char packing_step[32] = "null";  // JSON has no infinity: a packing without contacts
+    if (std::isfinite(summary.packing_step)) std::snprintf(packing_step, sizeof packing_step, "%.17g", summary.packing_step);
     char json[1024];
     std::snprintf(json, sizeof json,
                   "{\n  \"scene\": \"%s\",\n  \"laws\": \"%s/%s/%s\",\n  \"normal_stress\": %.17g,\n"
                   "  \"solid_fraction\": %.17g,\n  \"preparation_friction\": %.17g,\n"
                   "  \"peak_shear_stress\": %.17g,\n  \"residual_shear_stress\": %.17g,\n"
                   "  \"final_height_change\": %.17g,\n  \"creep_height_change\": %.17g,\n  \"shear_velocity\": %.17g,\n  \"time_step\": %.17g,\n"
-                  "  \"seed\": %llu,\n  \"steps\": %lld,\n  \"wall_seconds\": %.6g\n}\n",
+                  "  \"packing_step\": %s,\n  \"seed\": %llu,\n  \"steps\": %lld,\n  \"wall_seconds\": %.6g\n}\n",
                   ds.scene.name.c_str(), s.law_names.normal.c_str(), s.law_names.tangential.c_str(),
                   s.law_names.cohesion.c_str(), ds.spec.normal_stress, summary.solid_fraction,
                   summary.preparation_friction, summary.peak_shear_stress, summary.residual_shear_stress,
                   summary.final_height_change, summary.creep_height_change, ds.spec.shear.velocity, s.dt,
-                  static_cast<unsigned long long>(ds.spec.sample.seed), static_cast<long long>(summary.steps),
+                  packing_step, static_cast<unsigned long long>(ds.spec.sample.seed), static_cast<long long>(summary.steps),
                   summary.wall_seconds);
     write_file_atomically(summary.out_dir + "/summary.json", json);
   }

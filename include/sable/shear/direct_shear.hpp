@@ -130,6 +130,7 @@ struct DirectShearSummary {
   double preparation_friction = 0.0;
   std::int64_t steps = 0;
   double wall_seconds = 0.0;
+  double packing_step = 0.0;  // s, stable step of the loaded packing when the shear starts (measure.hpp)
 };
 
 // The search for the preparation friction that gives a target solid fraction. The solid fraction
