@@ -21,19 +21,64 @@ Handle open_group(hid_t parent, const std::string& name) {
 
 bool has_link(hid_t parent, const std::string& name) { return H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0; }
 
+namespace {
+
+// A dataset of (sum of rows over ranks) × cols, created collectively; this rank's first row in it.
+struct RowsDataset {
+  Handle set;
+  hsize_t offset = 0, total = 0;
+  int dims = 1;
+};
+
 template <class T>
-void write_rows(hid_t group, const std::string& name, const T* data, std::size_t rows, std::size_t cols, const Comm& comm) {
+RowsDataset create_rows(hid_t group, const std::string& name, std::size_t rows, std::size_t cols, const Comm& comm) {
   long long mine = static_cast<long long>(rows), offset = 0, total = 0;
   MPI_Exscan(&mine, &offset, 1, MPI_LONG_LONG, MPI_SUM, comm.raw());
   if (comm.rank() == 0) offset = 0;
   MPI_Allreduce(&mine, &total, 1, MPI_LONG_LONG, MPI_SUM, comm.raw());
-  const int rank = cols > 1 ? 2 : 1;
+  RowsDataset d;
+  d.dims = cols > 1 ? 2 : 1;
   hsize_t dims[2] = {static_cast<hsize_t>(total), cols};
-  Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose, "create dataspace " + name);
-  Handle set(H5Dcreate2(group, name.c_str(), native_type<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-             H5Dclose, "create dataset " + name);
-  if (total == 0) return;  // nothing to write (a collective write into an empty dataset fails)
-  hsize_t start[2] = {static_cast<hsize_t>(offset), 0}, count[2] = {rows, cols};
+  Handle space(H5Screate_simple(d.dims, dims, nullptr), H5Sclose, "create dataspace " + name);
+  d.set = Handle(H5Dcreate2(group, name.c_str(), native_type<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                 H5Dclose, "create dataset " + name);
+  d.offset = static_cast<hsize_t>(offset);
+  d.total = static_cast<hsize_t>(total);
+  return d;
+}
+
+}  // namespace
+
+template <class T>
+RowAppender<T>::RowAppender(hid_t group, const std::string& name, std::size_t rows, std::size_t cols, const Comm& comm)
+    : name_(name), cols_(cols) {
+  RowsDataset d = create_rows<T>(group, name, rows, cols, comm);
+  set_ = std::move(d.set);
+  next_ = d.offset;
+  end_ = d.offset + rows;
+  dims_ = d.dims;
+}
+
+template <class T>
+void RowAppender<T>::append(const T* data, std::size_t rows) {
+  if (rows == 0) return;
+  if (next_ + rows > end_) throw RunError("HDF5: more rows appended to " + name_ + " than announced (internal error)");
+  hsize_t start[2] = {next_, 0}, count[2] = {rows, cols_};
+  Handle file_sel(H5Dget_space(set_.get()), H5Sclose, "select in " + name_);
+  H5Sselect_hyperslab(file_sel.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+  Handle mem(H5Screate_simple(dims_, count, nullptr), H5Sclose, "create memory space " + name_);
+  if (H5Dwrite(set_.get(), native_type<T>(), mem.get(), file_sel.get(), H5P_DEFAULT, data) < 0)
+    throw RunError("HDF5: cannot write dataset " + name_);
+  next_ += rows;
+}
+
+template <class T>
+void write_rows(hid_t group, const std::string& name, const T* data, std::size_t rows, std::size_t cols, const Comm& comm) {
+  const RowsDataset d = create_rows<T>(group, name, rows, cols, comm);
+  const Handle& set = d.set;
+  const int rank = d.dims;
+  if (d.total == 0) return;  // nothing to write (a collective write into an empty dataset fails)
+  hsize_t start[2] = {d.offset, 0}, count[2] = {rows, cols};
   Handle file_sel(H5Dget_space(set.get()), H5Sclose, "select in " + name);
   Handle mem(H5Screate_simple(rank, count, nullptr), H5Sclose, "create memory space " + name);
   if (rows == 0) {
@@ -81,6 +126,8 @@ template void write_rows<double>(hid_t, const std::string&, const double*, std::
 template void write_rows<std::int64_t>(hid_t, const std::string&, const std::int64_t*, std::size_t, std::size_t, const Comm&);
 template void write_rows<std::int32_t>(hid_t, const std::string&, const std::int32_t*, std::size_t, std::size_t, const Comm&);
 template void write_rows<char>(hid_t, const std::string&, const char*, std::size_t, std::size_t, const Comm&);
+template class RowAppender<double>;
+template class RowAppender<std::int64_t>;
 template std::vector<char> read_rows<char>(hid_t, const std::string&, std::size_t, std::size_t);
 template std::vector<double> read_rows<double>(hid_t, const std::string&, std::size_t, std::size_t);
 template std::vector<std::int64_t> read_rows<std::int64_t>(hid_t, const std::string&, std::size_t, std::size_t);

@@ -1,5 +1,6 @@
 #include "sable/io/snapshot.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -31,21 +32,31 @@ void write_field(hid_t g, const std::string& name, const std::vector<T>& field, 
 }
 
 // A table written one column at a time: visit(f) calls f(row) for every row in a fixed order, and
-// each column is gathered by a pass of its own. Only one column is held on top of the run's memory
-// (the whole table at once doubled the peak memory of a snapshot of 1e5 grains, docs/performance.md).
+// each column is gathered by a pass of its own and written in pieces of kPieceRows rows. Only one
+// piece is held on top of the run's memory (the whole table at once doubled the peak memory of a
+// snapshot of 1e5 grains, docs/performance.md).
 template <class Visit>
 class ColumnWriter {
  public:
   ColumnWriter(hid_t group, Visit visit, const Comm& comm) : g_(group), visit_(std::move(visit)), comm_(comm) {
     visit_([&](const auto&) { ++rows_; });
   }
+  static constexpr std::size_t kPieceRows = std::size_t{1} << 15;
+
   // get(row, out) appends `width` values of type T.
   template <class T, class Get>
   void column(const char* name, std::size_t width, Get get) {
+    h5::RowAppender<T> out(g_, name, rows_, width, comm_);
     std::vector<T> buf;
-    buf.reserve(rows_ * width);
-    visit_([&](const auto& row) { get(row, buf); });
-    h5::write_rows<T>(g_, name, buf.data(), rows_, width, comm_);
+    buf.reserve(std::min(rows_, kPieceRows) * width);
+    visit_([&](const auto& row) {
+      get(row, buf);
+      if (buf.size() >= kPieceRows * width) {
+        out.append(buf.data(), buf.size() / width);
+        buf.clear();
+      }
+    });
+    out.append(buf.data(), buf.size() / width);
   }
 
  private:

@@ -8,7 +8,9 @@
 #include "sable/io/output_dir.hpp"
 #include "sable/io/snapshot.hpp"
 #include "sable/scene/scene.hpp"
+#include "sable/sim/contact_probe.hpp"
 #include "sable/sim/simulation.hpp"
+#include "support/test_system.hpp"
 
 namespace sable {
 namespace {
@@ -86,6 +88,40 @@ stages: [{duration: 0.001}]
   EXPECT_EQ(h5::read_doubles(c.get(), "history").size(), 3u);
   h5::Handle w(H5Gopen2(f.get(), "wall_contacts", H5P_DEFAULT), H5Gclose, "open wall contacts");
   EXPECT_EQ(h5::read_int64(w.get(), "wall").size(), 1u);
+  fs::remove_all(d);
+}
+
+// Snapshots write each contact column in pieces (to hold one piece, not the table): a packing with
+// more contacts than a piece holds must read back contact by contact as the probe sees them.
+TEST(Snapshot, AContactTableLargerThanOnePieceReadsBackInOrder) {
+  test::SystemBuilder b({test::glass()}, "linear", "spring", "none");
+  const double r = 1e-3, a = 2 * r - 1e-6;  // a simple cubic lattice, every neighbour touching
+  const int n = 26;                          // 26³ = 17 576 grains, ~50 000 contacts
+  for (int x = 0; x < n; ++x)
+    for (int y = 0; y < n; ++y)
+      for (int z = 0; z < n; ++z) b.grain(0, r, {r + x * a, r + y * a, r + z * a});
+  b.cube_walls(n * a + r, 0);
+  Simulation sim(b.build(), 1e-4);
+  sim.setup();
+  std::vector<long long> i_ids, j_ids;  // the reader's element type
+  std::vector<double> fn;
+  for_each_contact(sim.system(), sim.neighbors(), [&](const ContactView& c) {
+    if (c.is_wall) return;
+    i_ids.push_back(sim.system().particles.id[c.i]);
+    j_ids.push_back(sim.system().particles.id[c.j]);
+    fn.push_back(c.outcome->normal.total());
+  });
+  ASSERT_GT(fn.size(), 40000u) << "more contacts than one piece of 32 768 rows";
+  const fs::path d = fresh_dir("pieces");
+  fs::create_directories(d);
+  const std::string path = (d / "s.h5").string();
+  write_snapshot(path, sim.system(), sim.neighbors(), "name: pieces");
+  h5::Handle f = h5::open_file_readonly(path);
+  h5::Handle c(H5Gopen2(f.get(), "contacts", H5P_DEFAULT), H5Gclose, "open contacts");
+  EXPECT_EQ(h5::read_int64(c.get(), "i"), i_ids);
+  EXPECT_EQ(h5::read_int64(c.get(), "j"), j_ids);
+  EXPECT_EQ(h5::read_doubles(c.get(), "normal_force"), fn);  // bit for bit
+  EXPECT_EQ(h5::read_doubles(c.get(), "normal").size(), 3 * fn.size());
   fs::remove_all(d);
 }
 

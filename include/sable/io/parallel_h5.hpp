@@ -32,6 +32,24 @@ bool has_link(hid_t parent, const std::string& name);
 template <class T>
 void write_rows(hid_t group, const std::string& name, const T* data, std::size_t rows, std::size_t cols, const Comm& comm);
 
+// A dataset filled in pieces: created collectively with this rank's row count, then each rank
+// appends its rows in as many pieces as it likes (independent transfers, not collective), so that a
+// large table is never held whole in memory. Rows are stacked in rank order, as write_rows does.
+template <class T>
+class RowAppender {
+ public:
+  RowAppender(hid_t group, const std::string& name, std::size_t rows, std::size_t cols, const Comm& comm);
+  // The next `rows` rows of this rank (rows × cols values); at most the rows announced in all.
+  void append(const T* data, std::size_t rows);
+
+ private:
+  std::string name_;
+  Handle set_;
+  std::size_t cols_ = 1;
+  hsize_t next_ = 0, end_ = 0;  // this rank's next row and the end of its rows, in the dataset
+  int dims_ = 1;
+};
+
 // Rows [first, first + count) of dataset `name` (count × cols values). Not collective.
 template <class T>
 std::vector<T> read_rows(hid_t group, const std::string& name, std::size_t first, std::size_t count);
