@@ -12,7 +12,12 @@ count (the best of --repeat interleaved runs: the machine is shared), the ratio 
 memory per particle, and the agreement of the two runs over the timed window (translational kinetic
 energy, the floor's force), which says the work is the same.
 
-Usage: /usr/bin/python3 bench/peers.py [--steps 2000] [--cores 1,2] [--peers lammps,liggghts] [--out build/peers]
+Case "wide": 25 000 grains of d = 0.4-4 mm uniform by mass (a size ratio of 10, settled once by
+sable_bench_throughput --cases wide), the same glass and laws, dt = 0.6 of the smallest grain's
+Rayleigh step; LAMMPS with its multi neighbor search (two size collections).
+
+Usage: /usr/bin/python3 bench/peers.py [--steps 2000] [--cores 1,2] [--cases beads,large,wide]
+       [--peers lammps,liggghts] [--out build/peers]
 Installs Debian's lammps and liggghts packages if `lmp` or `liggghts` is missing (apt-get; needs root).
 
 LIGGGHTS 3.8 (Debian) runs the same packing with its own Hertz model (`pair_style gran model hertz
@@ -23,6 +28,7 @@ simply as LAMMPS' and sable's).
 """
 import argparse
 import csv
+import math
 import os
 import re
 import shutil
@@ -48,11 +54,13 @@ def ensure_installed(program, package):
     subprocess.run(["apt-get", "install", "-y", "-q", package], check=True, env=env)
 
 
-def packing(build):
-    path = os.path.join(ROOT, "build", "bench-cache", "beads_settled.csv")
+def packing(build, case="beads"):
+    """A settled packing of sable_bench_throughput (beads: 3600 beads; wide: 25 000 grains of
+    d = 0.4-4 mm uniform by mass, a size ratio of 10), made once and cached."""
+    path = os.path.join(ROOT, "build", "bench-cache", f"{case}_settled.csv")
     if not os.path.exists(path):
-        print("[peers] settling the beads packing once (sable_bench_throughput)", file=sys.stderr)
-        subprocess.run([os.path.join(build, "bench", "sable_bench_throughput"), "--cases", "beads", "--threads", "1",
+        print(f"[peers] settling the {case} packing once (sable_bench_throughput)", file=sys.stderr)
+        subprocess.run([os.path.join(build, "bench", "sable_bench_throughput"), "--cases", case, "--threads", "1",
                         "--steps", "20", "--cache", os.path.dirname(path)], check=True, cwd=ROOT)
     return [tuple(map(float, l.split())) for l in open(path) if l.strip()]
 
@@ -70,12 +78,29 @@ def timed(cmd, env=None, cwd=None):
 
 # ---- LAMMPS ------------------------------------------------------------------------------------
 
+def lammps_neighbor(grains):
+    """LAMMPS' best neighbor search for the sizes: `bin` for one size, `multi` with two collections
+    (small grains, the rest) for a wide distribution (LAMMPS >= 2021, Shire et al.'s method)."""
+    radii = [r for (_, _, _, r) in grains]
+    lo, hi = min(radii), max(radii)
+    if hi < 2 * lo:
+        return f"neighbor {SKIN:g} bin\nneigh_modify delay 0 every 1 check yes"
+    return (f"neighbor {SKIN:g} multi\nneigh_modify delay 0 every 1 check yes collection/interval 2 "
+            f"{4 * lo:.6g} {2 * hi * 1.001:.6g}")
+
+
+def rayleigh_step(radius):
+    """Rayleigh's time step of a glass bead of this radius (physics.md)."""
+    shear_modulus = YOUNG / (2 * (1 + POISSON))
+    return math.pi * radius * math.sqrt(RHO / shear_modulus) / (0.1631 * POISSON + 0.8766)
+
+
 def tiled(grains, nx, ny):
     """Case "large": the settled packing repeated nx x ny times side by side (the walls between go)."""
     return [(x + i * SIDE, y + j * SIDE, z, r) for i in range(nx) for j in range(ny) for (x, y, z, r) in grains]
 
 
-def lammps_inputs(work, grains, steps, lx, ly):
+def lammps_inputs(work, grains, steps, lx, ly, dt=DT):
     with open(os.path.join(work, "beads.data"), "w") as f:
         f.write(f"beads for sable/bench/peers.py\n\n{len(grains)} atoms\n1 atom types\n\n")
         f.write(f"-0.002 {lx + 0.002} xlo xhi\n-0.002 {ly + 0.002} ylo yhi\n-0.002 0.08 zlo zhi\n\nAtoms # sphere\n\n")
@@ -95,9 +120,8 @@ fix g all gravity 9.81 vector 0 0 -1
 fix floor all wall/gran granular {law} zplane 0.0 NULL shear x {SHEAR:g} contacts
 fix xw all wall/gran granular {law} xplane 0.0 {lx:g}
 fix yw all wall/gran granular {law} yplane 0.0 {ly:g}
-neighbor {SKIN:g} bin
-neigh_modify delay 0 every 1 check yes
-timestep {DT:g}
+{lammps_neighbor(grains)}
+timestep {dt:g}
 compute ke all ke
 compute floor all reduce sum f_floor[2] f_floor[3] f_floor[4]
 thermo_style custom step c_ke c_floor[1] c_floor[2] c_floor[3]
@@ -134,7 +158,7 @@ def run_lammps(work, cores, steps):
 
 # ---- LIGGGHTS ----------------------------------------------------------------------------------
 
-def liggghts_inputs(work, grains, steps, lx, ly):
+def liggghts_inputs(work, grains, steps, lx, ly, dt=DT):
     with open(os.path.join(work, "beads.liggghts.data"), "w") as f:
         f.write(f"beads for sable/bench/peers.py\n\n{len(grains)} atoms\n1 atom types\n\n")
         f.write(f"-0.002 {lx + 0.002} xlo xhi\n-0.002 {ly + 0.002} ylo yhi\n-0.002 0.08 zlo zhi\n\nAtoms\n\n")
@@ -161,7 +185,7 @@ fix m3 all property/global coefficientRestitution peratomtypepair 1 {E_REST:g}
 fix m4 all property/global coefficientFriction peratomtypepair 1 {MU:g}
 pair_style gran {model}
 pair_coeff * *
-timestep {DT:g}
+timestep {dt:g}
 fix g all gravity 9.81 vector 0 0 -1
 {walls}
 fix integrate all nve/sphere
@@ -180,7 +204,7 @@ def run_liggghts(work, cores, steps):
 
 # ---- sable -------------------------------------------------------------------------------------
 
-def sable_scene(work, grains, steps, lx, ly):
+def sable_scene(work, grains, steps, lx, ly, dt=DT):
     with open(os.path.join(work, "grains.csv"), "w") as f:
         f.write("# x y z radius (m)\n")
         for (x, y, z, r) in grains:
@@ -191,7 +215,7 @@ def sable_scene(work, grains, steps, lx, ly):
 name: peer-beads
 domain: {{min: [-0.002, -0.002, -0.002], max: [{lx + 0.002}, {ly + 0.002}, 0.08]}}
 gravity: [0, 0, -9.81]
-time_step: {DT:g}
+time_step: {dt:g}
 skin: {SKIN:g}
 materials:
   glass: {{density: {RHO:g}, young: {YOUNG:g}, poisson: {POISSON:g}}}
@@ -205,7 +229,7 @@ walls:
   - {{name: y0, material: glass, plane: {{point: [0, 0, 0], normal: [0, 1, 0]}}}}
   - {{name: y1, material: glass, plane: {{point: [0, {ly:g}, 0], normal: [0, -1, 0]}}}}
 stages:
-  - {{name: shear, duration: {steps * DT:.17g}}}
+  - {{name: shear, duration: {steps * dt:.17g}}}
 output: {{series_every: {EVERY}, snapshot_every: 0}}
 particles:
   - file: {{path: grains.csv, material: glass}}
@@ -256,15 +280,15 @@ def print_agreement(peer, sable_series, peer_series):
             print(f"    {q:<20} {ms:>12.5g} {ml:>12.5g} {d:>8.2%}")
 
 
-def compare_case(name, grains, lx, ly, steps, cores_list, build, out_root, repeat, peers):
+def compare_case(name, grains, lx, ly, steps, cores_list, build, out_root, repeat, peers, dt=DT):
     work = os.path.join(out_root, name)
     os.makedirs(work, exist_ok=True)
-    lammps_inputs(work, grains, steps, lx, ly)
-    liggghts_inputs(work, grains, steps, lx, ly)
-    scene = sable_scene(work, grains, steps, lx, ly)
+    lammps_inputs(work, grains, steps, lx, ly, dt)
+    liggghts_inputs(work, grains, steps, lx, ly, dt)
+    scene = sable_scene(work, grains, steps, lx, ly, dt)
     sable = os.path.join(build, "sable")
     rows = []
-    print(f"\ncase {name}: {len(grains)} grains in {1e3 * lx:.0f} x {1e3 * ly:.0f} mm, {steps} steps, dt {DT:g} s, "
+    print(f"\ncase {name}: {len(grains)} grains in {1e3 * lx:.0f} x {1e3 * ly:.0f} mm, {steps} steps, dt {dt:g} s, "
           f"floor shearing at {SHEAR:g} m/s")
     print(f"{'code':<32} {'cores':>5} {'particle-steps/s':>17} {'per core':>10} {'peak MB':>8} {'ratio':>6} {'memory':>7}")
     for cores in cores_list:
@@ -304,7 +328,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--steps", type=int, default=2000, help="steps of case beads (large: a tenth)")
     ap.add_argument("--cores", default="1,2")
-    ap.add_argument("--cases", default="beads,large")
+    ap.add_argument("--cases", default="beads,large", help="beads, large, wide (size ratio 10)")
     ap.add_argument("--tiles", default="5x6", help="tiles of the beads packing in case large")
     ap.add_argument("--repeat", type=int, default=3, help="runs of each code, interleaved; the best counts")
     ap.add_argument("--build", default=os.path.join(ROOT, "build", "release"))
@@ -324,6 +348,13 @@ def main():
         nx, ny = (int(v) for v in args.tiles.split("x"))
         rows += compare_case("large", tiled(grains, nx, ny), nx * SIDE, ny * SIDE, max(100, args.steps // 10), cores,
                              args.build, args.out, args.repeat, args.peers)
+    if "wide" in args.cases:
+        # A size ratio of 10 (0.4-4 mm) with the beads' Hertz-Mindlin glass; dt = 0.6 of the smallest
+        # grain's Rayleigh step. LAMMPS runs its multi neighbor search (two collections).
+        wide = packing(args.build, "wide")
+        dt = 0.6 * rayleigh_step(min(r for (_, _, _, r) in wide))
+        rows += compare_case("wide", wide, 0.04, 0.04, max(100, args.steps // 10), cores, args.build, args.out,
+                             args.repeat, args.peers, dt)
     # Memory per grain without the fixed cost of each program (libraries, buffers): the slope
     # between the two cases, per code, at the first core count.
     by = {(r["case"], r["code"], r["cores"]): r for r in rows}
