@@ -100,12 +100,18 @@ def tiled(grains, nx, ny):
     return [(x + i * SIDE, y + j * SIDE, z, r) for i in range(nx) for j in range(ny) for (x, y, z, r) in grains]
 
 
-def lammps_inputs(work, grains, steps, lx, ly, dt=DT):
-    with open(os.path.join(work, "beads.data"), "w") as f:
+def write_data_file(path, grains, lx, ly, atoms_header):
+    """The packing as a LAMMPS-family data file (id type diameter density x y z): LAMMPS' atom style
+    sphere and LIGGGHTS' granular share the columns; only the Atoms header differs."""
+    with open(path, "w") as f:
         f.write(f"beads for sable/bench/peers.py\n\n{len(grains)} atoms\n1 atom types\n\n")
-        f.write(f"-0.002 {lx + 0.002} xlo xhi\n-0.002 {ly + 0.002} ylo yhi\n-0.002 0.08 zlo zhi\n\nAtoms # sphere\n\n")
+        f.write(f"-0.002 {lx + 0.002} xlo xhi\n-0.002 {ly + 0.002} ylo yhi\n-0.002 0.08 zlo zhi\n\n{atoms_header}\n\n")
         for k, (x, y, z, r) in enumerate(grains):
             f.write(f"{k + 1} 1 {2 * r:.17g} {RHO:.17g} {x:.17g} {y:.17g} {z:.17g}\n")
+
+
+def lammps_inputs(work, grains, steps, lx, ly, dt=DT):
+    write_data_file(os.path.join(work, "beads.data"), grains, lx, ly, "Atoms # sphere")
     law = f"hertz/material {YOUNG:g} {E_REST:g} {POISSON:g} tangential mindlin NULL 1.0 {MU:g} damping tsuji"
     with open(os.path.join(work, "in.beads"), "w") as f:
         f.write(f"""units si
@@ -159,11 +165,7 @@ def run_lammps(work, cores, steps):
 # ---- LIGGGHTS ----------------------------------------------------------------------------------
 
 def liggghts_inputs(work, grains, steps, lx, ly, dt=DT):
-    with open(os.path.join(work, "beads.liggghts.data"), "w") as f:
-        f.write(f"beads for sable/bench/peers.py\n\n{len(grains)} atoms\n1 atom types\n\n")
-        f.write(f"-0.002 {lx + 0.002} xlo xhi\n-0.002 {ly + 0.002} ylo yhi\n-0.002 0.08 zlo zhi\n\nAtoms\n\n")
-        for k, (x, y, z, r) in enumerate(grains):
-            f.write(f"{k + 1} 1 {2 * r:.17g} {RHO:.17g} {x:.17g} {y:.17g} {z:.17g}\n")
+    write_data_file(os.path.join(work, "beads.liggghts.data"), grains, lx, ly, "Atoms")
     model = "model hertz tangential history"
     walls = "\n".join(f"fix {name} all wall/gran {model} primitive type 1 {plane}" for name, plane in (
         ("floor", f"zplane 0.0 shear x {SHEAR:g}"), ("x0", "xplane 0.0"), ("x1", f"xplane {lx:g}"),

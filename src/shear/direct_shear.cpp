@@ -1,16 +1,14 @@
 #include "sable/shear/direct_shear.hpp"
 
-#include "sable/sim/time_step.hpp"
-
 #include <algorithm>
 #include <chrono>
-#include <sstream>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <numbers>
+#include <sstream>
 
 #include "sable/app/progress.hpp"
 #include "sable/app/runner.hpp"
@@ -20,6 +18,7 @@
 #include "sable/shear/sample_file.hpp"
 #include "sable/sim/fabric.hpp"
 #include "sable/sim/measure.hpp"
+#include "sable/sim/time_step.hpp"
 #include "sable/sim/wetting.hpp"
 
 namespace sable {
