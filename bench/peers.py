@@ -253,13 +253,13 @@ def run_sable(sable, scene, out, cores, ranks, steps):
         cmd = ["mpirun", "-np", str(ranks), "--oversubscribe", "--bind-to", "none" if over else "core",
                "-x", "OMP_NUM_THREADS", "-x", "OMP_WAIT_POLICY"] + cmd
     text, rss = timed(cmd, env=env)
-    m = re.search(r"done: (\d+) steps in ([0-9.eE+-]+) s, ([0-9.eE+-]+) particle-steps/s, (\d+) grains", text)
+    m = re.search(r"done: (\d+) steps in ([0-9.eE+-]+) s \(stepping loop ([0-9.eE+-]+) s\), ([0-9.eE+-]+) particle-steps/s, (\d+) grains", text)
     series = {}
     with open(os.path.join(out, "series.csv")) as f:
         for row in csv.DictReader(f):
             series[int(float(row["step [-]"]))] = (float(row["kinetic_energy [J]"]), float(row["floor_force_x [N]"]),
                                                   float(row["floor_force_z [N]"]))
-    return float(m.group(3)), rss, series
+    return float(m.group(4)), rss, series
 
 
 def agreement(a, b):

@@ -1,7 +1,7 @@
 #!/bin/bash
 # Strong scaling: the same scene on 1, 2, 4, 8 nodes (array index = log2 nodes), 2 ranks per node.
 # Submit: sbatch --array=0-3 cluster/strong-scaling.slurm scenes/large.yaml
-# Each task appends "nodes,ranks,threads,grains,steps,seconds,particle_steps_per_s" to scaling-strong.csv.
+# Each task appends "nodes,ranks,threads,grains,steps,loop_seconds,particle_steps_per_s" to scaling-strong.csv.
 #SBATCH --job-name=sable-strong
 #SBATCH --ntasks-per-node=2
 #SBATCH --cpus-per-task=16
@@ -14,6 +14,6 @@ NODES=$((1 << SLURM_ARRAY_TASK_ID))
 export OMP_NUM_THREADS=$SLURM_CPUS_PER_TASK OMP_PROC_BIND=close OMP_PLACES=cores
 OUT=results/strong-${NODES}n-$SLURM_JOB_ID
 line=$(srun --nodes=$NODES --ntasks=$((2 * NODES)) --cpu-bind=cores "$SABLE" run "$SCENE" --out "$OUT" --no-progress | grep '^done:')
-# done: S steps in T s, R particle-steps/s, N grains
-read -r steps seconds rate grains < <(echo "$line" | sed -E 's/done: ([0-9]+) steps in ([0-9.e+]+) s, ([0-9.e+]+) particle-steps\/s, ([0-9]+) grains/\1 \2 \3 \4/')
+# done: S steps in T s (stepping loop L s), R particle-steps/s, N grains
+read -r steps seconds rate grains < <(echo "$line" | sed -E 's/done: ([0-9]+) steps in [0-9.e+]+ s \(stepping loop ([0-9.e+]+) s\), ([0-9.e+]+) particle-steps\/s, ([0-9]+) grains/\1 \2 \3 \4/')
 echo "$NODES,$((2 * NODES)),$OMP_NUM_THREADS,$grains,$steps,$seconds,$rate" >> scaling-strong.csv

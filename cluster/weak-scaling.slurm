@@ -17,5 +17,5 @@ export OMP_NUM_THREADS=$SLURM_CPUS_PER_TASK OMP_PROC_BIND=close OMP_PLACES=cores
 OUT=results/weak-${NODES}n-$SLURM_JOB_ID
 line=$(srun --nodes=$NODES --ntasks=$((2 * NODES)) --cpu-bind=cores "$SABLE" run "$SCENE" --out "$OUT" --no-progress \
          --set particles.0.generate.count=$GRAINS | grep '^done:')
-read -r steps seconds rate grains < <(echo "$line" | sed -E 's/done: ([0-9]+) steps in ([0-9.e+]+) s, ([0-9.e+]+) particle-steps\/s, ([0-9]+) grains/\1 \2 \3 \4/')
+read -r steps seconds rate grains < <(echo "$line" | sed -E 's/done: ([0-9]+) steps in [0-9.e+]+ s \(stepping loop ([0-9.e+]+) s\), ([0-9.e+]+) particle-steps\/s, ([0-9]+) grains/\1 \2 \3 \4/')
 echo "$NODES,$((2 * NODES)),$OMP_NUM_THREADS,$grains,$steps,$seconds,$rate" >> scaling-weak.csv

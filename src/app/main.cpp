@@ -68,6 +68,20 @@ int stopped(const sable::StopSignals& signals, const std::string& checkpoint, lo
   return 128 + sig;
 }
 
+// The throughput over the stepping loop (as LAMMPS' "Loop time": no setup, no closing snapshot)
+// and each phase's share of it on rank 0, as LAMMPS' timing breakdown.
+void print_done(const sable::RunSummary& s, const char* more) {
+  std::printf("done: %lld %ssteps in %.2f s (stepping loop %.2f s), %.3g particle-steps/s, %lld grains\n",
+              static_cast<long long>(s.steps), more, s.wall_seconds, s.loop_seconds, s.particle_steps_per_second,
+              static_cast<long long>(s.grains));
+  if (s.loop_seconds <= 0.0) return;
+  std::printf("stepping loop on rank 0:");
+  for (std::size_t k = 0; k < s.phase_seconds.size(); ++k)
+    std::printf("%s %s %.1f%%", k == 0 ? "" : ",", std::string(sable::kPhaseNames[k]).c_str(),
+                100.0 * s.phase_seconds[k] / s.loop_seconds);
+  std::printf("\n");
+}
+
 void print_warnings(const std::vector<std::string>& warnings) {
   if (!sable::Comm::world().root() || warnings.empty()) return;
   std::printf("warnings: %zu (see above)\n", warnings.size());
@@ -130,8 +144,7 @@ int main(int argc, char** argv) {
       print_warnings(s.warnings);
       if (s.stopped) return stopped(signals, s.checkpoint, s.final_step);
       if (sable::Comm::world().root()) {
-        std::printf("done: %lld more steps in %.2f s, %.3g particle-steps/s\n", static_cast<long long>(s.steps),
-                    s.wall_seconds, s.particle_steps_per_second);
+        print_done(s, "more ");
         std::printf("results: %s (series.csv from the restart on, snapshots/, scene.yaml)\n", s.out_dir.c_str());
       }
       return 0;
@@ -172,8 +185,7 @@ int main(int argc, char** argv) {
     print_warnings(s.warnings);
     if (s.stopped) return stopped(signals, s.checkpoint, s.final_step);
     if (sable::Comm::world().root()) {
-      std::printf("done: %lld steps in %.2f s, %.3g particle-steps/s, %lld grains\n", static_cast<long long>(s.steps),
-                  s.wall_seconds, s.particle_steps_per_second, static_cast<long long>(s.grains));
+      print_done(s, "");
       std::printf("results: %s (series.csv, snapshots/, scene.yaml, snapshots.xdmf)\n", s.out_dir.c_str());
     }
     return 0;

@@ -153,6 +153,10 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
     const Stage& st = scene.stages[k];
     const std::string label = "stage " + std::to_string(k + 1) + "/" + std::to_string(scene.stages.size()) + " " + st.name;
     const std::int64_t first_step = resumed_stage ? start.stage_step : 0;
+    // The stepping loop's own time, as LAMMPS' "Loop time": the steps with their in-run output,
+    // not the setup or the snapshot closing a stage.
+    const auto loop_start = std::chrono::steady_clock::now();
+    const PhaseTimer phases_before = sim.timer();
     for (std::int64_t s = first_step; s < stage_steps[k]; ++s) {
       try {
         sim.step();
@@ -218,6 +222,11 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
         break;
       }
     }
+    summary.loop_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
+    for (int ph = 0; ph < static_cast<int>(Phase::count); ++ph) {
+      const auto phase = static_cast<Phase>(ph);
+      summary.phase_seconds[static_cast<std::size_t>(ph)] += sim.timer().seconds(phase) - phases_before.seconds(phase);
+    }
     if (summary.stopped) break;
     if (opt.write_outputs) {
       // The end of a stage: the next one starts from here.
@@ -235,7 +244,8 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto grains = comm.sum(static_cast<std::int64_t>(sys.particles.owned()));
   summary.grains = grains;
-  summary.particle_steps_per_second = static_cast<double>(grains) * static_cast<double>(done) / summary.wall_seconds;
+  summary.particle_steps_per_second =
+      static_cast<double>(grains) * static_cast<double>(done) / (summary.loop_seconds > 0.0 ? summary.loop_seconds : summary.wall_seconds);
   sim.sync_ghosts();
   summary.final_state = measure(sys, sim.neighbors());
   return summary;

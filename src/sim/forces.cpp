@@ -12,7 +12,10 @@
 
 namespace sable {
 
-void clear_and_apply_gravity(System& sys) {
+namespace {
+
+template <bool Water>
+void clear_grains(System& sys) {
   auto& p = sys.particles;
   const long n = static_cast<long>(p.size());
   const Vec3 g = sys.gravity;
@@ -21,9 +24,22 @@ void clear_and_apply_gravity(System& sys) {
     p.force[i] = (1.0 / p.inv_mass[i]) * g;
     p.torque[i] = {};
     p.contact_count_next[i] = 0;
-    p.water_change[i] = 0.0;
+    if constexpr (Water) p.water_change[i] = 0.0;
     p.deepest_overlap[i] = 0.0;
   }
+}
+
+template <class Law>
+constexpr bool holds_water_v = std::decay_t<Law>::holds_water;
+
+}  // namespace
+
+void clear_and_apply_gravity(System& sys) {
+  // A dry scene's water_change stays zero: it is neither cleared nor applied.
+  with_interaction(sys.laws, sys.dt, [&](const auto& law) {
+    clear_grains<holds_water_v<decltype(law)>>(sys);
+    return 0;
+  });
 }
 
 void compute_pair_forces(System& sys, NeighborSearch& nb) {
@@ -31,7 +47,7 @@ void compute_pair_forces(System& sys, NeighborSearch& nb) {
   PairList& list = nb.pairs();
   const double dt = sys.dt;
   with_interaction(sys.laws, dt, [&](const auto& law) {
-    for_each_pair_colored(nb.bins(), list, [&](std::uint32_t i, std::uint32_t j, std::uint32_t k) {
+    for_each_pair_colored(nb.bins(), list, nb.plan(), [&](std::uint32_t i, std::uint32_t j, std::uint32_t k) {
       using Law = std::decay_t<decltype(law)>;
       if (!law.may_act(p, i, j, list.state(k))) return;
       double water_before = 0.0;
@@ -124,6 +140,8 @@ namespace sable {
 void finish_contact_counts(System& sys) { sys.particles.contact_count.swap(sys.particles.contact_count_next); }
 
 void apply_water_change(System& sys) {
+  const bool water = with_interaction(sys.laws, sys.dt, [](const auto& law) { return holds_water_v<decltype(law)>; });
+  if (!water) return;
   auto& p = sys.particles;
   for (std::size_t i = 0; i < p.owned(); ++i) {
     if (p.water_change[i] == 0.0) continue;

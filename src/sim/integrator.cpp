@@ -4,14 +4,14 @@
 
 namespace sable {
 
-void kick(System& sys, double h) {
-  auto& p = sys.particles;
-  const long n = static_cast<long>(p.owned());
-#pragma omp parallel for schedule(static) if (n >= static_cast<long>(kParallelParticles))
-  for (long i = 0; i < n; ++i) {
-    p.velocity[i] += (h * p.inv_mass[i]) * p.force[i];
-    p.angular_velocity[i] += (h * p.inv_inertia[i]) * p.torque[i];
-  }
+namespace {
+
+void kick_grain(ParticleStore& p, long i, double h) {
+  p.velocity[i] += (h * p.inv_mass[i]) * p.force[i];
+  p.angular_velocity[i] += (h * p.inv_inertia[i]) * p.torque[i];
+}
+
+void kick_walls(System& sys, double h) {
   for (auto& w : sys.walls) {
     if (const auto* lc = std::get_if<LoadControl>(&w.motion)) {
       // Along the axis only: external load + the grains' push − damping.
@@ -21,11 +21,7 @@ void kick(System& sys, double h) {
   }
 }
 
-void drift(System& sys, double dt, double stage_time) {
-  auto& p = sys.particles;
-  const long n = static_cast<long>(p.owned());
-#pragma omp parallel for schedule(static) if (n >= static_cast<long>(kParallelParticles))
-  for (long i = 0; i < n; ++i) p.position[i] += dt * p.velocity[i];
+void drift_walls(System& sys, double dt, double stage_time) {
   for (auto& w : sys.walls) {
     if (const auto* prof = std::get_if<VelocityProfile>(&w.motion)) w.velocity = prof->at(stage_time + 0.5 * dt);
     // Work done on the grains by the wall, −(force of grains on wall) · v_wall dt, by the trapezoid
@@ -33,6 +29,29 @@ void drift(System& sys, double dt, double stage_time) {
     w.work -= 0.5 * dot(w.force, w.velocity) * dt;
     w.displacement += dt * w.velocity;
   }
+}
+
+}  // namespace
+
+void kick(System& sys, double h) {
+  auto& p = sys.particles;
+  const long n = static_cast<long>(p.owned());
+#pragma omp parallel for schedule(static) if (n >= static_cast<long>(kParallelParticles))
+  for (long i = 0; i < n; ++i) kick_grain(p, i, h);
+  kick_walls(sys, h);
+}
+
+void kick_drift(System& sys, double h, double dt, double stage_time) {
+  auto& p = sys.particles;
+  const long n = static_cast<long>(p.owned());
+  // One pass: the same operations as kick then drift, each velocity read once.
+#pragma omp parallel for schedule(static) if (n >= static_cast<long>(kParallelParticles))
+  for (long i = 0; i < n; ++i) {
+    kick_grain(p, i, h);
+    p.position[i] += dt * p.velocity[i];
+  }
+  kick_walls(sys, h);
+  drift_walls(sys, dt, stage_time);
 }
 
 }  // namespace sable

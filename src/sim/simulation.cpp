@@ -96,8 +96,7 @@ void Simulation::step() {
   const double dt = sys_.dt;
   {
     auto t = timer_.time(Phase::integrate);
-    kick(sys_, 0.5 * dt);
-    drift(sys_, dt, stage_time());
+    kick_drift(sys_, 0.5 * dt, dt, stage_time());
   }
   enum : unsigned { kRebuildDue = 1, kFault = 2, kStop = 4, kDeepOverlap = 8 };
   unsigned flags = 0;

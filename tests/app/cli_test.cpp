@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -96,6 +97,36 @@ TEST(Cli, ShortDemoRunWritesSeriesSnapshotAndScene) {
   int snaps = 0;
   for (const auto& e : fs::directory_iterator(d / "snapshots")) snaps += e.path().extension() == ".h5";
   EXPECT_EQ(snaps, 1);
+  fs::remove_all(d);
+}
+
+// The figure a user compares with LAMMPS' "Loop time": the stepping loop alone, within the whole
+// run, and every named phase's share of it, the shares adding up to at most the loop.
+TEST(Cli, RunReportsTheSteppingLoopTimeAndEachPhaseShareOfIt) {
+  const fs::path d = scratch("loop");
+  const auto o = sable("run " + kDemo + " --set stages.0.duration=2e-3 --no-progress --out " + d.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  long long steps = 0, grains = 0;
+  double wall = 0.0, loop = 0.0, rate = 0.0;
+  const auto at = o.output.find("done: ");
+  ASSERT_NE(at, std::string::npos) << o.output;
+  ASSERT_EQ(std::sscanf(o.output.c_str() + at, "done: %lld steps in %lf s (stepping loop %lf s), %lf particle-steps/s, %lld grains",
+                        &steps, &wall, &loop, &rate, &grains),
+            5)
+      << o.output;
+  EXPECT_GT(steps, 0);
+  EXPECT_GT(loop, 0.0);
+  EXPECT_LE(loop, wall + 0.01);  // both printed to 0.01 s
+  const auto shares = o.output.find("stepping loop on rank 0:");
+  ASSERT_NE(shares, std::string::npos) << o.output;
+  double sum = 0.0;
+  for (const char* phase : {"integrate", "guard", "neighbor", "exchange", "pair_forces", "wall_forces", "measure", "output"}) {
+    const auto k = o.output.find(std::string(" ") + phase + " ", shares);
+    ASSERT_NE(k, std::string::npos) << phase << " missing in: " << o.output;
+    sum += std::atof(o.output.c_str() + k + std::string(phase).size() + 2);
+  }
+  EXPECT_GT(sum, 0.0);
+  EXPECT_LE(sum, 100.5);
   fs::remove_all(d);
 }
 

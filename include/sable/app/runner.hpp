@@ -2,6 +2,7 @@
 // condition, writes the series and the snapshots, reports progress.
 #pragma once
 
+#include <array>
 #include <csignal>
 #include <string>
 #include <vector>
@@ -25,8 +26,11 @@ struct RunOptions {
 struct RunSummary {
   std::string out_dir;
   std::int64_t steps = 0;
-  double wall_seconds = 0.0;
-  double particle_steps_per_second = 0.0;
+  double wall_seconds = 0.0;  // the whole run: setup, steps, output
+  double loop_seconds = 0.0;  // the stepping loops alone (steps and their in-run output)
+  double particle_steps_per_second = 0.0;  // grains × steps / loop_seconds
+  // Each phase's share of the stepping loops (sim/phase_timer.hpp), on this rank.
+  std::array<double, static_cast<std::size_t>(Phase::count)> phase_seconds{};
   Measurement final_state;
   std::vector<std::string> warnings;
   // A run stopped on request: the snapshot to continue from (sable run --restart).

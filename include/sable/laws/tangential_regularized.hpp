@@ -22,6 +22,7 @@ namespace sable {
 struct RegularizedCoulomb {
   static constexpr const char* name = "regularized";
   static constexpr int state_size = 0;
+  static constexpr bool needs_tangential_mass = true;  // the implicit viscous branch reads 1/m_t
   struct Pair {
     double mu = 0.0;        // -
     double viscosity = 0.0; // K_t, N s/m

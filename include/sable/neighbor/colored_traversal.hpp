@@ -18,29 +18,34 @@
 
 namespace sable {
 
-namespace detail {
+// How threads split each color: the running sum of the work (list entries + particles) over the
+// color's blocks, so that threads cut a color at equal work, not at equal block counts (blocks at a
+// packing's free surface are light). It changes only with the lists: made once per rebuild.
+struct TraversalPlan {
+  std::array<std::vector<std::uint64_t>, kColors> work_prefix;
+};
 
-// Running sum of the work (list entries + particles) over the blocks of one color: threads split a
-// color at equal work, not at equal block counts (blocks at a packing's free surface are light).
-inline std::vector<std::uint64_t> block_work_prefix(const CellBinning& bins, const PairList& list,
-                                                    const std::vector<CellBinning::Block>& blocks) {
-  std::vector<std::uint64_t> prefix(blocks.size() + 1, 0);
-  for (std::size_t b = 0; b < blocks.size(); ++b) {
-    std::uint64_t w = 0;
-    for (std::uint32_t ci = blocks[b].first; ci < blocks[b].last; ++ci) {
-      const int c = bins.cells[ci];
-      w += (list.row_start[bins.end(c)] - list.row_start[bins.begin(c)]) + (bins.end(c) - bins.begin(c));
+inline TraversalPlan plan_traversal(const CellBinning& bins, const PairList& list) {
+  TraversalPlan plan;
+  for (int color = 0; color < kColors; ++color) {
+    const auto& blocks = bins.blocks_of_color[static_cast<std::size_t>(color)];
+    auto& prefix = plan.work_prefix[static_cast<std::size_t>(color)];
+    prefix.assign(blocks.size() + 1, 0);
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      std::uint64_t w = 0;
+      for (std::uint32_t ci = blocks[b].first; ci < blocks[b].last; ++ci) {
+        const int c = bins.cells[ci];
+        w += (list.row_start[bins.end(c)] - list.row_start[bins.begin(c)]) + (bins.end(c) - bins.begin(c));
+      }
+      prefix[b + 1] = prefix[b] + w;
     }
-    prefix[b + 1] = prefix[b] + w;
   }
-  return prefix;
+  return plan;
 }
 
-}  // namespace detail
-
-// body(i, j, k) is called for every entry k = (i, j) of the list.
+// body(i, j, k) is called for every entry k = (i, j) of the list; plan = plan_traversal(bins, list).
 template <class Body>
-void for_each_pair_colored(const CellBinning& bins, const PairList& list, Body&& body) {
+void for_each_pair_colored(const CellBinning& bins, const PairList& list, const TraversalPlan& plan, Body&& body) {
   auto run_block = [&](const CellBinning::Block& block) {
     for (std::uint32_t ci = block.first; ci < block.last; ++ci) {
       const int c = bins.cells[ci];
@@ -54,17 +59,13 @@ void for_each_pair_colored(const CellBinning& bins, const PairList& list, Body&&
       for (const auto& block : blocks) run_block(block);
     return;
   }
-  std::array<std::vector<std::uint64_t>, kColors> prefix;
-  for (int color = 0; color < kColors; ++color)
-    prefix[static_cast<std::size_t>(color)] =
-        detail::block_work_prefix(bins, list, bins.blocks_of_color[static_cast<std::size_t>(color)]);
 #pragma omp parallel
   {
     const auto threads = static_cast<std::uint64_t>(omp_get_num_threads());
     const auto me = static_cast<std::uint64_t>(omp_get_thread_num());
     for (int color = 0; color < kColors; ++color) {
       const auto& blocks = bins.blocks_of_color[static_cast<std::size_t>(color)];
-      const auto& pre = prefix[static_cast<std::size_t>(color)];
+      const auto& pre = plan.work_prefix[static_cast<std::size_t>(color)];
       // Each thread takes one contiguous run of the color's blocks, of about equal work: threads
       // meet only at the run ends (interleaved chunks made them share cache lines of the force
       // arrays everywhere and ran slower on two threads than on one, docs/performance.md).

@@ -9,6 +9,7 @@
 
 #include "sable/neighbor/cell_binning.hpp"
 #include "sable/neighbor/cell_grid.hpp"
+#include "sable/neighbor/colored_traversal.hpp"
 #include "sable/neighbor/contact_history.hpp"
 #include "sable/neighbor/search_range.hpp"
 #include "sable/neighbor/verlet_list.hpp"
@@ -39,6 +40,8 @@ class NeighborSearch {
 
   const CellGrid& grid() const { return grid_; }
   const CellBinning& bins() const { return bins_; }
+  // How threads split the pair traversal; made with the lists.
+  const TraversalPlan& plan() const { return plan_; }
   PairList& pairs() { return pairs_; }
   const PairList& pairs() const { return pairs_; }
   // Wall list: entry k of particle i names wall partner[k]; history is the tangential state.
@@ -55,6 +58,7 @@ class NeighborSearch {
 
   CellGrid grid_;
   CellBinning bins_;
+  TraversalPlan plan_;
   PairList pairs_;
   PairList walls_;
   double skin_ = 0.0;

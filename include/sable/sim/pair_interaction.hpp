@@ -39,6 +39,11 @@ concept HoldsWater = requires(double* s) {
   C::set_bridge_water(s, 0.0);
 };
 
+// Tangential laws that read the contact's tangential mobility 1/m_t (the regularized Coulomb law's
+// implicit viscous branch); for the others the kernel does not compute it.
+template <class T>
+concept NeedsTangentialMass = T::needs_tangential_mass;
+
 template <class N, class T, class C>
 struct Interaction {
   static constexpr bool holds_water = HoldsWater<C>;
@@ -48,12 +53,23 @@ struct Interaction {
   const Bound<C>& cohesion;
   double dt;
 
+  // A contact that does not touch forgets its tangential history. The list's near misses, already
+  // clear, are only read: their cache lines stay clean (nothing to write back at large N).
+  static void forget_tangential(double* state) {
+    for (int k = 0; k < T::state_size; ++k) {
+      if (state[k] != 0.0) {
+        for (int m = 0; m < T::state_size; ++m) state[m] = 0.0;
+        return;
+      }
+    }
+  }
+
   // Friction and normal force once the geometry is known; the state is [tangential | cohesion].
   void resolve(PairOutcome& out, int mi, int mj, double* state) const {
     const ContactGeometry& g = out.g;
     out.cohesion = C::force(cohesion.table(mi, mj), g, state + T::state_size);
     if (!g.touching()) {
-      for (int k = 0; k < T::state_size; ++k) state[k] = 0.0;
+      forget_tangential(state);
       out.acting = out.cohesion != 0.0;
       return;
     }
@@ -75,7 +91,7 @@ struct Interaction {
     } else {
       const double rsum = p.radius[i] + p.radius[j];
       if (norm2(p.position[i] - p.position[j]) < rsum * rsum) return true;
-      for (int k = 0; k < T::state_size; ++k) state[k] = 0.0;
+      forget_tangential(state);
       return false;
     }
   }
@@ -88,7 +104,7 @@ struct Interaction {
     const double rsum = ri + rj;
     if constexpr (std::is_same_v<C, NoCohesion>) {  // dry: nothing acts beyond contact
       if (dist2 >= rsum * rsum) {
-        for (int k = 0; k < T::state_size; ++k) state[k] = 0.0;
+        forget_tangential(state);
         return out;
       }
     }
@@ -104,8 +120,9 @@ struct Interaction {
     g.m_eff = 1.0 / (imi + imj);
     // Each body's mobility weighted by its number of contacts: the stiff friction scheme then
     // shares a grain's slip correction among its contacts (docs/physics.md).
-    g.inv_tangential_mass = contact_share(p, i) * (imi + ri * ri * p.inv_inertia[i]) +
-                            contact_share(p, j) * (imj + rj * rj * p.inv_inertia[j]);
+    if constexpr (NeedsTangentialMass<T>)
+      g.inv_tangential_mass = contact_share(p, i) * (imi + ri * ri * p.inv_inertia[i]) +
+                              contact_share(p, j) * (imj + rj * rj * p.inv_inertia[j]);
     if constexpr (holds_water) g.water_offered = water_offer(p, i) + water_offer(p, j);
     const Vec3 v = p.velocity[i] - p.velocity[j];
     const double vn = dot(v, g.normal);
@@ -153,7 +170,7 @@ struct Interaction {
     const double ri = p.radius[i];
     const WallContact c = wall_contact(w.shape, w.displacement, p.position[i], ri);
     if (!c.active || c.gap >= 0.0) {
-      for (int k = 0; k < T::state_size; ++k) state[k] = 0.0;
+      forget_tangential(state);
       return out;
     }
     ContactGeometry& g = out.g;
@@ -163,7 +180,8 @@ struct Interaction {
     g.r_small = ri;
     g.r_large = ri;
     g.m_eff = 1.0 / p.inv_mass[i];
-    g.inv_tangential_mass = contact_share(p, i) * (p.inv_mass[i] + ri * ri * p.inv_inertia[i]);
+    if constexpr (NeedsTangentialMass<T>)
+      g.inv_tangential_mass = contact_share(p, i) * (p.inv_mass[i] + ri * ri * p.inv_inertia[i]);
     const Vec3 v = p.velocity[i] - w.velocity;
     const double vn = dot(v, g.normal);
     g.overlap_rate = -vn;
