@@ -34,7 +34,8 @@ direct_shear:
                 cache: results/samples}
   equilibrium: {kinetic_ratio: 1.0e-4, lid_speed: 1.0e-4, load_tolerance: 0.01, check_every: 1000, max_duration: 1.0,
                 compaction_factor: 10}
-  shear: {velocity: 0.02, displacement: 6.0e-3, time_step: 1.0e-6}   # V_shear: I ≈ 3e-4 (physics.md)
+  # V_shear: I ≈ 3e-4 (physics.md); the shear may take its own time_step and skin (the same sample)
+  shear: {velocity: 0.02, displacement: 6.0e-3, time_step: 1.0e-6, skin: 0.3e-3}
 
 output:
   series_every: 1000         # steps: every 20 µm of shear

@@ -67,27 +67,27 @@ def main():
         packing = s.get("packing_step")  # runs before it was recorded lack it
         rows.append({"run": name, "law": law, "dt": s["time_step"], "fraction": s["time_step"] / limits[normal],
                      "packing": s["time_step"] / packing if packing else None,
-                     "v": s["shear_velocity"], "steps": s["steps"], "seconds": s["wall_seconds"],
+                     "v": s["shear_velocity"], "skin": s.get("skin", 0.3e-3), "steps": s["steps"], "seconds": s["wall_seconds"],
                      "values": [s[k] for k, _ in QUANTITIES], "errors": errs, "reference": name == refs[law]})
     rows.sort(key=lambda r: (r["law"], -r["seconds"]))
     floor = None
     if "CTC2-noise" in runs and "CTC2-dt1" in runs:
         floor = [abs(runs["CTC2-noise"][k] - runs["CTC2-dt1"][k]) / abs(runs["CTC2-dt1"][k]) for k, _ in QUANTITIES]
 
-    head = ("| run | dt (s) | dt / stable limit | dt / packing step | V (m/s) | steps | time to solution (s) | "
+    head = ("| run | dt (s) | dt / stable limit | dt / packing step | V (m/s) | skin (mm) | steps | time to solution (s) | "
             "peak τ (kPa) | residual τ (kPa) | Δh (mm) | error peak | error residual | error Δh |")
-    lines = [head, "|" + "---|" * 13]
-    csv = ["run,law,time_step,fraction_of_stable_limit,shear_velocity,steps,wall_seconds,peak,residual,height_change,"
+    lines = [head, "|" + "---|" * 14]
+    csv = ["run,law,time_step,fraction_of_stable_limit,shear_velocity,skin,steps,wall_seconds,peak,residual,height_change,"
            "error_peak,error_residual,error_height_change"]
     for r in rows:
         v = r["values"]
         e = ["reference"] * 3 if r["reference"] else [f"{100 * x:.1f} %" for x in r["errors"]]
         packing = f"{r['packing']:.2f}" if r["packing"] else "—"
-        lines.append(f"| {r['run']} | {r['dt']:.2g} | {r['fraction']:.2f} | {packing} | {r['v']:g} | {r['steps']} | "
+        lines.append(f"| {r['run']} | {r['dt']:.2g} | {r['fraction']:.2f} | {packing} | {r['v']:g} | {1e3 * r['skin']:g} | {r['steps']} | "
                      f"{r['seconds']:.0f} | {1e-3 * v[0]:.1f} | {1e-3 * v[1]:.1f} | {1e3 * v[2]:.3f} | "
                      f"{e[0]} | {e[1]} | {e[2]} |")
-        csv.append(",".join(str(x) for x in [r["run"], r["law"], r["dt"], r["fraction"], r["v"], r["steps"],
-                                             r["seconds"], *v, *r["errors"]]))
+        csv.append(",".join(str(x) for x in [r["run"], r["law"], r["dt"], r["fraction"], r["v"], r["skin"],
+                                             r["steps"], r["seconds"], *v, *r["errors"]]))
     if floor:
         lines.append(f"\nChaos floor (CTC2-noise against CTC2-dt1): peak {100 * floor[0]:.1f} %, residual "
                      f"{100 * floor[1]:.1f} %, Δh {100 * floor[2]:.1f} %.")

@@ -75,12 +75,14 @@ def studies():
     # each run on its law's cached sample, against that law's run at dt = 0.25e-6 s (the reference).
     # CTC2-noise differs from CTC2-dt1 by 5e-9 of the shear velocity: the chaos floor under which
     # no difference means anything. Table and Pareto plot: scripts/plot_speed_error_shear.py.
-    def shear(dt=None, v=None):
+    def shear(dt=None, v=None, skin=None):
         out = []
         if dt:
             out.append(f"direct_shear.shear.time_step={dt}")
         if v:
             out.append(f"direct_shear.shear.velocity={v}")
+        if skin:
+            out.append(f"direct_shear.shear.skin={skin}")
         return out
     # Listed so that two process slots stay busy: a short run first for each sample (the others wait
     # for it to load the cache), then the longest.
@@ -89,7 +91,12 @@ def studies():
               ("CTC2", "dt0.5", shear(dt="0.5e-6")), ("CTC1", "dt0.5", shear(dt="0.5e-6")), ("CTC1", "dt1", []),
               ("CTC2", "dt1", []), ("CTC2", "noise", shear(v="0.0200000001")), ("CTC2", "dt2", shear(dt="2.0e-6")),
               ("CTC2", "v0.05", shear(v="0.05")), ("CTC2", "dt4", shear(dt="4.0e-6")),
-              ("CTC2", "dt2-v0.05", shear(dt="2.0e-6", v="0.05"))]
+              ("CTC2", "dt2-v0.05", shear(dt="2.0e-6", v="0.05")),
+              # The skin (the scene's is 0.3 mm): list length against rebuild frequency, same physics.
+              # skin0.3 is CTC2-dt1 again (the same bits), timed beside the other skins.
+              ("CTC2", "skin0.1", shear(skin="0.1e-3")), ("CTC2", "skin1", shear(skin="1.0e-3")),
+              ("CTC2", "skin0.3", shear(skin="0.3e-3")),
+              ("CTC2", "dt2-v0.05-skin0.1", shear(dt="2.0e-6", v="0.05", skin="0.1e-3"))]
     s["speed-error"] = [run(f"{law}-{name}", LAWS[law] + sets, f"{law}-c0.600") for law, name, sets in points]
     for k, runs in s.items():
         for r in runs:

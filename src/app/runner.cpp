@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <sstream>
 
 #include "sable/app/progress.hpp"
 #include "sable/core/error.hpp"
@@ -18,15 +17,7 @@
 namespace sable {
 
 void check_time_step(const Scene& scene, bool allow_unstable) {
-  const TimeStepReport r = time_step_report(scene.system);
-  if (scene.system.dt > r.stable_limit && !allow_unstable) {
-    std::ostringstream m;
-    m.precision(4);
-    m << scene.file << ": key 'time_step': " << scene.system.dt << " s is above the stable limit " << r.stable_limit
-      << " s (Rayleigh " << r.rayleigh << " s, oscillation limit 2/w0 " << r.oscillation
-      << " s); lower it, or pass --allow-unstable-dt to run anyway";
-    throw InputError(m.str());
-  }
+  if (!allow_unstable) check_stable_step(scene.system, scene.system.dt, scene.file, "time_step", "--allow-unstable-dt");
 }
 
 void apply_stage(const Scene& scene, std::size_t k, Simulation& sim) {

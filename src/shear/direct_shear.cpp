@@ -8,7 +8,6 @@
 #include <fstream>
 #include <memory>
 #include <numbers>
-#include <sstream>
 
 #include "sable/app/progress.hpp"
 #include "sable/app/runner.hpp"
@@ -392,21 +391,10 @@ PreparedSample prepare_sample(const DirectShearScene& ds, const DirectShearOptio
 
 // The shear's own time step against the packing's stable limit (the scene's step is checked by
 // check_time_step): before the preparation, so that a bad value costs nothing.
-void check_shear_time_step(const DirectShearScene& ds) {
-  if (!ds.spec.shear.time_step) return;
-  const double limit = time_step_report(ds.scene.system).stable_limit;
-  if (*ds.spec.shear.time_step > limit) {
-    std::ostringstream m;
-    m.precision(4);
-    m << ds.scene.file << ": key 'direct_shear.shear.time_step': " << *ds.spec.shear.time_step
-      << " s is above the stable limit " << limit << " s; allowed: (0, " << limit << "]";
-    throw InputError(m.str());
-  }
-}
-
 DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShearOptions& opt) {
   check_time_step(ds.scene, false);
-  check_shear_time_step(ds);
+  if (ds.spec.shear.time_step)  // before the preparation: a refused scene writes nothing
+    check_stable_step(ds.scene.system, *ds.spec.shear.time_step, ds.scene.file, "direct_shear.shear.time_step");
   DirectShearSummary summary;
   const auto t0 = std::chrono::steady_clock::now();
   // Rank 0 writes the files; snapshots are written by all ranks together.
@@ -450,7 +438,7 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   set_lid(sys, ds, ds.spec.lid_damping);
   if (ds.spec.shear.time_step) sys.dt = *ds.spec.shear.time_step;
   summary.creep_height_change = sys.walls[ds.box.lid].velocity.z * ds.spec.shear.displacement / ds.spec.shear.velocity;
-  Simulation sim(std::move(sys), ds.scene.skin);
+  Simulation sim(std::move(sys), ds.spec.shear.skin ? *ds.spec.shear.skin : ds.scene.skin);
   sim.watch_stop(opt.stop);
   // Measured on the simulation's system: before it, every rank holds every grain.
   summary.solid_fraction = solid_fraction(sim.system(), ds.box);
@@ -554,12 +542,13 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
                   "  \"solid_fraction\": %.17g,\n  \"preparation_friction\": %.17g,\n"
                   "  \"peak_shear_stress\": %.17g,\n  \"residual_shear_stress\": %.17g,\n"
                   "  \"final_height_change\": %.17g,\n  \"creep_height_change\": %.17g,\n  \"shear_velocity\": %.17g,\n  \"time_step\": %.17g,\n"
-                  "  \"packing_step\": %s,\n  \"seed\": %llu,\n  \"steps\": %lld,\n  \"wall_seconds\": %.6g\n}\n",
+                  "  \"packing_step\": %s,\n  \"skin\": %.17g,\n  \"seed\": %llu,\n  \"steps\": %lld,\n  \"wall_seconds\": %.6g\n}\n",
                   ds.scene.name.c_str(), s.law_names.normal.c_str(), s.law_names.tangential.c_str(),
                   s.law_names.cohesion.c_str(), ds.spec.normal_stress, summary.solid_fraction,
                   summary.preparation_friction, summary.peak_shear_stress, summary.residual_shear_stress,
                   summary.final_height_change, summary.creep_height_change, ds.spec.shear.velocity, s.dt,
-                  packing_step, static_cast<unsigned long long>(ds.spec.sample.seed), static_cast<long long>(summary.steps),
+                  packing_step, ds.spec.shear.skin ? *ds.spec.shear.skin : ds.scene.skin,
+                  static_cast<unsigned long long>(ds.spec.sample.seed), static_cast<long long>(summary.steps),
                   summary.wall_seconds);
     write_file_atomically(summary.out_dir + "/summary.json", json);
   }

@@ -82,11 +82,15 @@ void read_spec(const YamlNode& n, const System& sys, DirectShearSpec& spec) {
     spec.wetting.water = w->number("water", Range::positive());
   }
   if (auto sh = n.find("shear")) {
-    sh->allow_keys({"velocity", "displacement", "corrected_area", "band_thickness", "time_step"});
+    sh->allow_keys({"velocity", "displacement", "corrected_area", "band_thickness", "time_step", "skin"});
     // At most the scene's (already checked against the stability limit): the same sample sheared finer.
     // Finer than the preparation's for convergence, or coarser for speed (up to the stable limit,
     // checked when the shear starts: the speed-against-error study of docs/performance.md).
     if (sh->has("time_step")) spec.shear.time_step = sh->number("time_step", Range::positive());
+    // The shear's own Verlet skin (the sample, prepared with the scene's, is the same): the skin
+    // axis of the speed-against-error study. At most the largest grain's diameter, as any skin
+    // beyond only lengthens the lists.
+    if (sh->has("skin")) spec.shear.skin = sh->number("skin", Range{0.0, spec.sample.diameter.max_diameter, true, false});
     spec.shear.velocity = sh->number("velocity", spec.shear.velocity, Range{0.0, 10.0, true, false});
     spec.shear.displacement = sh->number("displacement", spec.shear.displacement, Range::positive());
     spec.shear.corrected_area = sh->boolean("corrected_area", spec.shear.corrected_area);

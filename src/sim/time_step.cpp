@@ -4,6 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <sstream>
+
+#include "sable/core/error.hpp"
 
 namespace sable {
 
@@ -71,6 +74,18 @@ TimeStepReport time_step_report(const System& sys, double reference_speed) {
   if (!std::isfinite(r.contact_duration)) r.contact_duration = r.oscillation;
   r.steps_per_contact = r.contact_duration / sys.dt;
   return r;
+}
+
+void check_stable_step(const System& sys, double dt, const std::string& file, const std::string& key,
+                       const std::string& override_flag) {
+  const TimeStepReport r = time_step_report(sys);
+  if (dt <= r.stable_limit) return;
+  std::ostringstream m;
+  m.precision(4);
+  m << file << ": key '" << key << "': " << dt << " s is above the stable limit " << r.stable_limit << " s (Rayleigh "
+    << r.rayleigh << " s, oscillation limit 2/w0 " << r.oscillation << " s); allowed: (0, " << r.stable_limit << "]";
+  if (!override_flag.empty()) m << "; lower it, or pass " << override_flag << " to run anyway";
+  throw InputError(m.str());
 }
 
 }  // namespace sable

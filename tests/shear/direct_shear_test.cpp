@@ -160,6 +160,24 @@ TEST(DirectShearScene, ShearTimeStepMayBeFinerOrCoarserButNotAboveTheStableLimit
   EXPECT_FALSE(std::filesystem::exists(dir)) << "nothing written for a refused scene";
 }
 
+TEST(DirectShearScene, ShearSkinReusesThePreparedSampleAndStaysBelowTheLargestGrain) {
+  const auto base = small_scene();
+  const auto fine = small_scene({"direct_shear.shear.skin=0.1e-3"});
+  EXPECT_DOUBLE_EQ(*fine.spec.shear.skin, 0.1e-3);
+  EXPECT_DOUBLE_EQ(*base.spec.shear.skin, 0.3e-3);  // the shipped scene's, as its preparation's
+  EXPECT_EQ(base.preparation_key, fine.preparation_key);  // the skin axis of a study shears one sample
+  for (const char* bad : {"direct_shear.shear.skin=0", "direct_shear.shear.skin=4e-3"}) {
+    try {
+      small_scene({bad});
+      FAIL() << bad << " accepted";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("skin"), std::string::npos) << m;
+      EXPECT_NE(m.find("0.0031"), std::string::npos) << m;  // the largest diameter, the range's top
+    }
+  }
+}
+
 TEST(DirectShearScene, ShearLongerThanTheRingThicknessIsRefused) {
   try {
     small_scene({"direct_shear.shear.displacement=0.02"});

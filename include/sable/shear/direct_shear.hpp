@@ -62,6 +62,7 @@ struct ShearSpec {
   bool corrected_area = false;     // τ over the discs' overlap instead of the nominal section
   double band_thickness = 10.0;    // grain diameters, for the inertial number (GDR MiDi 2004)
   std::optional<double> time_step; // s, of the shear stage; none: the scene's (the preparation's)
+  std::optional<double> skin;      // m, Verlet skin of the shear stage; none: the scene's
 };
 
 // A wet sample: the water put into liquid bridges once the sample is prepared (sim/wetting.hpp).

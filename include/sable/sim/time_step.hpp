@@ -23,6 +23,12 @@ struct TimeStepReport {
 // domain height (or 1 m/s without gravity).
 TimeStepReport time_step_report(const System& sys, double reference_speed = 0.0);
 
+// Refuses (InputError naming `file`, `key`, the limit and the allowed range) a step dt above the
+// stable limit of the system's laws. `override_flag`, if given, is the command-line flag that would
+// run it anyway, and the message offers it.
+void check_stable_step(const System& sys, double dt, const std::string& file, const std::string& key,
+                       const std::string& override_flag = "");
+
 // Hertz impact of two bodies at approach speed v (Johnson 1985, physics.md).
 double hertz_contact_duration(double m_eff, double r_eff, double e_star, double v);
 double hertz_max_overlap(double m_eff, double r_eff, double e_star, double v);
