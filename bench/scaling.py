@@ -9,7 +9,11 @@ throughput); weak runs compare per-core throughput with the 1 x 1 run of one pac
 Configurations beyond the machine's cores run oversubscribed: they check that the run works and
 gives the figures, their speed means nothing (marked in the CSV).
 
-Usage: /usr/bin/python3 bench/scaling.py [--configs 1x1,1x2,2x1,2x2,4x1] [--steps 400]
+Each configuration runs --repeat times, interleaved with the others, and its best run counts (the
+machine is shared: a single run can lose half its speed to a neighbour); a run is at least --steps
+steps and at least 1e7 particle-steps, so that a 3600-grain run is not over in a tenth of a second.
+
+Usage: /usr/bin/python3 bench/scaling.py [--configs 1x1,1x2,2x1,2x2,4x1] [--steps 400] [--repeat 3]
        [--out build/scaling] [--plot docs/figures/scaling.png]
 """
 import argparse
@@ -30,6 +34,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--configs", default="1x1,1x2,2x1,2x2,4x1", help="ranks x threads")
     ap.add_argument("--steps", type=int, default=400)
+    ap.add_argument("--repeat", type=int, default=3, help="runs of each configuration, interleaved; the best counts")
     ap.add_argument("--strong-tiles", default="3x3")
     ap.add_argument("--build", default=os.path.join(peers.ROOT, "build", "release"))
     ap.add_argument("--out", default=os.path.join(peers.ROOT, "build", "scaling"))
@@ -44,9 +49,10 @@ def main():
     def run(kind, grains, lx, ly, ranks, threads):
         work = os.path.join(args.out, f"{kind}-{len(grains)}")
         os.makedirs(work, exist_ok=True)
-        scene = peers.sable_scene(work, grains, args.steps, lx, ly)
+        steps = max(args.steps, -(-10_000_000 // len(grains)))
+        scene = peers.sable_scene(work, grains, steps, lx, ly)
         pss, rss, _ = peers.run_sable(sable, scene, os.path.join(work, f"run-{ranks}x{threads}"), ranks * threads,
-                                      ranks, args.steps)
+                                      ranks, steps)
         return pss, rss
 
     sx, sy = (int(v) for v in args.strong_tiles.split("x"))
@@ -54,16 +60,23 @@ def main():
     print(f"{'kind':<6} {'ranks':>5} {'threads':>7} {'grains':>7} {'particle-steps/s':>17} {'efficiency':>10} note")
     reference = {}
     for kind in ("strong", "weak"):
+        def case(cores):
+            if kind == "strong":
+                return strong, sx * peers.SIDE, sy * peers.SIDE
+            return peers.tiled(base, cores, 1), cores * peers.SIDE, peers.SIDE
+        best = {}
+        for _ in range(args.repeat):
+            for ranks, threads in configs:
+                grains, lx, ly = case(ranks * threads)
+                pss, rss = run(kind, grains, lx, ly, ranks, threads)
+                if (ranks, threads) not in best or pss > best[(ranks, threads)][0]:
+                    best[(ranks, threads)] = (pss, rss)
+        reference[kind] = best[(1, 1)][0] if (1, 1) in best else float("nan")
         for ranks, threads in configs:
             cores = ranks * threads
-            if kind == "strong":
-                grains, lx, ly = strong, sx * peers.SIDE, sy * peers.SIDE
-            else:
-                grains, lx, ly = peers.tiled(base, cores, 1), cores * peers.SIDE, peers.SIDE
-            pss, rss = run(kind, grains, lx, ly, ranks, threads)
-            if (ranks, threads) == (1, 1):
-                reference[kind] = pss
-            eff = pss / (cores * reference[kind]) if kind in reference else float("nan")
+            grains, _, _ = case(cores)
+            pss, rss = best[(ranks, threads)]
+            eff = pss / (cores * reference[kind])
             note = "oversubscribed: correctness only" if cores > cores_here else ""
             print(f"{kind:<6} {ranks:>5} {threads:>7} {len(grains):>7} {pss:>17.4g} {eff:>10.2f} {note}")
             rows.append({"kind": kind, "ranks": ranks, "threads": threads, "cores": cores, "grains": len(grains),
