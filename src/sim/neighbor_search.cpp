@@ -125,7 +125,7 @@ void NeighborSearch::build_lists(System& sys, const HistoryArchives& history, bo
   const std::size_t all = p.size();
   bins_ = bin_sorted(grid_, p, all);
   pairs_ = build_pair_list(grid_, bins_, p, all, range_, pairs_.width, n);
-  plan_ = plan_traversal(bins_, pairs_);
+  plan_ = plan_traversal(bins_, static_cast<std::uint32_t>(all));
 
   // Wall candidates: every wall whose gap is below the skin.
   walls_.row_start.assign(n + 1, 0);

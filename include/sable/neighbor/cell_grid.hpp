@@ -39,7 +39,10 @@ class CellGrid {
 
   // Traversal blocks: cubes of block_edge cells, in lexicographic block order, each visited cell
   // by cell in lexicographic order inside it. Particles are stored in this order, so that a block's
-  // grains are contiguous and a block sweep streams through memory.
+  // grains are contiguous and a block sweep streams through memory. The slowest axis is the longer
+  // horizontal one and z the fastest: a packing settled under gravity then splits into halves
+  // side by side, each with its share of every color's blocks, not into a full bottom and a
+  // sparse top (the threads' shares of the traversal follow the storage order, colored_traversal.hpp).
   void set_block_edge(int edge) { block_ = edge < 1 ? 1 : edge; }
   int block_edge() const { return block_; }
   // The 2 × 2 × 2 parity color of a cell's block.
@@ -50,14 +53,17 @@ class CellGrid {
   // f(cell, first_of_block) for every cell in traversal order.
   template <class F>
   void for_each_cell_in_blocks(F&& f) const {
-    for (int bz = 0; bz < nz_; bz += block_)
-      for (int by = 0; by < ny_; by += block_)
-        for (int bx = 0; bx < nx_; bx += block_) {
+    const std::array<int, 3> n{nx_, ny_, nz_};
+    const int a = nx_ >= ny_ ? 0 : 1, b = 1 - a, c = 2;  // slowest, middle, fastest axis
+    std::array<int, 3> lo{}, x{};
+    for (lo[a] = 0; lo[a] < n[a]; lo[a] += block_)
+      for (lo[b] = 0; lo[b] < n[b]; lo[b] += block_)
+        for (lo[c] = 0; lo[c] < n[c]; lo[c] += block_) {
           bool first = true;
-          for (int z = bz; z < std::min(bz + block_, nz_); ++z)
-            for (int y = by; y < std::min(by + block_, ny_); ++y)
-              for (int x = bx; x < std::min(bx + block_, nx_); ++x) {
-                f(index(x, y, z), first);
+          for (x[a] = lo[a]; x[a] < std::min(lo[a] + block_, n[a]); ++x[a])
+            for (x[b] = lo[b]; x[b] < std::min(lo[b] + block_, n[b]); ++x[b])
+              for (x[c] = lo[c]; x[c] < std::min(lo[c] + block_, n[c]); ++x[c]) {
+                f(index(x[0], x[1], x[2]), first);
                 first = false;
               }
         }

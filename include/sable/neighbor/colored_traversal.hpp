@@ -18,32 +18,35 @@
 
 namespace sable {
 
-// How threads split each color: the running sum of the work (list entries + particles) over the
-// color's blocks, so that threads cut a color at equal work, not at equal block counts (blocks at a
-// packing's free surface are light). It changes only with the lists: made once per rebuild.
+// How threads share each color: a thread takes the blocks whose first particle (in storage order)
+// lies in its share of the storage, the same contiguous share for every color and the one the
+// per-particle loops' static schedule gives it. A thread then works on the same region of space
+// through all colors and phases, and its grains stay in its core's cache; splitting each color at
+// equal work instead gave each color another split, and two threads ran 1.3× one on 32 400 grains
+// (docs/performance.md). The grid's storage order makes the shares alike (cell_grid.hpp). Which
+// thread runs a block never changes the bits. Made with the lists, once per rebuild.
 struct TraversalPlan {
-  std::array<std::vector<std::uint64_t>, kColors> work_prefix;
+  std::array<std::vector<std::uint32_t>, kColors> block_first;  // per color and block: its first particle
+  std::uint32_t particles = 0;                                  // particles binned
 };
 
-inline TraversalPlan plan_traversal(const CellBinning& bins, const PairList& list) {
+inline TraversalPlan plan_traversal(const CellBinning& bins, std::uint32_t particles) {
   TraversalPlan plan;
+  plan.particles = particles;
   for (int color = 0; color < kColors; ++color) {
     const auto& blocks = bins.blocks_of_color[static_cast<std::size_t>(color)];
-    auto& prefix = plan.work_prefix[static_cast<std::size_t>(color)];
-    prefix.assign(blocks.size() + 1, 0);
+    auto& first = plan.block_first[static_cast<std::size_t>(color)];
+    first.resize(blocks.size());
     for (std::size_t b = 0; b < blocks.size(); ++b) {
-      std::uint64_t w = 0;
-      for (std::uint32_t ci = blocks[b].first; ci < blocks[b].last; ++ci) {
-        const int c = bins.cells[ci];
-        w += (list.row_start[bins.end(c)] - list.row_start[bins.begin(c)]) + (bins.end(c) - bins.begin(c));
-      }
-      prefix[b + 1] = prefix[b] + w;
+      std::uint32_t f = particles;
+      for (std::uint32_t ci = blocks[b].first; ci < blocks[b].last; ++ci) f = std::min(f, bins.begin(bins.cells[ci]));
+      first[b] = f;
     }
   }
   return plan;
 }
 
-// body(i, j, k) is called for every entry k = (i, j) of the list; plan = plan_traversal(bins, list).
+// body(i, j, k) is called for every entry k = (i, j) of the list; plan = plan_traversal(bins, particles).
 template <class Body>
 void for_each_pair_colored(const CellBinning& bins, const PairList& list, const TraversalPlan& plan, Body&& body) {
   auto run_block = [&](const CellBinning::Block& block) {
@@ -63,16 +66,14 @@ void for_each_pair_colored(const CellBinning& bins, const PairList& list, const 
   {
     const auto threads = static_cast<std::uint64_t>(omp_get_num_threads());
     const auto me = static_cast<std::uint64_t>(omp_get_thread_num());
+    // This thread's share of the storage: [lo, hi), as a static schedule over the particles.
+    const auto lo = static_cast<std::uint32_t>(plan.particles * me / threads);
+    const auto hi = static_cast<std::uint32_t>(plan.particles * (me + 1) / threads);
     for (int color = 0; color < kColors; ++color) {
       const auto& blocks = bins.blocks_of_color[static_cast<std::size_t>(color)];
-      const auto& pre = plan.work_prefix[static_cast<std::size_t>(color)];
-      // Each thread takes one contiguous run of the color's blocks, of about equal work: threads
-      // meet only at the run ends (interleaved chunks made them share cache lines of the force
-      // arrays everywhere and ran slower on two threads than on one, docs/performance.md).
-      const std::uint64_t total = pre.back();
-      const auto lo = static_cast<std::size_t>(std::lower_bound(pre.begin(), pre.end() - 1, total * me / threads) - pre.begin());
-      const auto hi = static_cast<std::size_t>(std::lower_bound(pre.begin(), pre.end() - 1, total * (me + 1) / threads) - pre.begin());
-      for (std::size_t b = lo; b < (me + 1 == threads ? blocks.size() : hi); ++b) run_block(blocks[b]);
+      const auto& first = plan.block_first[static_cast<std::size_t>(color)];
+      for (std::size_t b = 0; b < blocks.size(); ++b)
+        if (first[b] >= lo && (first[b] < hi || me + 1 == threads)) run_block(blocks[b]);
 #pragma omp barrier
     }
   }
