@@ -93,7 +93,7 @@ def studies():
               ("CTC2", "v0.05", shear(v="0.05")), ("CTC2", "dt4", shear(dt="4.0e-6")),
               ("CTC2", "dt2-v0.05", shear(dt="2.0e-6", v="0.05")),
               # The skin (the scene's is 0.3 mm): list length against rebuild frequency, same physics.
-              # skin0.3 is CTC2-dt1 again (the same bits), timed beside the other skins.
+              # skin0.3 is CTC2-dt1's scene again (the same bits from one build), timed beside the other skins.
               ("CTC2", "skin0.1", shear(skin="0.1e-3")), ("CTC2", "skin1", shear(skin="1.0e-3")),
               ("CTC2", "skin0.3", shear(skin="0.3e-3")),
               ("CTC2", "dt2-v0.05-skin0.1", shear(dt="2.0e-6", v="0.05", skin="0.1e-3"))]
