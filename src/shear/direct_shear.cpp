@@ -482,6 +482,8 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   record();
   Progress progress(opt.progress_bar && root);
   const std::int64_t every = ds.scene.output.series_every;
+  const auto loop_start = std::chrono::steady_clock::now();
+  const PhaseTimer phases_before = sim.timer();
   for (std::int64_t k = 1; k <= n_steps; ++k) {
     try {
       sim.step();
@@ -514,6 +516,10 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
     }
   }
   if (root) progress.finish();
+  summary.shear_loop_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
+  for (int ph = 0; ph < static_cast<int>(Phase::count); ++ph)
+    summary.shear_phase_seconds[static_cast<std::size_t>(ph)] =
+        sim.timer().seconds(static_cast<Phase>(ph)) - phases_before.seconds(static_cast<Phase>(ph));
   if (opt.write_outputs) {
     sim.sync_ghosts();
     write_snapshot(snapshot_path(summary.out_dir, s.step), s, sim.neighbors(), ds.scene.text);
