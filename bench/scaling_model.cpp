@@ -52,10 +52,11 @@ Costs measure_costs(const std::string& cache, int nx, int ny, int steps) {
   for (int s = 0; s < steps / 10; ++s) sim.step();
   const PhaseTimer before = sim.timer();
   for (int s = 0; s < steps; ++s) sim.step();
+  const PhaseTimer spent = sim.timer().since(before);
   double compute = 0.0;
   for (const Phase ph : {Phase::integrate, Phase::guard, Phase::neighbor, Phase::pair_forces, Phase::wall_forces})
-    compute += sim.timer().seconds(ph) - before.seconds(ph);
-  const double exchange = sim.timer().seconds(Phase::exchange) - before.seconds(Phase::exchange);
+    compute += spent.seconds(ph);
+  const double exchange = spent.seconds(Phase::exchange);
   const Comm& comm = sim.system().comm;
   const auto& ps = sim.system().particles;
   // The slowest rank sets the pace: costs from the largest times over the ranks.

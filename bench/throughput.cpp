@@ -219,10 +219,11 @@ Result time_case(const std::string& normal, const std::vector<PlacedSphere>& gra
   const auto t0 = std::chrono::steady_clock::now();
   for (int s = 0; s < steps; ++s) sim.step();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const PhaseTimer spent = sim.timer().since(before);
   std::string phases;
   for (int k = 0; k < static_cast<int>(Phase::count); ++k) {
     const auto ph = static_cast<Phase>(k);
-    const double share = (sim.timer().seconds(ph) - before.seconds(ph)) / secs;
+    const double share = spent.seconds(ph) / secs;
     if (share < 0.0005) continue;
     char b[64];
     std::snprintf(b, sizeof b, "%s%s %.1f%%", phases.empty() ? "" : ", ", std::string(kPhaseNames[k]).c_str(), 100 * share);

@@ -69,12 +69,12 @@ int stopped(const sable::StopSignals& signals, const std::string& checkpoint, lo
 }
 
 // Each named phase's share of a loop's time on rank 0.
-void print_phase_shares(const char* loop, double seconds,
-                        const std::array<double, static_cast<std::size_t>(sable::Phase::count)>& phase) {
+void print_phase_shares(const char* loop, double seconds, const sable::PhaseTimer& phases) {
   if (seconds <= 0.0) return;
   std::printf("%s on rank 0:", loop);
-  for (std::size_t k = 0; k < phase.size(); ++k)
-    std::printf("%s %s %.1f%%", k == 0 ? "" : ",", std::string(sable::kPhaseNames[k]).c_str(), 100.0 * phase[k] / seconds);
+  for (int k = 0; k < static_cast<int>(sable::Phase::count); ++k)
+    std::printf("%s %s %.1f%%", k == 0 ? "" : ",", std::string(sable::kPhaseNames[static_cast<std::size_t>(k)]).c_str(),
+                100.0 * phases.seconds(static_cast<sable::Phase>(k)) / seconds);
   std::printf("\n");
 }
 
@@ -84,7 +84,7 @@ void print_done(const sable::RunSummary& s, const char* more) {
   std::printf("done: %lld %ssteps in %.2f s (stepping loop %.2f s), %.3g particle-steps/s, %lld grains\n",
               static_cast<long long>(s.steps), more, s.wall_seconds, s.loop_seconds, s.particle_steps_per_second,
               static_cast<long long>(s.grains));
-  print_phase_shares("stepping loop", s.loop_seconds, s.phase_seconds);
+  print_phase_shares("stepping loop", s.loop_seconds, s.phases);
 }
 
 void print_warnings(const std::vector<std::string>& warnings) {
@@ -177,7 +177,7 @@ int main(int argc, char** argv) {
       std::printf("peak shear stress %.2f kPa, residual %.2f kPa, final height change %+.4f mm\n",
                   1e-3 * s.peak_shear_stress, 1e-3 * s.residual_shear_stress, 1e3 * s.final_height_change);
       std::printf("shear stepping loop: %.2f s\n", s.shear_loop_seconds);
-      print_phase_shares("shear stepping loop", s.shear_loop_seconds, s.shear_phase_seconds);
+      print_phase_shares("shear stepping loop", s.shear_loop_seconds, s.shear_phases);
       std::printf("results: %s (series.csv, preparation.csv, snapshots/, scene.yaml)\n", s.out_dir.c_str());
       return 0;
     }

@@ -214,10 +214,7 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
       }
     }
     summary.loop_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
-    for (int ph = 0; ph < static_cast<int>(Phase::count); ++ph) {
-      const auto phase = static_cast<Phase>(ph);
-      summary.phase_seconds[static_cast<std::size_t>(ph)] += sim.timer().seconds(phase) - phases_before.seconds(phase);
-    }
+    summary.phases += sim.timer().since(phases_before);
     if (summary.stopped) break;
     if (opt.write_outputs) {
       // The end of a stage: the next one starts from here.

@@ -42,6 +42,9 @@ double real_friction(const DirectShearScene& ds) {
   return ds.scene.base_interactions(m, m).friction;
 }
 
+// The shear stage's Verlet skin: its own if given, else the scene's (the preparation's).
+double shear_skin(const DirectShearScene& ds) { return ds.spec.shear.skin ? *ds.spec.shear.skin : ds.scene.skin; }
+
 void set_lid(System& sys, const DirectShearScene& ds, double damping) {
   Wall& lid = sys.walls[ds.box.lid];
   lid.motion = LoadControl{kDown, normal_load(ds), ds.spec.lid_mass, damping};
@@ -438,7 +441,7 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   set_lid(sys, ds, ds.spec.lid_damping);
   if (ds.spec.shear.time_step) sys.dt = *ds.spec.shear.time_step;
   summary.creep_height_change = sys.walls[ds.box.lid].velocity.z * ds.spec.shear.displacement / ds.spec.shear.velocity;
-  Simulation sim(std::move(sys), ds.spec.shear.skin ? *ds.spec.shear.skin : ds.scene.skin);
+  Simulation sim(std::move(sys), shear_skin(ds));
   sim.watch_stop(opt.stop);
   // Measured on the simulation's system: before it, every rank holds every grain.
   summary.solid_fraction = solid_fraction(sim.system(), ds.box);
@@ -517,9 +520,7 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   }
   if (root) progress.finish();
   summary.shear_loop_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
-  for (int ph = 0; ph < static_cast<int>(Phase::count); ++ph)
-    summary.shear_phase_seconds[static_cast<std::size_t>(ph)] =
-        sim.timer().seconds(static_cast<Phase>(ph)) - phases_before.seconds(static_cast<Phase>(ph));
+  summary.shear_phases = sim.timer().since(phases_before);
   if (opt.write_outputs) {
     sim.sync_ghosts();
     write_snapshot(snapshot_path(summary.out_dir, s.step), s, sim.neighbors(), ds.scene.text);
@@ -553,7 +554,7 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
                   s.law_names.cohesion.c_str(), ds.spec.normal_stress, summary.solid_fraction,
                   summary.preparation_friction, summary.peak_shear_stress, summary.residual_shear_stress,
                   summary.final_height_change, summary.creep_height_change, ds.spec.shear.velocity, s.dt,
-                  packing_step, ds.spec.shear.skin ? *ds.spec.shear.skin : ds.scene.skin,
+                  packing_step, shear_skin(ds),
                   static_cast<unsigned long long>(ds.spec.sample.seed), static_cast<long long>(summary.steps),
                   summary.wall_seconds);
     write_file_atomically(summary.out_dir + "/summary.json", json);

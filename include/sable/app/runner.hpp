@@ -2,7 +2,6 @@
 // condition, writes the series and the snapshots, reports progress.
 #pragma once
 
-#include <array>
 #include <csignal>
 #include <string>
 #include <vector>
@@ -29,8 +28,7 @@ struct RunSummary {
   double wall_seconds = 0.0;  // the whole run: setup, steps, output
   double loop_seconds = 0.0;  // the stepping loops alone (steps and their in-run output)
   double particle_steps_per_second = 0.0;  // grains × steps / loop_seconds
-  // Each phase's share of the stepping loops (sim/phase_timer.hpp), on this rank.
-  std::array<double, static_cast<std::size_t>(Phase::count)> phase_seconds{};
+  PhaseTimer phases;  // the time of each phase in the stepping loops, on this rank
   Measurement final_state;
   std::vector<std::string> warnings;
   // A run stopped on request: the snapshot to continue from (sable run --restart).

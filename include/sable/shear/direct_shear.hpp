@@ -3,7 +3,6 @@
 // lower half at constant speed and record τ = T/S, Δh, the fabric and the force network.
 #pragma once
 
-#include <array>
 #include <csignal>
 #include <cstdint>
 #include <functional>
@@ -133,9 +132,9 @@ struct DirectShearSummary {
   std::int64_t steps = 0;
   double wall_seconds = 0.0;
   double packing_step = 0.0;  // s, stable step of the loaded packing when the shear starts (measure.hpp)
-  // The shear's stepping loop (with its series rows) and each phase's share of it, on this rank.
+  // The shear's stepping loop (with its series rows) and the time of each phase in it, on this rank.
   double shear_loop_seconds = 0.0;
-  std::array<double, static_cast<std::size_t>(Phase::count)> shear_phase_seconds{};
+  PhaseTimer shear_phases;
 };
 
 // The search for the preparation friction that gives a target solid fraction. The solid fraction

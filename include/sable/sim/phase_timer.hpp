@@ -28,6 +28,16 @@ class PhaseTimer {
   };
   Scope time(Phase p) { return Scope(*this, p); }
   double seconds(Phase p) const { return seconds_[static_cast<int>(p)]; }
+  // The time spent in each phase since `earlier`, a copy of this timer taken before.
+  PhaseTimer since(const PhaseTimer& earlier) const {
+    PhaseTimer d;
+    for (std::size_t k = 0; k < seconds_.size(); ++k) d.seconds_[k] = seconds_[k] - earlier.seconds_[k];
+    return d;
+  }
+  PhaseTimer& operator+=(const PhaseTimer& o) {
+    for (std::size_t k = 0; k < seconds_.size(); ++k) seconds_[k] += o.seconds_[k];
+    return *this;
+  }
   double total() const {
     double s = 0.0;
     for (double v : seconds_) s += v;
