@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sable/neighbor/colored_traversal.hpp"
+#include "sable/sim/dry_pair_batch.hpp"
 #include "sable/sim/pair_interaction.hpp"
 
 namespace sable {
@@ -29,8 +30,71 @@ void clear_grains(System& sys) {
   }
 }
 
+// The batched kernel pays for its gather and scatter with vector arithmetic: with 4 or 8 doubles a
+// vector (AVX, AVX-512: the default -march=native build) it is 1.6x the pair-at-a-time loop on the
+// beads, with SSE2's 2 it is 10 % slower (docs/performance.md). Both give the same bits.
+#if defined(__AVX__)
+constexpr bool kBatchDryPairs = true;
+#else
+constexpr bool kBatchDryPairs = false;
+#endif
+
 template <class Law>
 constexpr bool holds_water_v = std::decay_t<Law>::holds_water;
+
+// Any scene's pairs, one at a time: the law decides which act (a cohesive pair may act at a gap).
+template <class Law>
+void pairs_one_at_a_time(const Law& law, ParticleStore& p, PairList& list, const NeighborSearch& nb, double dt) {
+  for_each_pair_colored(nb.bins(), list, nb.plan(), [&](std::uint32_t i, std::uint32_t j, std::uint32_t k) {
+    if (!law.may_act(p, i, j, list.state(k))) return;
+    double water_before = 0.0;
+    if constexpr (Law::holds_water) water_before = law.bridge_water(list.state(k));
+    const PairOutcome out = law.pair(p, i, j, list.state(k));
+    // Cells of one color never share a grain, so the water of i and j is ours to move.
+    if constexpr (Law::holds_water) law.exchange_water(p, i, j, water_before, law.bridge_water(list.state(k)));
+    if (!out.acting) return;
+    if (out.g.touching()) {
+      ++p.contact_count_next[i];
+      ++p.contact_count_next[j];
+      p.deepest_overlap[i] = std::max(p.deepest_overlap[i], out.g.overlap());
+      p.deepest_overlap[j] = std::max(p.deepest_overlap[j], out.g.overlap());
+    }
+    const Vec3 f = out.force_on_i();
+    p.force[i] += f;
+    p.force[j] -= f;
+    const Vec3 t = cross(out.g.normal, out.tangential);  // torque per unit branch length, on i: −R_i n × F_t
+    p.torque[i] -= p.radius[i] * t;
+    p.torque[j] -= p.radius[j] * t;
+    // Energy bookkeeping, half to each grain.
+    const double half_dt = 0.5 * dt;
+    const double damp = out.normal.damping * out.g.overlap_rate * half_dt;
+    const double tang = dot(out.tangential, out.g.tangential_velocity) * half_dt;
+    p.dissipated_damping[i] += damp;
+    p.dissipated_damping[j] += damp;
+    p.work_tangential[i] += tang;
+    p.work_tangential[j] += tang;
+    if constexpr (Law::cohesive) {  // a dry scene pays nothing for cohesion
+      const double coh = out.cohesion * out.g.overlap_rate * half_dt;
+      p.work_cohesion[i] += coh;
+      p.work_cohesion[j] += coh;
+    }
+  });
+}
+
+// A dry scene's touching pairs in batches, each thread its own (sim/dry_pair_batch.hpp).
+template <class Law>
+void dry_pairs_batched(const Law& law, ParticleStore& p, PairList& list, const NeighborSearch& nb) {
+  struct BatchWorker {
+    const CellBinning& bins;
+    PairList& list;
+    DryPairBatch<Law> batch;
+    void block(const CellBinning::Block& b) {
+      for_each_pair_in_block(bins, list, b, [&](std::uint32_t i, std::uint32_t j, std::uint32_t k) { batch.offer(i, j, k); });
+    }
+    void color_done() { batch.flush(); }
+  };
+  for_each_block_colored(nb.bins(), nb.plan(), [&] { return BatchWorker{nb.bins(), list, DryPairBatch<Law>(law, p, list)}; });
+}
 
 }  // namespace
 
@@ -42,46 +106,19 @@ void clear_and_apply_gravity(System& sys) {
   });
 }
 
-void compute_pair_forces(System& sys, NeighborSearch& nb) {
+void compute_pair_forces(System& sys, NeighborSearch& nb, PairKernel kernel) {
   auto& p = sys.particles;
   PairList& list = nb.pairs();
-  const double dt = sys.dt;
-  with_interaction(sys.laws, dt, [&](const auto& law) {
-    for_each_pair_colored(nb.bins(), list, nb.plan(), [&](std::uint32_t i, std::uint32_t j, std::uint32_t k) {
-      using Law = std::decay_t<decltype(law)>;
-      if (!law.may_act(p, i, j, list.state(k))) return;
-      double water_before = 0.0;
-      if constexpr (Law::holds_water) water_before = law.bridge_water(list.state(k));
-      const PairOutcome out = law.pair(p, i, j, list.state(k));
-      // Cells of one color never share a grain, so the water of i and j is ours to move.
-      if constexpr (Law::holds_water) law.exchange_water(p, i, j, water_before, law.bridge_water(list.state(k)));
-      if (!out.acting) return;
-      if (out.g.touching()) {
-        ++p.contact_count_next[i];
-        ++p.contact_count_next[j];
-        p.deepest_overlap[i] = std::max(p.deepest_overlap[i], out.g.overlap());
-        p.deepest_overlap[j] = std::max(p.deepest_overlap[j], out.g.overlap());
+  with_interaction(sys.laws, sys.dt, [&](const auto& law) {
+    using Law = std::decay_t<decltype(law)>;
+    const bool batched = kernel == PairKernel::batched || (kernel == PairKernel::automatic && kBatchDryPairs);
+    if constexpr (!Law::cohesive) {
+      if (batched) {
+        dry_pairs_batched(law, p, list, nb);
+        return 0;
       }
-      const Vec3 f = out.force_on_i();
-      p.force[i] += f;
-      p.force[j] -= f;
-      const Vec3 t = cross(out.g.normal, out.tangential);  // torque per unit branch length, on i: −R_i n × F_t
-      p.torque[i] -= p.radius[i] * t;
-      p.torque[j] -= p.radius[j] * t;
-      // Energy bookkeeping, half to each grain.
-      const double half_dt = 0.5 * dt;
-      const double damp = out.normal.damping * out.g.overlap_rate * half_dt;
-      const double tang = dot(out.tangential, out.g.tangential_velocity) * half_dt;
-      p.dissipated_damping[i] += damp;
-      p.dissipated_damping[j] += damp;
-      p.work_tangential[i] += tang;
-      p.work_tangential[j] += tang;
-      if constexpr (Law::cohesive) {  // a dry scene pays nothing for cohesion
-        const double coh = out.cohesion * out.g.overlap_rate * half_dt;
-        p.work_cohesion[i] += coh;
-        p.work_cohesion[j] += coh;
-      }
-    });
+    }
+    pairs_one_at_a_time(law, p, list, nb, sys.dt);
     return 0;
   });
 }

@@ -87,7 +87,8 @@ TEST_P(Determinism, OneAndTwoThreadsGiveIdenticalBits) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Laws, Determinism,
-                         ::testing::Values(Combo{"linear", "regularized", "none"}, Combo{"hertz", "spring", "capillary"},
+                         ::testing::Values(Combo{"linear", "regularized", "none"}, Combo{"hertz", "spring", "none"},
+                                           Combo{"hertz", "spring", "capillary"},
                                            Combo{"linear", "spring", "linear"}),
                          [](const auto& info) {
                            return std::string(info.param.normal) + "_" + info.param.tangential + "_" + info.param.cohesion;

@@ -46,24 +46,35 @@ inline TraversalPlan plan_traversal(const CellBinning& bins, std::uint32_t parti
   return plan;
 }
 
-// body(i, j, k) is called for every entry k = (i, j) of the list; plan = plan_traversal(bins, particles).
+// The entries k = (i, j) of one block's rows, in storage order: body(i, j, k).
 template <class Body>
-void for_each_pair_colored(const CellBinning& bins, const PairList& list, const TraversalPlan& plan, Body&& body) {
-  auto run_block = [&](const CellBinning::Block& block) {
-    for (std::uint32_t ci = block.first; ci < block.last; ++ci) {
-      const int c = bins.cells[ci];
-      for (std::uint32_t i = bins.begin(c); i < bins.end(c); ++i)
-        for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) body(i, list.partner[k], k);
-    }
-  };
+void for_each_pair_in_block(const CellBinning& bins, const PairList& list, const CellBinning::Block& block, Body&& body) {
+  for (std::uint32_t ci = block.first; ci < block.last; ++ci) {
+    const int c = bins.cells[ci];
+    for (std::uint32_t i = bins.begin(c); i < bins.end(c); ++i)
+      for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) body(i, list.partner[k], k);
+  }
+}
+
+// Every block, color after color; the blocks of one color run in parallel (plan =
+// plan_traversal(bins, particles)). make_worker() is called once by each thread; its worker gets
+// worker.block(b) for each block the thread runs and worker.color_done() after the thread's last
+// block of each color, before the threads meet: a kernel that gathers contacts into batches across
+// blocks flushes them there (blocks of one color never share a grain they write).
+template <class MakeWorker>
+void for_each_block_colored(const CellBinning& bins, const TraversalPlan& plan, MakeWorker&& make_worker) {
   const bool threaded = bins.cells.size() >= kParallelCells && omp_get_max_threads() > 1;
   if (!threaded) {
-    for (const auto& blocks : bins.blocks_of_color)
-      for (const auto& block : blocks) run_block(block);
+    auto worker = make_worker();
+    for (const auto& blocks : bins.blocks_of_color) {
+      for (const auto& block : blocks) worker.block(block);
+      worker.color_done();
+    }
     return;
   }
 #pragma omp parallel
   {
+    auto worker = make_worker();
     const auto threads = static_cast<std::uint64_t>(omp_get_num_threads());
     const auto me = static_cast<std::uint64_t>(omp_get_thread_num());
     // This thread's share of the storage: [lo, hi), as a static schedule over the particles.
@@ -73,10 +84,24 @@ void for_each_pair_colored(const CellBinning& bins, const PairList& list, const 
       const auto& blocks = bins.blocks_of_color[static_cast<std::size_t>(color)];
       const auto& first = plan.block_first[static_cast<std::size_t>(color)];
       for (std::size_t b = 0; b < blocks.size(); ++b)
-        if (first[b] >= lo && (first[b] < hi || me + 1 == threads)) run_block(blocks[b]);
+        if (first[b] >= lo && (first[b] < hi || me + 1 == threads)) worker.block(blocks[b]);
+      worker.color_done();
 #pragma omp barrier
     }
   }
+}
+
+// body(i, j, k) is called for every entry k = (i, j) of the list.
+template <class Body>
+void for_each_pair_colored(const CellBinning& bins, const PairList& list, const TraversalPlan& plan, Body&& body) {
+  struct PairWorker {
+    const CellBinning& bins;
+    const PairList& list;
+    Body& body;
+    void block(const CellBinning::Block& b) { for_each_pair_in_block(bins, list, b, body); }
+    void color_done() {}
+  };
+  for_each_block_colored(bins, plan, [&] { return PairWorker{bins, list, body}; });
 }
 
 }  // namespace sable

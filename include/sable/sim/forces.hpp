@@ -10,7 +10,10 @@
 namespace sable {
 
 void clear_and_apply_gravity(System& sys);
-void compute_pair_forces(System& sys, NeighborSearch& nb);
+// How dry scenes evaluate their grain pairs (cohesive scenes: always one pair at a time). Both give
+// the same bits; `automatic` batches where the build has vectors of 4 or more doubles.
+enum class PairKernel { automatic, batched, one_pair_at_a_time };
+void compute_pair_forces(System& sys, NeighborSearch& nb, PairKernel kernel = PairKernel::automatic);
 void compute_wall_forces(System& sys, NeighborSearch& nb);
 // The contact counts made by this force evaluation become the ones the next reads.
 void finish_contact_counts(System& sys);

@@ -32,6 +32,39 @@ inline double contact_share(const ParticleStore& p, std::uint32_t i) {
   return p.contact_count[i] > 1 ? static_cast<double>(p.contact_count[i]) : 1.0;
 }
 
+// The normal and tangential forces of a touching contact, and the tangential stiffness used.
+struct ContactForces {
+  NormalForce normal;
+  Vec3 tangential;
+  double kt = 0.0;
+};
+
+// Geometry and kinematics of grains i and j from their relative position d = x_i − x_j
+// (dist2 = |d|²), relative velocity v = v_i − v_j and spin = R_i ω_i + R_j ω_j; 1/m_t and the water
+// offered are the caller's (not every law reads them).
+inline void grain_geometry(ContactGeometry& g, const Vec3& d, double dist2, const Vec3& v, const Vec3& spin,
+                           double ri, double rj, double imi, double imj) {
+  const double rsum = ri + rj;
+  const double dist = std::sqrt(dist2);
+  // Coincident centres have no normal: take +z so that the result is finite and deterministic.
+  g.normal = dist > 0.0 ? (1.0 / dist) * d : Vec3{0.0, 0.0, 1.0};
+  g.gap = dist - rsum;
+  g.r_eff = ri * rj / rsum;
+  g.r_small = ri < rj ? ri : rj;
+  g.r_large = ri < rj ? rj : ri;
+  g.m_eff = 1.0 / (imi + imj);
+  const double vn = dot(v, g.normal);
+  g.overlap_rate = -vn;
+  // Contact point velocities: v_i + ω_i × (−R_i n) and v_j + ω_j × (R_j n).
+  g.tangential_velocity = v - vn * g.normal - cross(spin, g.normal);
+}
+
+// Each body's mobility weighted by its number of contacts: the stiff friction scheme then shares a
+// grain's slip correction among its contacts (docs/physics.md).
+inline double tangential_mobility(const ParticleStore& p, std::uint32_t i) {
+  return contact_share(p, i) * (p.inv_mass[i] + p.radius[i] * p.radius[i] * p.inv_inertia[i]);
+}
+
 // Cohesion laws whose bridges hold water (the capillary bridge).
 template <class C>
 concept HoldsWater = requires(double* s) {
@@ -48,6 +81,8 @@ template <class N, class T, class C>
 struct Interaction {
   static constexpr bool holds_water = HoldsWater<C>;
   static constexpr bool cohesive = !std::is_same_v<C, NoCohesion>;
+  static constexpr int tangential_state_size = T::state_size;
+  static constexpr bool needs_tangential_mass = NeedsTangentialMass<T>;
   const Bound<N>& normal;
   const Bound<T>& tangential;
   const Bound<C>& cohesion;
@@ -74,12 +109,26 @@ struct Interaction {
       return;
     }
     out.acting = true;
-    const auto& np = normal.table(mi, mj);
-    out.normal = N::force(np, g);
+    const ContactForces f = touching_forces(g, mi, mj, out.cohesion, state);
+    out.normal = f.normal;
+    out.kt = f.kt;
+    out.tangential = f.tangential;
+  }
+
+  // A touching contact's forces; the attraction `cohesion` (N) raises the friction bound.
+  ContactForces touching_forces(const ContactGeometry& g, int mi, int mj, double cohesion_force, double* state) const {
+    return touching_forces(g, normal.table(mi, mj), tangential.table(mi, mj), cohesion_force, state);
+  }
+  // The same with the pair's parameters looked up (a kernel looking them up once for many contacts).
+  ContactForces touching_forces(const ContactGeometry& g, const typename N::Pair& np, const typename T::Pair& tp,
+                                double cohesion_force, double* state) const {
+    ContactForces f;
+    f.normal = N::force(np, g);
     // Friction resists up to μ (F_n − F_coh) with F_coh < 0 the attraction (seed eq. 7).
-    const double bound = (out.normal.total() > 0.0 ? out.normal.total() : 0.0) + out.cohesion;
-    if constexpr (T::state_size > 0) out.kt = N::tangential_stiffness(np, g);
-    out.tangential = T::force(tangential.table(mi, mj), g, bound, out.kt, dt, state);
+    const double bound = (f.normal.total() > 0.0 ? f.normal.total() : 0.0) + cohesion_force;
+    if constexpr (T::state_size > 0) f.kt = N::tangential_stiffness(np, g);
+    f.tangential = T::force(tp, g, bound, f.kt, dt, state);
+    return f;
   }
 
   // Whether the pair can act at all: a dry pair only in contact (the force loop skips the rest
@@ -109,27 +158,10 @@ struct Interaction {
       }
     }
     ContactGeometry& g = out.g;
-    const double dist = std::sqrt(dist2);
-    // Coincident centres have no normal: take +z so that the result is finite and deterministic.
-    g.normal = dist > 0.0 ? (1.0 / dist) * d : Vec3{0.0, 0.0, 1.0};
-    g.gap = dist - rsum;
-    g.r_eff = ri * rj / rsum;
-    g.r_small = ri < rj ? ri : rj;
-    g.r_large = ri < rj ? rj : ri;
-    const double imi = p.inv_mass[i], imj = p.inv_mass[j];
-    g.m_eff = 1.0 / (imi + imj);
-    // Each body's mobility weighted by its number of contacts: the stiff friction scheme then
-    // shares a grain's slip correction among its contacts (docs/physics.md).
-    if constexpr (NeedsTangentialMass<T>)
-      g.inv_tangential_mass = contact_share(p, i) * (imi + ri * ri * p.inv_inertia[i]) +
-                              contact_share(p, j) * (imj + rj * rj * p.inv_inertia[j]);
+    grain_geometry(g, d, dist2, p.velocity[i] - p.velocity[j], ri * p.angular_velocity[i] + rj * p.angular_velocity[j],
+                   ri, rj, p.inv_mass[i], p.inv_mass[j]);
+    if constexpr (NeedsTangentialMass<T>) g.inv_tangential_mass = tangential_mobility(p, i) + tangential_mobility(p, j);
     if constexpr (holds_water) g.water_offered = water_offer(p, i) + water_offer(p, j);
-    const Vec3 v = p.velocity[i] - p.velocity[j];
-    const double vn = dot(v, g.normal);
-    g.overlap_rate = -vn;
-    // Contact point velocities: v_i + ω_i × (−R_i n) and v_j + ω_j × (R_j n).
-    const Vec3 spin = cross(ri * p.angular_velocity[i] + rj * p.angular_velocity[j], g.normal);
-    g.tangential_velocity = v - vn * g.normal - spin;
     resolve(out, p.material[i], p.material[j], state);
     return out;
   }
@@ -180,19 +212,16 @@ struct Interaction {
     g.r_small = ri;
     g.r_large = ri;
     g.m_eff = 1.0 / p.inv_mass[i];
-    if constexpr (NeedsTangentialMass<T>)
-      g.inv_tangential_mass = contact_share(p, i) * (p.inv_mass[i] + ri * ri * p.inv_inertia[i]);
+    if constexpr (NeedsTangentialMass<T>) g.inv_tangential_mass = tangential_mobility(p, i);
     const Vec3 v = p.velocity[i] - w.velocity;
     const double vn = dot(v, g.normal);
     g.overlap_rate = -vn;
     g.tangential_velocity = v - vn * g.normal - cross(ri * p.angular_velocity[i], g.normal);
     out.acting = true;
-    const int mi = p.material[i], mw = w.material;
-    const auto& np = normal.table(mi, mw);
-    out.normal = N::force(np, g);
-    const double bound = out.normal.total() > 0.0 ? out.normal.total() : 0.0;
-    if constexpr (T::state_size > 0) out.kt = N::tangential_stiffness(np, g);
-    out.tangential = T::force(tangential.table(mi, mw), g, bound, out.kt, dt, state);
+    const ContactForces f = touching_forces(g, p.material[i], w.material, 0.0, state);
+    out.normal = f.normal;
+    out.kt = f.kt;
+    out.tangential = f.tangential;
     return out;
   }
 };

@@ -1,0 +1,109 @@
+// The batched dry pair kernel (sim/dry_pair_batch.hpp) and the pair-at-a-time loop evaluate the
+// same contacts into the same bits: forces, torques, energies, contact counts, deepest overlaps and
+// every contact history, for each normal × tangential law, with one material (batches read the
+// laws' parameters once) and with two mixed (each lane looks its pair up).
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "sable/sim/forces.hpp"
+#include "support/test_system.hpp"
+
+namespace sable {
+namespace {
+
+struct Case {
+  const char* normal;
+  const char* tangential;
+  bool two_materials;
+};
+
+// A lattice of slightly overlapping grains of scattered sizes, thrown into motion and spin and
+// stepped: many contacts, sliding ones, fresh ones and ones opening, histories of every age.
+Simulation jostled_lattice(const Case& c) {
+  const int n = 12;
+  const double spacing = 1.99e-3, L = n * spacing;
+  test::SystemBuilder b({test::glass(), test::steel()}, c.normal, c.tangential, "none");
+  b.all_pairs([](PairProperties& p) {
+    p.friction = 0.4;
+    p.tangential_viscosity = 50.0;
+  });
+  std::uint64_t seed = 12345;
+  auto uniform = [&seed] {  // in [-1, 1), a fixed sequence
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(seed >> 11) * 0x1p-52 - 1.0;
+  };
+  int k = 0;
+  for (int ix = 0; ix < n; ++ix)
+    for (int iy = 0; iy < n; ++iy)
+      for (int iz = 0; iz < 10; ++iz, ++k) {
+        const Vec3 x{(ix + 0.5) * spacing, (iy + 0.5) * spacing, (iz + 0.5) * spacing};
+        b.grain(c.two_materials ? k % 2 : 0, 1e-3 * (1.0 + 0.02 * uniform()), x,
+                {0.05 * uniform(), 0.05 * uniform(), 0.05 * uniform()}, {50 * uniform(), 50 * uniform(), 50 * uniform()});
+      }
+  b.cube_walls(L, 1);
+  System sys = b.build();
+  sys.dt = 1e-7;
+  Simulation sim(std::move(sys), 2e-4);
+  sim.setup();
+  for (int s = 0; s < 300; ++s) sim.step();
+  return sim;
+}
+
+struct Evaluation {
+  ParticleStore p;
+  std::vector<double> history;
+};
+
+Evaluation evaluate(const Simulation& sim, PairKernel kernel) {
+  System sys = sim.system();
+  NeighborSearch nb = sim.neighbors();
+  clear_and_apply_gravity(sys);
+  compute_pair_forces(sys, nb, kernel);
+  return {sys.particles, nb.pairs().history};
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+class PairKernels : public ::testing::TestWithParam<Case> {};
+
+TEST_P(PairKernels, BatchedAndOneAtATimeGiveTheSameBits) {
+  const Simulation sim = jostled_lattice(GetParam());
+  int touching = 0;
+  for (const auto n : sim.system().particles.contact_count) touching += n;
+  ASSERT_GT(touching, 2000);  // the packing is in contact: the comparison means something
+  const Evaluation a = evaluate(sim, PairKernel::batched);
+  const Evaluation b = evaluate(sim, PairKernel::one_pair_at_a_time);
+  EXPECT_TRUE(same_bits(a.p.force, b.p.force));
+  EXPECT_TRUE(same_bits(a.p.torque, b.p.torque));
+  EXPECT_TRUE(same_bits(a.p.dissipated_damping, b.p.dissipated_damping));
+  EXPECT_TRUE(same_bits(a.p.work_tangential, b.p.work_tangential));
+  EXPECT_TRUE(same_bits(a.p.contact_count_next, b.p.contact_count_next));
+  EXPECT_TRUE(same_bits(a.p.deepest_overlap, b.p.deepest_overlap));
+  EXPECT_TRUE(same_bits(a.history, b.history));
+  // And the evaluation did something: forces differ from gravity alone.
+  const Evaluation g = [&] {
+    System sys = sim.system();
+    clear_and_apply_gravity(sys);
+    return Evaluation{sys.particles, {}};
+  }();
+  EXPECT_FALSE(same_bits(a.p.force, g.p.force));
+}
+
+INSTANTIATE_TEST_SUITE_P(Laws, PairKernels,
+                         ::testing::Values(Case{"hertz", "spring", false}, Case{"hertz", "spring", true},
+                                           Case{"linear", "regularized", false}, Case{"linear", "regularized", true},
+                                           Case{"linear", "spring", true}, Case{"hertz", "none", false}),
+                         [](const auto& info) {
+                           return std::string(info.param.normal) + "_" + info.param.tangential +
+                                  (info.param.two_materials ? "_two_materials" : "_one_material");
+                         });
+
+}  // namespace
+}  // namespace sable
