@@ -103,21 +103,16 @@ void write_history(hid_t file, const System& sys, const NeighborSearch& nb) {
   };
   auto one = [&](const PairList& list, bool walls) {
     auto visit = [&](auto&& f) {
-      if (list.width == 0) return;
-      std::vector<double> s(static_cast<std::size_t>(list.width));
-      for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
-        for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
-          const std::uint32_t j = list.partner[k];
-          if (!is_active(list.state(k), list.width)) continue;
-          if (walls ? !p.is_owned(i) : !p.counts_pair(i, j)) continue;
-          std::copy_n(list.state(k), list.width, s.begin());
-          if (walls) {
-            f(Entry{p.id[i], j, s.data()});
-          } else {
-            if (p.id[i] > p.id[j]) sys.laws.flip_pair_state(s.data());
-            f(Entry{std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j]), s.data()});
-          }
-        }
+      if (walls) {
+        for (std::uint32_t i = 0; i + 1 < list.row_start.size() && list.width > 0; ++i)
+          for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k)
+            if (p.is_owned(i) && is_active(list.state(k), list.width)) f(Entry{p.id[i], list.partner[k], list.state(k)});
+        return;
+      }
+      // Each pair once over all ranks: by the owner of its grain of smaller id.
+      for_each_active_pair(sys, list, [&](std::uint32_t i, std::uint32_t j, std::int64_t a, std::int64_t b, const double* state) {
+        if (p.counts_pair(i, j)) f(Entry{a, b, state});
+      });
     };
     h5::Handle sub = h5::create_group(g.get(), walls ? "walls" : "pairs");
     ColumnWriter table(sub.get(), visit, sys.comm);

@@ -257,6 +257,7 @@ std::vector<Column> shear_columns() {
 struct ShearRow {
   std::vector<double> values;
   double displacement, tau, height_change;
+  double packing_step;  // the packing's stable step at this row (s)
 };
 
 ShearRow shear_row(const DirectShearScene& ds, Simulation& sim, double h0, double inertial) {
@@ -277,6 +278,7 @@ ShearRow shear_row(const DirectShearScene& ds, Simulation& sim, double h0, doubl
   r.displacement = b.shear_displacement;
   r.tau = tau;
   r.height_change = b.height - h0;
+  r.packing_step = m.contacts.packing_step;
   r.values = {static_cast<double>(sys.step), sys.time, b.shear_displacement, b.shear_force_upper, b.shear_force_lower, tau,
               normal_load(ds) / area, b.lid_force / area, b.height - h0, b.height, solid_fraction(sys, ds.box),
               2.0 * static_cast<double>(net.contacts) / grains, static_cast<double>(net.contacts),
@@ -460,16 +462,6 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   sim.start_stage();
 
   const System& s = sim.system();
-  // `sable check` accepts the pair's stable limit, not the loaded packing's: at 0.6 of the pair
-  // limit the study's linear packing shears at half its strength and dilates the wrong way
-  // (docs/performance.md, speed against error). Warn, and keep the figure in summary.json.
-  summary.packing_step = measure(s, sim.neighbors()).contacts.packing_step;
-  if (root && s.dt > summary.packing_step)
-    std::fprintf(stderr,
-                 "[sable] warning: the shear's time step %.3g s is above the loaded packing's stable step %.3g s "
-                 "(2/sqrt(2 Z_max k/m), docs/physics.md): its results are not to be trusted; lower "
-                 "direct_shear.shear.time_step\n",
-                 s.dt, summary.packing_step);
   double rho = s.materials[static_cast<std::size_t>(ds.spec.sample.material)].density;
   const double inertial = ds.spec.shear.velocity / ds.spec.shear.band_thickness * std::sqrt(rho / ds.spec.normal_stress);
   const auto n_steps = static_cast<std::int64_t>(std::ceil(ds.spec.shear.displacement / (ds.spec.shear.velocity * s.dt)));
@@ -483,6 +475,16 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
     rows.push_back(std::move(r));
   };
   record();
+  // `sable check` accepts the pair's stable limit, not the loaded packing's: at 0.6 of the pair
+  // limit the study's linear packing shears at half its strength and dilates the wrong way
+  // (docs/performance.md, speed against error). Warn, and keep the figure in summary.json.
+  summary.packing_step = rows.front().packing_step;
+  if (root && s.dt > summary.packing_step)
+    std::fprintf(stderr,
+                 "[sable] warning: the shear's time step %.3g s is above the loaded packing's stable step %.3g s "
+                 "(2/sqrt(2 Z_max k/m), docs/physics.md): its results are not to be trusted; lower "
+                 "direct_shear.shear.time_step\n",
+                 s.dt, summary.packing_step);
   Progress progress(opt.progress_bar && root);
   const std::int64_t every = ds.scene.output.series_every;
   const auto loop_start = std::chrono::steady_clock::now();

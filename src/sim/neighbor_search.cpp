@@ -74,19 +74,9 @@ HistoryArchives NeighborSearch::archive(const System& sys) const { return {archi
 
 HistoryArchive NeighborSearch::archive_pairs(const System& sys) const {
   HistoryArchive a(pairs_.width);
-  if (pairs_.width == 0) return a;
-  const auto& p = sys.particles;
-  std::vector<double> s(static_cast<std::size_t>(pairs_.width));
-  for (std::uint32_t i = 0; i + 1 < pairs_.row_start.size(); ++i) {
-    for (std::uint32_t k = pairs_.row_start[i]; k < pairs_.row_start[i + 1]; ++k) {
-      const double* st = pairs_.state(k);
-      if (!is_active(st, pairs_.width)) continue;
-      const std::uint32_t j = pairs_.partner[k];
-      std::copy_n(st, pairs_.width, s.begin());
-      if (p.id[i] > p.id[j]) sys.laws.flip_pair_state(s.data());
-      a.add({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])}, s.data());
-    }
-  }
+  for_each_active_pair(sys, pairs_, [&](std::uint32_t, std::uint32_t, std::int64_t ia, std::int64_t ib, const double* state) {
+    a.add({ia, ib}, state);
+  });
   a.sort();
   return a;
 }

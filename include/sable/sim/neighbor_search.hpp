@@ -5,7 +5,9 @@
 //   archive → (drop ghosts, migrate) → sort_owned → (build ghosts) → build_lists.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <vector>
 
 #include "sable/neighbor/cell_binning.hpp"
 #include "sable/neighbor/cell_grid.hpp"
@@ -16,6 +18,25 @@
 #include "sable/sim/system.hpp"
 
 namespace sable {
+
+// Every grain–grain contact of `list` with a history, as f(i, j, a, b, state): the storage indices,
+// the smaller and larger global id, and the history seen from grain a (flipped when i is not a).
+// `state` points to scratch valid during the call. Archives and snapshots read the lists this way.
+template <class F>
+void for_each_active_pair(const System& sys, const PairList& list, F&& f) {
+  if (list.width == 0) return;
+  const auto& p = sys.particles;
+  std::vector<double> s(static_cast<std::size_t>(list.width));
+  for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
+    for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
+      const double* st = list.state(k);
+      if (!is_active(st, list.width)) continue;
+      const std::uint32_t j = list.partner[k];
+      std::copy_n(st, list.width, s.begin());
+      if (p.id[i] > p.id[j]) sys.laws.flip_pair_state(s.data());
+      f(i, j, std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j]), static_cast<const double*>(s.data()));
+    }
+}
 
 class NeighborSearch {
  public:
