@@ -59,6 +59,21 @@ inline void grain_geometry(ContactGeometry& g, const Vec3& d, double dist2, cons
   g.tangential_velocity = v - vn * g.normal - cross(spin, g.normal);
 }
 
+// Geometry and kinematics of a grain (radius r, 1/m = im) touching a wall (infinite mass and radius)
+// with normal n and gap from wall_contact; v = v_i − v_wall, spin = R_i ω_i.
+inline void wall_geometry(ContactGeometry& g, const Vec3& n, double gap, const Vec3& v, const Vec3& spin, double r,
+                          double im) {
+  g.normal = n;
+  g.gap = gap;
+  g.r_eff = r;
+  g.r_small = r;
+  g.r_large = r;
+  g.m_eff = 1.0 / im;
+  const double vn = dot(v, g.normal);
+  g.overlap_rate = -vn;
+  g.tangential_velocity = v - vn * g.normal - cross(spin, g.normal);
+}
+
 // Each body's mobility weighted by its number of contacts: the stiff friction scheme then shares a
 // grain's slip correction among its contacts (docs/physics.md).
 inline double tangential_mobility(const ParticleStore& p, std::uint32_t i) {
@@ -206,17 +221,8 @@ struct Interaction {
       return out;
     }
     ContactGeometry& g = out.g;
-    g.normal = c.normal;
-    g.gap = c.gap;
-    g.r_eff = ri;
-    g.r_small = ri;
-    g.r_large = ri;
-    g.m_eff = 1.0 / p.inv_mass[i];
+    wall_geometry(g, c.normal, c.gap, p.velocity[i] - w.velocity, ri * p.angular_velocity[i], ri, p.inv_mass[i]);
     if constexpr (NeedsTangentialMass<T>) g.inv_tangential_mass = tangential_mobility(p, i);
-    const Vec3 v = p.velocity[i] - w.velocity;
-    const double vn = dot(v, g.normal);
-    g.overlap_rate = -vn;
-    g.tangential_velocity = v - vn * g.normal - cross(ri * p.angular_velocity[i], g.normal);
     out.acting = true;
     const ContactForces f = touching_forces(g, p.material[i], w.material, 0.0, state);
     out.normal = f.normal;
