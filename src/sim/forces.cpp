@@ -30,9 +30,10 @@ void clear_grains(System& sys) {
   }
 }
 
-// The batched kernel pays for its gather and scatter with vector arithmetic: with 4 or 8 doubles a
-// vector (AVX, AVX-512: the default -march=native build) it is 1.6x the pair-at-a-time loop on the
-// beads, with SSE2's 2 it is 10 % slower (docs/performance.md). Both give the same bits.
+// The batched kernel pays for its gather and scatter with vector arithmetic: with AVX-512's 8
+// doubles a vector (the default -march=native build on this machine) it is 1.6x the pair-at-a-time
+// loop on the beads, with SSE2's 2 it is 15–25 % slower (docs/performance.md); AVX's 4 are batched
+// too (vectorised, not timed). Both give the same bits.
 #if defined(__AVX__)
 constexpr bool kBatchDryPairs = true;
 #else
