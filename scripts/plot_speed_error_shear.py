@@ -67,7 +67,8 @@ def main():
         packing = s.get("packing_step")  # runs before it was recorded lack it
         rows.append({"run": name, "law": law, "dt": s["time_step"], "fraction": s["time_step"] / limits[normal],
                      "packing": s["time_step"] / packing if packing else None,
-                     "v": s["shear_velocity"], "skin": s.get("skin", 0.3e-3),  # older summaries: the scene's 0.3 mm "steps": s["steps"], "seconds": s["wall_seconds"],
+                     # older summaries lack the skin: theirs was the scene's 0.3 mm
+                     "v": s["shear_velocity"], "skin": s.get("skin", 0.3e-3), "steps": s["steps"], "seconds": s["wall_seconds"],
                      "values": [s[k] for k, _ in QUANTITIES], "errors": errs, "reference": name == refs[law]})
     rows.sort(key=lambda r: (r["law"], -r["seconds"]))
     floor = None
