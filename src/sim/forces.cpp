@@ -45,7 +45,7 @@ constexpr bool holds_water_v = std::decay_t<Law>::holds_water;
 
 // Any scene's pairs, one at a time: the law decides which act (a cohesive pair may act at a gap).
 template <class Law>
-void pairs_one_at_a_time(const Law& law, ParticleStore& p, PairList& list, const NeighborSearch& nb, double dt) {
+void pairs_one_at_a_time(const Law& law, ParticleStore& p, PairList& list, const NeighborSearch& nb) {
   for_each_pair_colored(nb.bins(), list, nb.plan(), [&](std::uint32_t i, std::uint32_t j, std::uint32_t k) {
     if (!law.may_act(p, i, j, list.state(k))) return;
     double water_before = 0.0;
@@ -54,26 +54,9 @@ void pairs_one_at_a_time(const Law& law, ParticleStore& p, PairList& list, const
     // Cells of one color never share a grain, so the water of i and j is ours to move.
     if constexpr (Law::holds_water) law.exchange_water(p, i, j, water_before, law.bridge_water(list.state(k)));
     if (!out.acting) return;
-    if (out.g.touching()) {
-      ++p.contact_count_next[i];
-      ++p.contact_count_next[j];
-      p.deepest_overlap[i] = std::max(p.deepest_overlap[i], out.g.overlap());
-      p.deepest_overlap[j] = std::max(p.deepest_overlap[j], out.g.overlap());
-    }
-    const Vec3 f = out.force_on_i();
-    p.force[i] += f;
-    p.force[j] -= f;
-    const Vec3 t = cross(out.g.normal, out.tangential);  // torque per unit branch length, on i: −R_i n × F_t
-    p.torque[i] -= p.radius[i] * t;
-    p.torque[j] -= p.radius[j] * t;
-    // Energy bookkeeping, half to each grain.
-    const double half_dt = 0.5 * dt;
-    const double damp = out.normal.damping * out.g.overlap_rate * half_dt;
-    const double tang = dot(out.tangential, out.g.tangential_velocity) * half_dt;
-    p.dissipated_damping[i] += damp;
-    p.dissipated_damping[j] += damp;
-    p.work_tangential[i] += tang;
-    p.work_tangential[j] += tang;
+    const double half_dt = 0.5 * law.dt;
+    add_pair_to_grains(p, i, j, out.g.touching(), out.g.overlap(), out.force_on_i(), cross(out.g.normal, out.tangential),
+                       out.normal.damping * out.g.overlap_rate, dot(out.tangential, out.g.tangential_velocity), half_dt);
     if constexpr (Law::cohesive) {  // a dry scene pays nothing for cohesion
       const double coh = out.cohesion * out.g.overlap_rate * half_dt;
       p.work_cohesion[i] += coh;
@@ -119,7 +102,7 @@ void compute_pair_forces(System& sys, NeighborSearch& nb, PairKernel kernel) {
         return 0;
       }
     }
-    pairs_one_at_a_time(law, p, list, nb, sys.dt);
+    pairs_one_at_a_time(law, p, list, nb);
     return 0;
   });
 }

@@ -10,7 +10,6 @@
 // flushes it when it has run its blocks of a color (blocks of one color share no grain they write).
 #pragma once
 
-#include <algorithm>
 #include <cstdint>
 
 #include "sable/neighbor/verlet_list.hpp"
@@ -71,27 +70,11 @@ class DryPairBatch {
   using Array = typename Lanes::template Lanes<T>;
 
   void apply() {
-    auto& p = p_;
     const Lanes& r = lanes_;
     const double half_dt = 0.5 * law_.dt;  // energy bookkeeping, half to each grain
     for (int l = 0; l < r.n; ++l) {
-      const std::uint32_t i = gi_[l], j = gj_[l];
-      ++p.contact_count_next[i];
-      ++p.contact_count_next[j];
-      p.deepest_overlap[i] = std::max(p.deepest_overlap[i], r.overlap[l]);
-      p.deepest_overlap[j] = std::max(p.deepest_overlap[j], r.overlap[l]);
-      const Vec3 f{r.fx[l], r.fy[l], r.fz[l]};
-      p.force[i] += f;
-      p.force[j] -= f;
-      const Vec3 t{r.tx[l], r.ty[l], r.tz[l]};  // torque on i: −R_i n × F_t
-      p.torque[i] -= p.radius[i] * t;
-      p.torque[j] -= p.radius[j] * t;
-      const double damp = r.damping_power[l] * half_dt;
-      const double tang = r.tangential_power[l] * half_dt;
-      p.dissipated_damping[i] += damp;
-      p.dissipated_damping[j] += damp;
-      p.work_tangential[i] += tang;
-      p.work_tangential[j] += tang;
+      add_pair_to_grains(p_, gi_[l], gj_[l], true, r.overlap[l], {r.fx[l], r.fy[l], r.fz[l]}, {r.tx[l], r.ty[l], r.tz[l]},
+                         r.damping_power[l], r.tangential_power[l], half_dt);
       r.store_state(l, list_.state(entry_[l]));
     }
   }

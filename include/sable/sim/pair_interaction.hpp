@@ -80,6 +80,31 @@ inline double tangential_mobility(const ParticleStore& p, std::uint32_t i) {
   return contact_share(p, i) * (p.inv_mass[i] + p.radius[i] * p.radius[i] * p.inv_inertia[i]);
 }
 
+// Adds one grain pair's outcome to its grains, in the order every kernel keeps (same bits): the
+// contact count and deepest overlap when touching, the force f on i (−f on j), the torque −R t on
+// each with t = n × F_t, and the works over a step of the normal dashpot and of the tangential
+// force (their powers times dt/2), half to each grain.
+inline void add_pair_to_grains(ParticleStore& p, std::uint32_t i, std::uint32_t j, bool touching, double overlap,
+                               const Vec3& f, const Vec3& t, double damping_power, double tangential_power,
+                               double half_dt) {
+  if (touching) {
+    ++p.contact_count_next[i];
+    ++p.contact_count_next[j];
+    p.deepest_overlap[i] = std::max(p.deepest_overlap[i], overlap);
+    p.deepest_overlap[j] = std::max(p.deepest_overlap[j], overlap);
+  }
+  p.force[i] += f;
+  p.force[j] -= f;
+  p.torque[i] -= p.radius[i] * t;
+  p.torque[j] -= p.radius[j] * t;
+  const double damp = damping_power * half_dt;
+  const double tang = tangential_power * half_dt;
+  p.dissipated_damping[i] += damp;
+  p.dissipated_damping[j] += damp;
+  p.work_tangential[i] += tang;
+  p.work_tangential[j] += tang;
+}
+
 // Cohesion laws whose bridges hold water (the capillary bridge).
 template <class C>
 concept HoldsWater = requires(double* s) {
