@@ -30,15 +30,6 @@ void clear_grains(System& sys) {
   }
 }
 
-// The batched kernel pays for its gather and scatter with vector arithmetic: with AVX-512's 8
-// doubles a vector (the default -march=native build on this machine) it is 1.6x the pair-at-a-time
-// loop on the beads, with SSE2's 2 it is 15–25 % slower (docs/performance.md); AVX's 4 are batched
-// too (vectorised, not timed). Both give the same bits.
-#if defined(__AVX__)
-constexpr bool kBatchDryPairs = true;
-#else
-constexpr bool kBatchDryPairs = false;
-#endif
 
 template <class Law>
 constexpr bool holds_water_v = std::decay_t<Law>::holds_water;
@@ -95,7 +86,7 @@ void compute_pair_forces(System& sys, NeighborSearch& nb, PairKernel kernel) {
   PairList& list = nb.pairs();
   with_interaction(sys.laws, sys.dt, [&](const auto& law) {
     using Law = std::decay_t<decltype(law)>;
-    const bool batched = kernel == PairKernel::batched || (kernel == PairKernel::automatic && kBatchDryPairs);
+    const bool batched = kernel == PairKernel::batched || (kernel == PairKernel::automatic && kBatchContacts);
     if constexpr (!Law::cohesive) {
       if (batched) {
         dry_pairs_batched(law, p, list, nb);
@@ -106,57 +97,6 @@ void compute_pair_forces(System& sys, NeighborSearch& nb, PairKernel kernel) {
     return 0;
   });
 }
-
-void compute_wall_forces(System& sys, NeighborSearch& nb) {
-  auto& p = sys.particles;
-  PairList& list = nb.walls();
-  const std::size_t nw = sys.walls.size();
-  std::vector<ExactSum3> force(nw), torque(nw);
-  with_interaction(sys.laws, sys.dt, [&](const auto& law) {
-    const long n = static_cast<long>(p.owned());
-#pragma omp parallel if (n >= static_cast<long>(kParallelParticles))
-    {
-      std::vector<ExactSum3> f_local(nw), t_local(nw);
-#pragma omp for schedule(static)
-      for (long il = 0; il < n; ++il) {
-        const auto i = static_cast<std::uint32_t>(il);
-        for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
-          const Wall& w = sys.walls[list.partner[k]];
-          const PairOutcome out = law.wall(p, i, w, list.state(k));
-          if (!out.acting) continue;
-          ++p.contact_count_next[i];
-          p.deepest_overlap[i] = std::max(p.deepest_overlap[i], out.g.overlap());
-          const Vec3 f = out.force_on_i();
-          p.force[i] += f;
-          p.torque[i] -= p.radius[i] * cross(out.g.normal, out.tangential);
-          const double dt = sys.dt;
-          p.dissipated_damping[i] += out.normal.damping * out.g.overlap_rate * dt;
-          p.work_tangential[i] += dot(out.tangential, out.g.tangential_velocity) * dt;
-          const Vec3 contact_point = p.position[i] - p.radius[i] * out.g.normal;
-          f_local[list.partner[k]].add(-f);
-          t_local[list.partner[k]].add(cross(contact_point - w.reference_point(), -f));
-        }
-      }
-#pragma omp critical(sable_wall_sum)
-      for (std::size_t w = 0; w < nw; ++w) {
-        force[w].add(f_local[w]);
-        torque[w].add(t_local[w]);
-      }
-    }
-    return 0;
-  });
-  // Over all ranks, exactly: the load-controlled lid reads these.
-  sys.comm.sum(std::span<ExactSum3>(force));
-  sys.comm.sum(std::span<ExactSum3>(torque));
-  for (std::size_t w = 0; w < nw; ++w) {
-    sys.walls[w].force = force[w].value();
-    sys.walls[w].torque = torque[w].value();
-  }
-}
-
-}  // namespace sable
-
-namespace sable {
 
 void finish_contact_counts(System& sys) { sys.particles.contact_count.swap(sys.particles.contact_count_next); }
 

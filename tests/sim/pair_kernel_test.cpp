@@ -1,7 +1,10 @@
-// The batched dry pair kernel (sim/dry_pair_batch.hpp) and the pair-at-a-time loop evaluate the
-// same contacts into the same bits: forces, torques, energies, contact counts, deepest overlaps and
-// every contact history, for each normal × tangential law, with one material (batches read the
-// laws' parameters once) and with two mixed (each lane looks its pair up).
+// The batched kernels (sim/dry_pair_batch.hpp for grain pairs, sim/wall_batch.hpp for grain–wall
+// contacts) and the one-at-a-time loops evaluate the same contacts into the same bits: forces,
+// torques, energies, contact counts, deepest overlaps, every contact history and the walls'
+// resultants, for each normal × tangential law, with one material (batches read the laws'
+// parameters once) and with two mixed (each lane looks its pair up; a wall batch is cut where the
+// material pair changes); wall contacts also under a cohesion law (walls never cohere, so wet
+// scenes batch them too).
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -19,6 +22,7 @@ struct Case {
   const char* normal;
   const char* tangential;
   bool two_materials;
+  const char* cohesion = "none";
 };
 
 // A lattice of slightly overlapping grains of scattered sizes, thrown into motion and spin and
@@ -26,10 +30,12 @@ struct Case {
 Simulation jostled_lattice(const Case& c) {
   const int n = 12;
   const double spacing = 1.99e-3, L = n * spacing;
-  test::SystemBuilder b({test::glass(), test::steel()}, c.normal, c.tangential, "none");
+  test::SystemBuilder b({test::glass(), test::steel()}, c.normal, c.tangential, c.cohesion);
   b.all_pairs([](PairProperties& p) {
     p.friction = 0.4;
     p.tangential_viscosity = 50.0;
+    p.cohesion_force = 1e-3;
+    p.cohesion_distance = 5e-5;
   });
   std::uint64_t seed = 12345;
   auto uniform = [&seed] {  // in [-1, 1), a fixed sequence
@@ -71,6 +77,16 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
+// What a force evaluation writes to the grains.
+void expect_same_grain_bits(const ParticleStore& a, const ParticleStore& b) {
+  EXPECT_TRUE(same_bits(a.force, b.force));
+  EXPECT_TRUE(same_bits(a.torque, b.torque));
+  EXPECT_TRUE(same_bits(a.dissipated_damping, b.dissipated_damping));
+  EXPECT_TRUE(same_bits(a.work_tangential, b.work_tangential));
+  EXPECT_TRUE(same_bits(a.contact_count_next, b.contact_count_next));
+  EXPECT_TRUE(same_bits(a.deepest_overlap, b.deepest_overlap));
+}
+
 class PairKernels : public ::testing::TestWithParam<Case> {};
 
 TEST_P(PairKernels, BatchedAndOneAtATimeGiveTheSameBits) {
@@ -80,12 +96,7 @@ TEST_P(PairKernels, BatchedAndOneAtATimeGiveTheSameBits) {
   ASSERT_GT(touching, 2000);  // the packing is in contact: the comparison means something
   const Evaluation a = evaluate(sim, PairKernel::batched);
   const Evaluation b = evaluate(sim, PairKernel::one_pair_at_a_time);
-  EXPECT_TRUE(same_bits(a.p.force, b.p.force));
-  EXPECT_TRUE(same_bits(a.p.torque, b.p.torque));
-  EXPECT_TRUE(same_bits(a.p.dissipated_damping, b.p.dissipated_damping));
-  EXPECT_TRUE(same_bits(a.p.work_tangential, b.p.work_tangential));
-  EXPECT_TRUE(same_bits(a.p.contact_count_next, b.p.contact_count_next));
-  EXPECT_TRUE(same_bits(a.p.deepest_overlap, b.p.deepest_overlap));
+  expect_same_grain_bits(a.p, b.p);
   EXPECT_TRUE(same_bits(a.history, b.history));
   // And the evaluation did something: forces differ from gravity alone.
   const Evaluation g = [&] {
@@ -95,6 +106,54 @@ TEST_P(PairKernels, BatchedAndOneAtATimeGiveTheSameBits) {
   }();
   EXPECT_FALSE(same_bits(a.p.force, g.p.force));
 }
+
+struct WallEvaluation {
+  ParticleStore p;
+  std::vector<double> history;
+  std::vector<Vec3> wall_force, wall_torque;
+};
+
+WallEvaluation evaluate_walls(const Simulation& sim, PairKernel kernel) {
+  System sys = sim.system();
+  NeighborSearch nb = sim.neighbors();
+  clear_and_apply_gravity(sys);
+  compute_wall_forces(sys, nb, kernel);
+  WallEvaluation e{sys.particles, nb.walls().history, {}, {}};
+  for (const auto& w : sys.walls) {
+    e.wall_force.push_back(w.force);
+    e.wall_torque.push_back(w.torque);
+  }
+  return e;
+}
+
+class WallKernels : public ::testing::TestWithParam<Case> {};
+
+TEST_P(WallKernels, BatchedAndOneAtATimeGiveTheSameBits) {
+  const Simulation sim = jostled_lattice(GetParam());
+  const WallEvaluation a = evaluate_walls(sim, PairKernel::batched);
+  const WallEvaluation b = evaluate_walls(sim, PairKernel::one_pair_at_a_time);
+  int touching = 0;
+  for (const auto n : a.p.contact_count_next) touching += n;
+  ASSERT_GT(touching, 200);  // the lattice presses on the floor and the four sides
+  expect_same_grain_bits(a.p, b.p);
+  EXPECT_TRUE(same_bits(a.history, b.history));
+  EXPECT_TRUE(same_bits(a.wall_force, b.wall_force));
+  EXPECT_TRUE(same_bits(a.wall_torque, b.wall_torque));
+  int pushed = 0;
+  for (const Vec3& f : a.wall_force) pushed += norm(f) > 0.0 ? 1 : 0;
+  EXPECT_GE(pushed, 5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Laws, WallKernels,
+                         ::testing::Values(Case{"hertz", "spring", false}, Case{"hertz", "spring", true},
+                                           Case{"linear", "regularized", false}, Case{"linear", "regularized", true},
+                                           Case{"hertz", "none", false}, Case{"linear", "regularized", false, "constant"},
+                                           Case{"hertz", "spring", true, "linear"}),
+                         [](const auto& info) {
+                           return std::string(info.param.normal) + "_" + info.param.tangential +
+                                  (info.param.two_materials ? "_two_materials" : "_one_material") + "_" +
+                                  info.param.cohesion;
+                         });
 
 INSTANTIATE_TEST_SUITE_P(Laws, PairKernels,
                          ::testing::Values(Case{"hertz", "spring", false}, Case{"hertz", "spring", true},

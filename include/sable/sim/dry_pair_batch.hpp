@@ -10,12 +10,27 @@
 // flushes it when it has run its blocks of a color (blocks of one color share no grain they write).
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "sable/neighbor/verlet_list.hpp"
 #include "sable/sim/contact_lanes.hpp"
 
 namespace sable {
+
+// A grain pair's geometry inputs per lane: d = x_i − x_j and |d|², v_i − v_j, R_i ω_i + R_j ω_j,
+// the radii, 1/m and (if the law reads it) the tangential mobility.
+template <class Law>
+struct GrainPairInputs {
+  template <class T>
+  using Array = std::array<T, kContactLanes>;
+  alignas(64) Array<double> dx, dy, dz, dist2, vx, vy, vz, wx, wy, wz, ri, rj, imi, imj, itm;
+  void geometry(int l, ContactGeometry& g) const {
+    grain_geometry(g, {dx[l], dy[l], dz[l]}, dist2[l], {vx[l], vy[l], vz[l]}, {wx[l], wy[l], wz[l]}, ri[l], rj[l],
+                   imi[l], imj[l]);
+    if constexpr (Law::needs_tangential_mass) g.inv_tangential_mass = itm[l];
+  }
+};
 
 template <class Law>
 class DryPairBatch {
@@ -39,35 +54,25 @@ class DryPairBatch {
     gi_[l] = i;
     gj_[l] = j;
     entry_[l] = k;
-    dx_[l] = d.x, dy_[l] = d.y, dz_[l] = d.z;
-    dist2_[l] = dist2;
+    auto& in = lanes_.in;
+    in.dx[l] = d.x, in.dy[l] = d.y, in.dz[l] = d.z;
+    in.dist2[l] = dist2;
     const Vec3 v = p_.velocity[i] - p_.velocity[j];
-    vx_[l] = v.x, vy_[l] = v.y, vz_[l] = v.z;
+    in.vx[l] = v.x, in.vy[l] = v.y, in.vz[l] = v.z;
     const Vec3 w = ri * p_.angular_velocity[i] + rj * p_.angular_velocity[j];
-    wx_[l] = w.x, wy_[l] = w.y, wz_[l] = w.z;
-    ri_[l] = ri, rj_[l] = rj;
-    imi_[l] = p_.inv_mass[i], imj_[l] = p_.inv_mass[j];
-    if constexpr (Law::needs_tangential_mass) itm_[l] = tangential_mobility(p_, i) + tangential_mobility(p_, j);
+    in.wx[l] = w.x, in.wy[l] = w.y, in.wz[l] = w.z;
+    in.ri[l] = ri, in.rj[l] = rj;
+    in.imi[l] = p_.inv_mass[i], in.imj[l] = p_.inv_mass[j];
+    if constexpr (Law::needs_tangential_mass) in.itm[l] = tangential_mobility(p_, i) + tangential_mobility(p_, j);
     lanes_.mi[l] = p_.material[i], lanes_.mj[l] = p_.material[j];
     lanes_.load_state(l, list_.state(k));
     if (++lanes_.n == Lanes::capacity) flush();
   }
 
-  void flush() {
-    if (lanes_.n == 0) return;
-    lanes_.evaluate(law_, [this](int l, ContactGeometry& g) {
-      grain_geometry(g, {dx_[l], dy_[l], dz_[l]}, dist2_[l], {vx_[l], vy_[l], vz_[l]}, {wx_[l], wy_[l], wz_[l]},
-                     ri_[l], rj_[l], imi_[l], imj_[l]);
-      if constexpr (Law::needs_tangential_mass) g.inv_tangential_mass = itm_[l];
-    });
-    apply();
-    lanes_.n = 0;
-  }
+  void flush() { lanes_.flush(law_, [this] { apply(); }); }
 
  private:
-  using Lanes = ContactLanes<Law>;
-  template <class T>
-  using Array = typename Lanes::template Lanes<T>;
+  using Lanes = ContactLanes<Law, GrainPairInputs<Law>>;
 
   void apply() {
     const Lanes& r = lanes_;
@@ -83,8 +88,7 @@ class DryPairBatch {
   ParticleStore& p_;
   PairList& list_;
   Lanes lanes_;
-  Array<std::uint32_t> gi_, gj_, entry_;
-  alignas(64) Array<double> dx_, dy_, dz_, dist2_, vx_, vy_, vz_, wx_, wy_, wz_, ri_, rj_, imi_, imj_, itm_;
+  std::array<std::uint32_t, kContactLanes> gi_, gj_, entry_;
 };
 
 }  // namespace sable

@@ -13,8 +13,20 @@ void clear_and_apply_gravity(System& sys);
 // How dry scenes evaluate their grain pairs (cohesive scenes: always one pair at a time). Both give
 // the same bits; `automatic` batches where the build has vectors of 4 or more doubles.
 enum class PairKernel { automatic, batched, one_pair_at_a_time };
+// The batched kernel pays for its gather and scatter with vector arithmetic: with AVX-512's 8
+// doubles a vector (the default -march=native build on this machine) it is 1.6x the pair-at-a-time
+// loop on the beads, with SSE2's 2 it is 15–25 % slower (docs/performance.md); AVX's 4 are batched
+// too (vectorised, not timed). Both give the same bits.
+#if defined(__AVX__)
+inline constexpr bool kBatchContacts = true;
+#else
+inline constexpr bool kBatchContacts = false;
+#endif
+
 void compute_pair_forces(System& sys, NeighborSearch& nb, PairKernel kernel = PairKernel::automatic);
-void compute_wall_forces(System& sys, NeighborSearch& nb);
+// Grain–wall contacts, batched or one at a time by the same switch (walls are never cohesive, so
+// every scene can batch them); both give the same bits.
+void compute_wall_forces(System& sys, NeighborSearch& nb, PairKernel kernel = PairKernel::automatic);
 // The contact counts made by this force evaluation become the ones the next reads.
 void finish_contact_counts(System& sys);
 // Adds the water the bridges took and returned in this evaluation to the owned grains.
