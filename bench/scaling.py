@@ -9,14 +9,20 @@ throughput); weak runs compare per-core throughput with the 1 x 1 run of one pac
 Configurations beyond the machine's cores run oversubscribed: they check that the run works and
 gives the figures, their speed means nothing (marked in the CSV).
 
+The machine's own ceiling (--copies, on by default with 2 cores): two independent 1 x 1 runs of the
+same case started together, each pinned to its own core. Nothing is shared but the hardware (caches,
+memory bandwidth, the host's other tenants), so (sum of their throughputs) / (2 x solo 1 x 1) bounds
+what any parallel scheme can reach here; the CSV lists it as configuration "copies".
+
 Each configuration runs --repeat times, interleaved with the others, and its best run counts (the
 machine is shared: a single run can lose half its speed to a neighbour); a run is at least --steps
 steps and at least 1e7 particle-steps, so that a 3600-grain run is not over in a tenth of a second.
 
-Usage: /usr/bin/python3 bench/scaling.py [--configs 1x1,1x2,2x1,2x2,4x1] [--steps 400] [--repeat 3]
+Usage: /usr/bin/python3 bench/scaling.py [--configs 1x1,1x2,2x1,2x2,4x1] [--steps 400] [--repeat 3] [--copies 1]
        [--out build/scaling] [--plot docs/figures/scaling.png]
 """
 import argparse
+import concurrent.futures
 import csv
 import os
 import sys
@@ -36,6 +42,7 @@ def main():
     ap.add_argument("--steps", type=int, default=400)
     ap.add_argument("--repeat", type=int, default=3, help="runs of each configuration, interleaved; the best counts")
     ap.add_argument("--strong-tiles", default="3x3")
+    ap.add_argument("--copies", type=int, default=1, help="1: also measure two independent 1 x 1 runs side by side")
     ap.add_argument("--build", default=os.path.join(peers.ROOT, "build", "release"))
     ap.add_argument("--out", default=os.path.join(peers.ROOT, "build", "scaling"))
     ap.add_argument("--plot", default=os.path.join(peers.ROOT, "docs", "figures", "scaling.png"))
@@ -55,6 +62,18 @@ def main():
                                       ranks, steps)
         return pss, rss
 
+    def copies(kind, grains, lx, ly):
+        """Two independent 1 x 1 runs at once: their summed throughput and the larger peak memory."""
+        work = os.path.join(args.out, f"{kind}-{len(grains)}")
+        os.makedirs(work, exist_ok=True)
+        steps = max(args.steps, -(-10_000_000 // len(grains)))
+        scene = peers.sable_scene(work, grains, steps, lx, ly)
+        with concurrent.futures.ThreadPoolExecutor(2) as pool:
+            runs = [pool.submit(peers.run_sable, sable, scene, os.path.join(work, f"run-copy{c}"), 1, 1, steps,
+                                f"{{{c}}}") for c in range(2)]
+            done = [r.result() for r in runs]
+        return sum(d[0] for d in done), max(d[1] for d in done)
+
     sx, sy = (int(v) for v in args.strong_tiles.split("x"))
     strong = peers.tiled(base, sx, sy)
     print(f"{'kind':<6} {'ranks':>5} {'threads':>7} {'grains':>7} {'particle-steps/s':>17} {'efficiency':>10} note")
@@ -65,19 +84,27 @@ def main():
                 return strong, sx * peers.SIDE, sy * peers.SIDE
             return peers.tiled(base, cores, 1), cores * peers.SIDE, peers.SIDE
         best = {}
+
+        def keep(key, pss, rss):
+            if key not in best or pss > best[key][0]:
+                best[key] = (pss, rss)
+        with_copies = args.copies == 1 and cores_here >= 2 and (1, 1) in configs
         for _ in range(args.repeat):
             for ranks, threads in configs:
                 grains, lx, ly = case(ranks * threads)
-                pss, rss = run(kind, grains, lx, ly, ranks, threads)
-                if (ranks, threads) not in best or pss > best[(ranks, threads)][0]:
-                    best[(ranks, threads)] = (pss, rss)
+                keep((ranks, threads), *run(kind, grains, lx, ly, ranks, threads))
+            if with_copies:
+                keep("copies", *copies(kind, *case(1)))
         reference[kind] = best[(1, 1)][0] if (1, 1) in best else float("nan")
-        for ranks, threads in configs:
-            cores = ranks * threads
-            grains, _, _ = case(cores)
-            pss, rss = best[(ranks, threads)]
+        for key in configs + (["copies"] if with_copies else []):
+            ranks, threads = key if key != "copies" else ("copies", 1)
+            cores = ranks * threads if key != "copies" else 2
+            grains, _, _ = case(cores if key != "copies" else 1)
+            pss, rss = best[key]
             eff = pss / (cores * reference[kind])
             note = "oversubscribed: correctness only" if cores > cores_here else ""
+            if key == "copies":
+                note = "two independent 1x1 runs at once: the machine's ceiling"
             print(f"{kind:<6} {ranks:>5} {threads:>7} {len(grains):>7} {pss:>17.4g} {eff:>10.2f} {note}")
             rows.append({"kind": kind, "ranks": ranks, "threads": threads, "cores": cores, "grains": len(grains),
                          "particle_steps_per_s": pss, "efficiency": eff, "peak_rss_bytes": rss,
@@ -92,6 +119,11 @@ def main():
     for ax, kind in zip(axes, ("strong", "weak")):
         pts = [r for r in rows if r["kind"] == kind]
         for r in pts:
+            if r["ranks"] == "copies":
+                ax.axhline(r["efficiency"], ls=":", color="C2", lw=1.0)
+                ax.annotate("two 1x1 copies at once", (1.0, r["efficiency"]), textcoords="offset points",
+                            xytext=(0, -10), fontsize=7, color="C2")
+                continue
             style = "o" if not r["oversubscribed"] else "x"
             ax.plot(r["cores"], r["efficiency"], style, color="C0" if r["threads"] == 1 else "C1")
             ax.annotate(f"{r['ranks']}x{r['threads']}", (r["cores"], r["efficiency"]), textcoords="offset points",

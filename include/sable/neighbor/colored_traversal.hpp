@@ -9,6 +9,8 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -18,16 +20,20 @@
 
 namespace sable {
 
-// How threads share each color: a thread takes the blocks whose first particle (in storage order)
-// lies in its share of the storage, the same contiguous share for every color and the one the
-// per-particle loops' static schedule gives it. A thread then works on the same region of space
+// How threads share each color: a thread starts with the blocks whose first particle (in storage
+// order) lies in its share of the storage, the same contiguous share for every color and the one
+// the per-particle loops' static schedule gives it. A thread then works on the same region of space
 // through all colors and phases, and its grains stay in its core's cache; splitting each color at
 // equal work instead gave each color another split, and two threads ran 1.3× one on 32 400 grains
-// (docs/performance.md). The grid's storage order makes the shares alike (cell_grid.hpp). Which
-// thread runs a block never changes the bits. Made with the lists, once per rebuild.
+// (docs/performance.md). A thread that has run its share takes the blocks left at the near end of
+// another's (work stealing, BlockRun): shares of equal storage are not of equal work, and each
+// color waits for its slowest thread. Which thread runs a block never changes the bits (blocks of a
+// color write disjoint grains). Made with the lists, once per rebuild.
 struct TraversalPlan {
   std::array<std::vector<std::uint32_t>, kColors> block_first;  // per color and block: its first particle
-  std::uint32_t particles = 0;                                  // particles binned
+  // Per color: the blocks by their first particle (ghost-only blocks come last), and those firsts.
+  std::array<std::vector<std::uint32_t>, kColors> by_first, sorted_first;
+  std::uint32_t particles = 0;  // particles binned
 };
 
 inline TraversalPlan plan_traversal(const CellBinning& bins, std::uint32_t particles) {
@@ -42,9 +48,42 @@ inline TraversalPlan plan_traversal(const CellBinning& bins, std::uint32_t parti
       for (std::uint32_t ci = blocks[b].first; ci < blocks[b].last; ++ci) f = std::min(f, bins.begin(bins.cells[ci]));
       first[b] = f;
     }
+    auto& order = plan.by_first[static_cast<std::size_t>(color)];
+    order.resize(blocks.size());
+    for (std::uint32_t b = 0; b < order.size(); ++b) order[b] = b;
+    std::stable_sort(order.begin(), order.end(), [&first](std::uint32_t a, std::uint32_t b) { return first[a] < first[b]; });
+    auto& sorted = plan.sorted_first[static_cast<std::size_t>(color)];
+    sorted.resize(order.size());
+    for (std::size_t b = 0; b < order.size(); ++b) sorted[b] = first[order[b]];
   }
   return plan;
 }
+
+// One thread's run [begin, end) of a color's blocks (positions in plan.by_first), packed into one
+// atomic word so that its owner, taking from one end, and a thief, taking from the other, never
+// take the same block.
+class alignas(64) BlockRun {
+ public:
+  void assign(std::uint32_t begin, std::uint32_t end) { word_.store(pack(begin, end), std::memory_order_relaxed); }
+  // The lowest (low) or highest position left; false once none is.
+  bool take(bool low, std::uint32_t& position) {
+    std::uint64_t w = word_.load(std::memory_order_relaxed);
+    for (;;) {
+      const auto begin = static_cast<std::uint32_t>(w >> 32);
+      const auto end = static_cast<std::uint32_t>(w);
+      if (begin >= end) return false;
+      const std::uint64_t next = low ? pack(begin + 1, end) : pack(begin, end - 1);
+      if (word_.compare_exchange_weak(w, next, std::memory_order_relaxed)) {
+        position = low ? begin : end - 1;
+        return true;
+      }
+    }
+  }
+
+ private:
+  static std::uint64_t pack(std::uint32_t begin, std::uint32_t end) { return (std::uint64_t{begin} << 32) | end; }
+  std::atomic<std::uint64_t> word_{0};
+};
 
 // The entries k = (i, j) of one block's rows, in storage order: body(i, j, k).
 template <class Body>
@@ -72,19 +111,40 @@ void for_each_block_colored(const CellBinning& bins, const TraversalPlan& plan, 
     }
     return;
   }
+  std::vector<std::array<BlockRun, kColors>> runs(static_cast<std::size_t>(omp_get_max_threads()));
 #pragma omp parallel
   {
     auto worker = make_worker();
-    const auto threads = static_cast<std::uint64_t>(omp_get_num_threads());
-    const auto me = static_cast<std::uint64_t>(omp_get_thread_num());
-    // This thread's share of the storage: [lo, hi), as a static schedule over the particles.
-    const auto lo = static_cast<std::uint32_t>(plan.particles * me / threads);
-    const auto hi = static_cast<std::uint32_t>(plan.particles * (me + 1) / threads);
+    const int threads = omp_get_num_threads();
+    const int me = omp_get_thread_num();
+    // This thread's share of the storage, [lo, hi) as a static schedule over the particles, gives
+    // its run of each color's blocks.
+    auto share_edge = [&](int t) { return static_cast<std::uint32_t>(std::uint64_t{plan.particles} * t / threads); };
     for (int color = 0; color < kColors; ++color) {
-      const auto& blocks = bins.blocks_of_color[static_cast<std::size_t>(color)];
-      const auto& first = plan.block_first[static_cast<std::size_t>(color)];
-      for (std::size_t b = 0; b < blocks.size(); ++b)
-        if (first[b] >= lo && (first[b] < hi || me + 1 == threads)) worker.block(blocks[b]);
+      const auto& sorted = plan.sorted_first[static_cast<std::size_t>(color)];
+      const auto at = [&](std::uint32_t edge) {
+        return static_cast<std::uint32_t>(std::lower_bound(sorted.begin(), sorted.end(), edge) - sorted.begin());
+      };
+      const std::uint32_t end = me + 1 == threads ? static_cast<std::uint32_t>(sorted.size()) : at(share_edge(me + 1));
+      runs[static_cast<std::size_t>(me)][static_cast<std::size_t>(color)].assign(at(share_edge(me)), end);
+    }
+#pragma omp barrier
+    // Even threads run their share upwards, odd ones downwards: the blocks a thief takes (the other
+    // end) are those next to its own region.
+    auto upwards = [](int t) { return t % 2 == 0; };
+    for (int color = 0; color < kColors; ++color) {
+      const auto c = static_cast<std::size_t>(color);
+      const auto& blocks = bins.blocks_of_color[c];
+      const auto& order = plan.by_first[c];
+      std::uint32_t position = 0;
+      while (runs[static_cast<std::size_t>(me)][c].take(upwards(me), position)) worker.block(blocks[order[position]]);
+      // The partner first (its near end borders this thread's region), then the others.
+      for (int v = 0; v < threads; ++v) {
+        const int victim = v == 0 ? (me ^ 1) : (v == (me ^ 1) ? me : v);
+        if (victim == me || victim >= threads) continue;
+        while (runs[static_cast<std::size_t>(victim)][c].take(!upwards(victim), position))
+          worker.block(blocks[order[position]]);
+      }
       worker.color_done();
 #pragma omp barrier
     }
