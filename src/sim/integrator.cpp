@@ -2,6 +2,8 @@
 
 #include "sable/core/parallel.hpp"
 
+#include <algorithm>
+
 namespace sable {
 
 namespace {
@@ -41,17 +43,20 @@ void kick(System& sys, double h) {
   kick_walls(sys, h);
 }
 
-void kick_drift(System& sys, double h, double dt, double stage_time) {
+double kick_drift(System& sys, double h, double dt, double stage_time) {
   auto& p = sys.particles;
   const long n = static_cast<long>(p.owned());
+  double drift2 = 0.0;
   // One pass: the same operations as kick then drift, each velocity read once.
-#pragma omp parallel for schedule(static) if (n >= static_cast<long>(kParallelParticles))
+#pragma omp parallel for schedule(static) reduction(max : drift2) if (n >= static_cast<long>(kParallelParticles))
   for (long i = 0; i < n; ++i) {
     kick_grain(p, i, h);
     p.position[i] += dt * p.velocity[i];
+    drift2 = std::max(drift2, norm2(p.position[i] - p.position_at_build[i]));
   }
   kick_walls(sys, h);
   drift_walls(sys, dt, stage_time);
+  return drift2;
 }
 
 }  // namespace sable

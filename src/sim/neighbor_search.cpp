@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "sable/core/parallel.hpp"
 #include "sable/neighbor/contact_history.hpp"
 #include "sable/sim/step_guard.hpp"
 
@@ -56,18 +55,12 @@ NeighborSearch::NeighborSearch(const System& sys, double skin) : skin_(skin) {
   walls_.row_start.assign(1, 0);
 }
 
-bool NeighborSearch::rebuild_due(const System& sys) const {
-  const auto& p = sys.particles;
+bool NeighborSearch::rebuild_due(const System& sys, double drift2) const {
   const double limit2 = 0.25 * skin_ * skin_;
-  int due = pairs_.row_start.size() != p.size() + 1 ? 1 : 0;
+  if (pairs_.row_start.size() != sys.particles.size() + 1 || drift2 > limit2) return true;
   for (const auto& w : sys.walls)
-    if (norm2(w.displacement - w.shift_at_build) > limit2) due = 1;
-  const long n = static_cast<long>(p.owned());
-  if (due == 0) {
-#pragma omp parallel for reduction(| : due) schedule(static) if (n >= static_cast<long>(kParallelParticles))
-    for (long i = 0; i < n; ++i) due |= norm2(p.position[i] - p.position_at_build[i]) > limit2 ? 1 : 0;
-  }
-  return due != 0;
+    if (norm2(w.displacement - w.shift_at_build) > limit2) return true;
+  return false;
 }
 
 HistoryArchives NeighborSearch::archive(const System& sys) const { return {archive_pairs(sys), archive_walls(sys)}; }

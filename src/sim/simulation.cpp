@@ -94,15 +94,16 @@ void Simulation::sync_ghosts() {
 
 void Simulation::step() {
   const double dt = sys_.dt;
+  double drift2 = 0.0;
   {
     auto t = timer_.time(Phase::integrate);
-    kick_drift(sys_, 0.5 * dt, dt, stage_time());
+    drift2 = kick_drift(sys_, 0.5 * dt, dt, stage_time());
   }
   enum : unsigned { kRebuildDue = 1, kFault = 2, kStop = 4, kDeepOverlap = 8 };
   unsigned flags = 0;
   {
     auto t = timer_.time(Phase::neighbor);
-    if (nb_.rebuild_due(sys_)) flags |= kRebuildDue;
+    if (nb_.rebuild_due(sys_, drift2)) flags |= kRebuildDue;
   }
   {
     // The overlaps are those of the last force evaluation.

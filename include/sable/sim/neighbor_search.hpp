@@ -45,8 +45,9 @@ class NeighborSearch {
   // The grid is the same on every rank: it depends on the global count and largest radius.
   NeighborSearch(const System& sys, double skin);
 
-  // On this rank's particles and the walls; no communication.
-  bool rebuild_due(const System& sys) const;
+  // On this rank's particles and the walls; no communication. drift2: the largest squared
+  // displacement of an owned grain since the last rebuild (kick_drift measures it as it moves them).
+  bool rebuild_due(const System& sys, double drift2) const;
   // A whole rebuild on one rank (no ghosts).
   void rebuild(System& sys);
 
