@@ -1,7 +1,7 @@
 // The grain–wall phase: each grain's wall contacts, batched (sim/wall_batch.hpp) or one at a
-// time; the walls' resultants as exact sums over threads and ranks. Its own translation unit: with
-// the pair kernels' instances beside these the compiler stopped inlining the laws into the lane
-// loops (the unit's inline growth limit) and no longer vectorised them.
+// time; the walls' resultants as exact sums over threads and ranks. (Its 24 law instances once
+// shared forces.cpp with the pair kernel's and changed which of them GCC vectorised; the lanes no
+// longer depend on that, contact_lanes.hpp, but a phase per file keeps each unit's report short.)
 #include <algorithm>
 #include <span>
 #include <vector>
@@ -90,9 +90,5 @@ void compute_wall_forces(System& sys, NeighborSearch& nb, PairKernel kernel) {
     sys.walls[w].torque = torque[w].value();
   }
 }
-
-}  // namespace sable
-
-namespace sable {
 
 }  // namespace sable
