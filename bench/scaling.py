@@ -53,21 +53,22 @@ def main():
     base = peers.packing(args.build)
     rows = []
 
-    def run(kind, grains, lx, ly, ranks, threads):
+    def scene_of(kind, grains, lx, ly):
+        """The case's folder, step count and scene file."""
         work = os.path.join(args.out, f"{kind}-{len(grains)}")
         os.makedirs(work, exist_ok=True)
         steps = max(args.steps, -(-10_000_000 // len(grains)))
-        scene = peers.sable_scene(work, grains, steps, lx, ly)
+        return work, steps, peers.sable_scene(work, grains, steps, lx, ly)
+
+    def run(kind, grains, lx, ly, ranks, threads):
+        work, steps, scene = scene_of(kind, grains, lx, ly)
         pss, rss, _ = peers.run_sable(sable, scene, os.path.join(work, f"run-{ranks}x{threads}"), ranks * threads,
                                       ranks, steps)
         return pss, rss
 
     def copies(kind, grains, lx, ly):
         """Two independent 1 x 1 runs at once: their summed throughput and the larger peak memory."""
-        work = os.path.join(args.out, f"{kind}-{len(grains)}")
-        os.makedirs(work, exist_ok=True)
-        steps = max(args.steps, -(-10_000_000 // len(grains)))
-        scene = peers.sable_scene(work, grains, steps, lx, ly)
+        work, steps, scene = scene_of(kind, grains, lx, ly)
         with concurrent.futures.ThreadPoolExecutor(2) as pool:
             runs = [pool.submit(peers.run_sable, sable, scene, os.path.join(work, f"run-copy{c}"), 1, 1, steps,
                                 f"{{{c}}}") for c in range(2)]

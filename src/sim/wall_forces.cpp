@@ -2,7 +2,6 @@
 // time; the walls' resultants as exact sums over threads and ranks. (Its 24 law instances once
 // shared forces.cpp with the pair kernel's and changed which of them GCC vectorised; the lanes no
 // longer depend on that, contact_lanes.hpp, but a phase per file keeps each unit's report short.)
-#include <algorithm>
 #include <span>
 #include <vector>
 
@@ -29,16 +28,9 @@ void walls_one_at_a_time(const Law& law, ParticleStore& p, PairList& list, const
       const Wall& w = walls[list.partner[k]];
       const PairOutcome out = law.wall(p, i, w, list.state(k));
       if (!out.acting) continue;
-      ++p.contact_count_next[i];
-      p.deepest_overlap[i] = std::max(p.deepest_overlap[i], out.g.overlap());
-      const Vec3 f = out.force_on_i();
-      p.force[i] += f;
-      p.torque[i] -= p.radius[i] * cross(out.g.normal, out.tangential);
-      p.dissipated_damping[i] += out.normal.damping * out.g.overlap_rate * dt;
-      p.work_tangential[i] += dot(out.tangential, out.g.tangential_velocity) * dt;
-      const Vec3 contact_point = p.position[i] - p.radius[i] * out.g.normal;
-      force[list.partner[k]].add(-f);
-      torque[list.partner[k]].add(cross(contact_point - w.reference_point(), -f));
+      add_wall_contact_to_grain(p, i, w, force[list.partner[k]], torque[list.partner[k]], out.g.overlap(), out.g.normal,
+                                out.force_on_i(), cross(out.g.normal, out.tangential), out.normal.damping * out.g.overlap_rate,
+                                dot(out.tangential, out.g.tangential_velocity), dt);
     }
   }
 }

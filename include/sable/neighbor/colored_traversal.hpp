@@ -30,7 +30,6 @@ namespace sable {
 // color waits for its slowest thread. Which thread runs a block never changes the bits (blocks of a
 // color write disjoint grains). Made with the lists, once per rebuild.
 struct TraversalPlan {
-  std::array<std::vector<std::uint32_t>, kColors> block_first;  // per color and block: its first particle
   // Per color: the blocks by their first particle (ghost-only blocks come last), and those firsts.
   std::array<std::vector<std::uint32_t>, kColors> by_first, sorted_first;
   std::uint32_t particles = 0;  // particles binned
@@ -41,8 +40,7 @@ inline TraversalPlan plan_traversal(const CellBinning& bins, std::uint32_t parti
   plan.particles = particles;
   for (int color = 0; color < kColors; ++color) {
     const auto& blocks = bins.blocks_of_color[static_cast<std::size_t>(color)];
-    auto& first = plan.block_first[static_cast<std::size_t>(color)];
-    first.resize(blocks.size());
+    std::vector<std::uint32_t> first(blocks.size());  // per block: its first particle
     for (std::size_t b = 0; b < blocks.size(); ++b) {
       std::uint32_t f = particles;
       for (std::uint32_t ci = blocks[b].first; ci < blocks[b].last; ++ci) f = std::min(f, bins.begin(bins.cells[ci]));

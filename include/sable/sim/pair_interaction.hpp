@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "sable/core/exact_sum.hpp"
 #include "sable/laws/law_registry.hpp"
 #include "sable/particles/particle_store.hpp"
 #include "sable/walls/wall.hpp"
@@ -103,6 +104,25 @@ inline void add_pair_to_grains(ParticleStore& p, std::uint32_t i, std::uint32_t 
   p.dissipated_damping[j] += damp;
   p.work_tangential[i] += tang;
   p.work_tangential[j] += tang;
+}
+
+// Adds one grain–wall contact's outcome to grain i and its reaction to the wall's sums, in the
+// order both wall kernels keep (same bits): the count and deepest overlap, the force f, the torque
+// −R t with t = n × F_t, the works over the step (their powers times dt: the wall does not move
+// with the grain, the whole work is the grain's), and −f with its moment about the wall's
+// reference point.
+inline void add_wall_contact_to_grain(ParticleStore& p, std::uint32_t i, const Wall& w, ExactSum3& wall_force,
+                                      ExactSum3& wall_torque, double overlap, const Vec3& n, const Vec3& f,
+                                      const Vec3& t, double damping_power, double tangential_power, double dt) {
+  ++p.contact_count_next[i];
+  p.deepest_overlap[i] = std::max(p.deepest_overlap[i], overlap);
+  p.force[i] += f;
+  p.torque[i] -= p.radius[i] * t;
+  p.dissipated_damping[i] += damping_power * dt;
+  p.work_tangential[i] += tangential_power * dt;
+  const Vec3 contact_point = p.position[i] - p.radius[i] * n;
+  wall_force.add(-f);
+  wall_torque.add(cross(contact_point - w.reference_point(), -f));
 }
 
 // Cohesion laws whose bridges hold water (the capillary bridge).

@@ -85,20 +85,10 @@ class WallBatch {
     const Lanes& r = lanes_;
     const double dt = law_.dt;
     for (int l = 0; l < r.n; ++l) {
-      const std::uint32_t i = grain_[l];
-      const Vec3 f{r.fx[l], r.fy[l], r.fz[l]};
-      const Vec3 n{r.in.nx[l], r.in.ny[l], r.in.nz[l]};
-      ++p_.contact_count_next[i];
-      p_.deepest_overlap[i] = std::max(p_.deepest_overlap[i], r.overlap[l]);
-      p_.force[i] += f;
-      p_.torque[i] -= r.in.r[l] * Vec3{r.tx[l], r.ty[l], r.tz[l]};
-      // The wall does not move with the grain: the whole work goes to the grain.
-      p_.dissipated_damping[i] += r.damping_power[l] * dt;
-      p_.work_tangential[i] += r.tangential_power[l] * dt;
-      const Wall& w = walls_[wall_[l]];
-      const Vec3 contact_point = p_.position[i] - r.in.r[l] * n;
-      force_[wall_[l]].add(-f);
-      torque_[wall_[l]].add(cross(contact_point - w.reference_point(), -f));
+      const std::uint32_t wi = wall_[l];
+      add_wall_contact_to_grain(p_, grain_[l], walls_[wi], force_[wi], torque_[wi], r.overlap[l],
+                                {r.in.nx[l], r.in.ny[l], r.in.nz[l]}, {r.fx[l], r.fy[l], r.fz[l]},
+                                {r.tx[l], r.ty[l], r.tz[l]}, r.damping_power[l], r.tangential_power[l], dt);
       r.store_state(l, list_.state(entry_[l]));
     }
   }
