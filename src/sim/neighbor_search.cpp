@@ -21,19 +21,47 @@ double smallest_radius(const ParticleStore& p) {
   return r;
 }
 
-int traversal_block_edge(const CellGrid& grid, const SearchRange& range) {
-  // The least edge that keeps 8 colors race-free is twice the write span (cell_grid.hpp). Blocks of
-  // 4 cells stream better at 1e5 grains (+30 % on one core, docs/performance.md) but split a small
-  // packing into too few pieces per color to balance two threads, so they are used only where a
-  // color has 64 of them. The choice depends on the grid alone: the same on every rank and for any
-  // thread count, as the summation order must be.
+std::array<int, 3> traversal_block_edges(const CellGrid& grid, const SearchRange& range, const std::array<int, 3>& lo,
+                                         const std::array<int, 3>& hi) {
+  // The least edge that keeps 8 colors race-free is twice the write span (cell_grid.hpp). Larger
+  // blocks stream better: a color's blocks reread the cells their rows reach beyond their faces, a
+  // share that shrinks as the edge grows (108 000 grains on one core: edge 2 4.2e6, 4 6.0e6, 8 7.5e6
+  // particle-steps/s, docs/performance.md). But each color must keep enough blocks for the
+  // threads to share. So, from the least edge, the shortest edge is doubled while every color
+  // that has blocks in the grains' box keeps at least kBlocksPerColor there, up to kLongestEdge
+  // cells (blocks do not depend on the rank count, so a rank's share of a large grid must still
+  // hold many). An axis left with one block empties half the colors: their passes are skipped.
+  constexpr long kBlocksPerColor = 32;
   const int needed = 2 * range.write_span();
-  const int wide = std::max(needed, 4);
+  constexpr int kLongestEdge = 8;
+  const int longest = std::max(needed, kLongestEdge);
   const auto d = grid.dims();
-  auto blocks = [&](int e) {
-    return static_cast<long>((d[0] + e - 1) / e) * ((d[1] + e - 1) / e) * ((d[2] + e - 1) / e);
+  auto fewest_per_color = [&](const std::array<int, 3>& e) {
+    long fewest = -1;
+    for (int color = 0; color < kColors; ++color) {
+      long n = 1;
+      for (int a = 0; a < 3; ++a) {
+        const long first = lo[a] / e[a], last = hi[a] / e[a];  // blocks the box spans along a
+        const long odd = (last + 1) / 2 - first / 2;
+        n *= (color >> a) & 1 ? odd : last - first + 1 - odd;
+      }
+      if (n > 0 && (fewest < 0 || n < fewest)) fewest = n;
+    }
+    return fewest;
   };
-  return blocks(wide) >= 64L * kColors ? wide : needed;
+  std::array<int, 3> e{needed, needed, needed};
+  for (;;) {
+    int best = -1;
+    for (int a = 0; a < 3; ++a) {
+      if (e[a] >= d[a] || 2 * e[a] > longest) continue;  // one block already, or as long as allowed
+      std::array<int, 3> wider = e;
+      wider[a] *= 2;
+      if (fewest_per_color(wider) < kBlocksPerColor) continue;
+      if (best < 0 || e[a] < e[best]) best = a;
+    }
+    if (best < 0) return e;
+    e[best] *= 2;
+  }
 }
 
 NeighborSearch::NeighborSearch(const System& sys, double skin) : skin_(skin) {
@@ -48,7 +76,6 @@ NeighborSearch::NeighborSearch(const System& sys, double skin) : skin_(skin) {
   grid_ = CellGrid(sys.domain_lo, sys.domain_hi, cell > 0.0 ? cell : 1.0, max_cells);
   const Vec3 h = grid_.cell_size();
   range_.cell = std::min({h.x, h.y, h.z});
-  grid_.set_block_edge(traversal_block_edge(grid_, range_));
   pairs_.width = sys.laws.pair_history_width();
   walls_.width = sys.laws.wall_history_width();
   pairs_.row_start.assign(1, 0);
@@ -93,7 +120,28 @@ void NeighborSearch::rebuild(System& sys) {
   build_lists(sys, history);
 }
 
-void NeighborSearch::sort_owned(System& sys) const {
+void NeighborSearch::choose_blocks(const System& sys) {
+  // The box of cells holding grains, over all ranks (the same blocks everywhere). Chosen at each
+  // rebuild from the positions the lists are built at, so a restart, which rebuilds at those,
+  // chooses the blocks the run it continues had.
+  const auto& p = sys.particles;
+  const auto d = grid_.dims();
+  std::array<std::int64_t, 3> lo{d[0], d[1], d[2]}, hi{-1, -1, -1};
+  for (std::size_t i = 0; i < p.owned(); ++i) {
+    const auto c = grid_.coords(p.position[i]);
+    for (int a = 0; a < 3; ++a) lo[a] = std::min<std::int64_t>(lo[a], c[a]), hi[a] = std::max<std::int64_t>(hi[a], c[a]);
+  }
+  std::array<int, 3> box_lo{}, box_hi{};
+  for (int a = 0; a < 3; ++a) {
+    box_lo[a] = static_cast<int>(-sys.comm.max(-lo[a]));
+    box_hi[a] = static_cast<int>(sys.comm.max(hi[a]));
+  }
+  if (box_hi[0] < box_lo[0]) return;  // no grains anywhere
+  grid_.set_block_edges(traversal_block_edges(grid_, range_, box_lo, box_hi));
+}
+
+void NeighborSearch::sort_owned(System& sys) {
+  choose_blocks(sys);
   auto& p = sys.particles;
   std::vector<std::uint32_t> order = cell_order(grid_, p, 0, p.owned());
   for (std::size_t g = p.owned(); g < p.size(); ++g) order.push_back(static_cast<std::uint32_t>(g));

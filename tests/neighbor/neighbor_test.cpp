@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <set>
 #include <utility>
 #include <vector>
@@ -72,31 +73,36 @@ INSTANTIATE_TEST_SUITE_P(SizeRatios, PairListVsBruteForce, ::testing::Values(1.0
 
 TEST(CellColoring, FootprintsOfSameColorBlocksAreDisjointOnEveryGrid) {
   // Brute force on small grids of every shape: a cell writes the cube of `span` cells around it (a
-  // superset of the half stencil); blocks of edge ≥ 2 span of one color never write the same cell.
-  for (int span = 1; span <= 3; ++span)
-    for (int edge = 2 * span; edge <= 2 * span + 1; ++edge)
-      for (int nx = 1; nx <= 4 * edge + 1; nx += edge - 1)
-        for (int ny = 1; ny <= 3 * edge; ny += edge)
-          for (int nz = 1; nz <= 3 * edge; nz += edge + 1) {
+  // superset of the half stencil); blocks whose edges are all ≥ 2 span (each axis its own) of one
+  // color never write the same cell.
+  for (int span = 1; span <= 3; ++span) {
+    const int m = 2 * span;
+    const std::vector<std::array<int, 3>> edge_sets = {{m, m, m}, {m + 1, m + 1, m + 1}, {2 * m, m, m}, {m, 2 * m, 4 * m}};
+    for (const auto& edges : edge_sets)
+      for (int nx = 1; nx <= 4 * edges[0] + 1; nx += edges[0] - 1)
+        for (int ny = 1; ny <= 3 * edges[1]; ny += edges[1])
+          for (int nz = 1; nz <= 3 * edges[2]; nz += edges[2] + 1) {
             CellGrid g({0, 0, 0}, {nx * 1.0, ny * 1.0, nz * 1.0}, 1.0);
-            g.set_block_edge(edge);
+            g.set_block_edges(edges);
             std::vector<std::vector<int>> owner(kColors, std::vector<int>(g.cells(), -1));
             for (int c = 0; c < static_cast<int>(g.cells()); ++c) {
               const auto cc = g.coords_of(c);
               const int color = g.block_color(c);
-              const int block = cc[0] / edge + 1000 * (cc[1] / edge) + 1000000 * (cc[2] / edge);
+              const int block = cc[0] / edges[0] + 1000 * (cc[1] / edges[1]) + 1000000 * (cc[2] / edges[2]);
               for (int dz = -span; dz <= span; ++dz)
                 for (int dy = -span; dy <= span; ++dy)
                   for (int dx = -span; dx <= span; ++dx) {
                     if (!g.contains(cc[0] + dx, cc[1] + dy, cc[2] + dz)) continue;
                     int& o = owner[static_cast<std::size_t>(color)][static_cast<std::size_t>(
                         g.index(cc[0] + dx, cc[1] + dy, cc[2] + dz))];
-                    EXPECT_TRUE(o == -1 || o == block) << "blocks " << o << " and " << block << " of color " << color
-                                                       << " both write a cell (edge " << edge << ", span " << span << ")";
+                    EXPECT_TRUE(o == -1 || o == block)
+                        << "blocks " << o << " and " << block << " of color " << color << " both write a cell (edges "
+                        << edges[0] << " " << edges[1] << " " << edges[2] << ", span " << span << ")";
                     o = block;
                   }
             }
           }
+  }
 }
 
 TEST(CellColoring, EightParityColorsOfSingleCellsWouldConflict) {
@@ -110,11 +116,8 @@ TEST(CellColoring, EightParityColorsOfSingleCellsWouldConflict) {
   EXPECT_EQ(g.block_color(g.index(0, 0, 0)), g.block_color(g.index(4, 0, 0)));
 }
 
-class ColoringThroughTheLists : public ::testing::TestWithParam<double> {};
-
-TEST_P(ColoringThroughTheLists, NoParticleIsWrittenByTwoBlocksOfOneColor) {
-  const double reach = 3e-4;
-  const Cloud c = make_cloud(4000, 5e-4, GetParam(), 0.03, reach, 7);
+// A block of a color writes its particles and their partners; no other block of that color may.
+void expect_no_particle_written_twice_in_a_color(const Cloud& c) {
   const PairList list = build_pair_list(c.grid, c.bins, c.p, c.p.size(), c.range, 0);
   for (int color = 0; color < kColors; ++color) {
     std::vector<long> writer(c.p.size(), -1);
@@ -132,6 +135,21 @@ TEST_P(ColoringThroughTheLists, NoParticleIsWrittenByTwoBlocksOfOneColor) {
           for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) write(list.partner[k]);
         }
       }
+  }
+}
+
+class ColoringThroughTheLists : public ::testing::TestWithParam<double> {};
+
+TEST_P(ColoringThroughTheLists, NoParticleIsWrittenByTwoBlocksOfOneColor) {
+  const double reach = 3e-4;
+  Cloud c = make_cloud(4000, 5e-4, GetParam(), 0.03, reach, 7);
+  const int m = 2 * c.range.write_span();
+  // Cubes of the least edge, then boxes longer along y and z (traversal_block_edges grows them).
+  for (const std::array<int, 3> edges : {std::array<int, 3>{m, m, m}, std::array<int, 3>{m, 2 * m, 4 * m}}) {
+    c.grid.set_block_edges(edges);
+    c.p.permute(cell_order(c.grid, c.p, c.p.size()));
+    c.bins = bin_sorted(c.grid, c.p, c.p.size());
+    expect_no_particle_written_twice_in_a_color(c);
   }
 }
 

@@ -22,9 +22,14 @@ struct State {
   double energy_balance = 0.0;
 };
 
-State run(int threads, const std::string& normal, const std::string& tangential, const std::string& cohesion) {
+// A box of 3000 grains (above the threshold where loops are threaded), or a flat layer of 3000
+// smaller ones over 60 × 60 mm: the layer gets longer traversal blocks, one across its height,
+// so half the colors are empty (sim/neighbor_search.cpp, traversal_block_edges).
+State run(int threads, const std::string& normal, const std::string& tangential, const std::string& cohesion,
+          bool flat = false) {
   omp_set_num_threads(threads);
-  const double L = 0.03;  // 3000 grains: above the threshold where loops are threaded
+  const double L = flat ? 0.06 : 0.03;
+  const double H = flat ? 0.005 : 2 * L;
   test::SystemBuilder b({test::glass(), test::steel()}, normal, tangential, cohesion);
   b.all_pairs([](PairProperties& p) {
     p.friction = 0.3;
@@ -32,7 +37,8 @@ State run(int threads, const std::string& normal, const std::string& tangential,
     p.cohesion_force = 5e-4;
     p.cohesion_distance = 3e-4;
   });
-  const auto spheres = generate_spheres(BoxRegion{{0, 0, 0}, {L, L, 2 * L}}, {1.0e-3, 2.0e-3}, 3000, 42, 1000, "test");
+  const auto spheres = flat ? generate_spheres(BoxRegion{{0, 0, 0}, {L, L, H}}, {1.0e-3, 1.2e-3}, 3000, 42, 1000, "test")
+                            : generate_spheres(BoxRegion{{0, 0, 0}, {L, L, H}}, {1.0e-3, 2.0e-3}, 3000, 42, 1000, "test");
   for (const auto& s : spheres) b.grain(0, s.radius, s.position, {0.1, -0.2, -0.1});
   b.wall("floor", Plane{{0, 0, 0}, {0, 0, 1}}, 1).wall("x0", Plane{{0, 0, 0}, {1, 0, 0}}, 1);
   b.wall("x1", Plane{{L, 0, 0}, {-1, 0, 0}}, 1).wall("y0", Plane{{0, 0, 0}, {0, 1, 0}}, 1);
@@ -40,12 +46,17 @@ State run(int threads, const std::string& normal, const std::string& tangential,
   System sys = b.build();
   sys.gravity = {0, 0, -9.81};
   sys.domain_lo = {-1e-3, -1e-3, -1e-3};
-  sys.domain_hi = {L + 1e-3, L + 1e-3, 2 * L + 1e-3};
+  sys.domain_hi = {L + 1e-3, L + 1e-3, H + 1e-3};
   sys.dt = normal == "hertz" ? 4e-7 : 1e-6;
   Simulation sim(std::move(sys), 5e-5);  // a thin skin: many rebuilds
   sim.setup();
   for (int s = 0; s < 2500; ++s) sim.step();
   EXPECT_GE(sim.neighbors().rebuild_count(), 5);
+  if (flat) {  // one block across the height, longer ones along the layer
+    const auto& g = sim.neighbors().grid();
+    EXPECT_GE(g.block_edges()[2], g.dims()[2]);
+    EXPECT_GT(g.block_edges()[0], 2);
+  }
   State st;
   const auto& p = sim.system().particles;
   st.id = p.id;
@@ -68,14 +79,15 @@ struct Combo {
   const char* normal;
   const char* tangential;
   const char* cohesion;
+  bool flat = false;
 };
 
 class Determinism : public ::testing::TestWithParam<Combo> {};
 
 TEST_P(Determinism, OneAndTwoThreadsGiveIdenticalBits) {
   const Combo c = GetParam();
-  const State a = run(1, c.normal, c.tangential, c.cohesion);
-  const State b = run(2, c.normal, c.tangential, c.cohesion);
+  const State a = run(1, c.normal, c.tangential, c.cohesion, c.flat);
+  const State b = run(2, c.normal, c.tangential, c.cohesion, c.flat);
   EXPECT_TRUE(same_bits(a.id, b.id));
   EXPECT_TRUE(same_bits(a.x, b.x));
   EXPECT_TRUE(same_bits(a.v, b.v));
@@ -89,9 +101,12 @@ TEST_P(Determinism, OneAndTwoThreadsGiveIdenticalBits) {
 INSTANTIATE_TEST_SUITE_P(Laws, Determinism,
                          ::testing::Values(Combo{"linear", "regularized", "none"}, Combo{"hertz", "spring", "none"},
                                            Combo{"hertz", "spring", "capillary"},
-                                           Combo{"linear", "spring", "linear"}),
+                                           Combo{"linear", "spring", "linear"},
+                                           Combo{"hertz", "spring", "none", true},
+                                           Combo{"linear", "regularized", "capillary", true}),
                          [](const auto& info) {
-                           return std::string(info.param.normal) + "_" + info.param.tangential + "_" + info.param.cohesion;
+                           return std::string(info.param.normal) + "_" + info.param.tangential + "_" +
+                                  info.param.cohesion + (info.param.flat ? "_flat_layer" : "");
                          });
 
 }  // namespace

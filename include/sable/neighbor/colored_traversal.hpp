@@ -133,6 +133,7 @@ void for_each_block_colored(const CellBinning& bins, const TraversalPlan& plan, 
     for (int color = 0; color < kColors; ++color) {
       const auto c = static_cast<std::size_t>(color);
       const auto& blocks = bins.blocks_of_color[c];
+      if (blocks.empty()) continue;  // every thread sees it: no barrier to miss
       const auto& order = plan.by_first[c];
       std::uint32_t position = 0;
       while (runs[static_cast<std::size_t>(me)][c].take(upwards(me), position)) worker.block(blocks[order[position]]);

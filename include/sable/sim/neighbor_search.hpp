@@ -5,6 +5,7 @@
 //   archive → (drop ghosts, migrate) → sort_owned → (build ghosts) → build_lists.
 #pragma once
 
+#include <array>
 #include <algorithm>
 #include <cstdint>
 #include <vector>
@@ -53,8 +54,9 @@ class NeighborSearch {
 
   // The steps of a rebuild. archive: the active history of the current lists, by global ids.
   HistoryArchives archive(const System& sys) const;
-  // Sorts the owned particles by (cell, id).
-  void sort_owned(System& sys) const;
+  // Chooses the traversal blocks for the grains' extent (collective), then sorts the owned
+  // particles by (block, cell, id).
+  void sort_owned(System& sys);
   // Bins owned particles and ghosts, builds both lists and restores their history. Then the
   // positions become the positions at build, unless keep_build_positions (a restart, whose
   // particles already carry theirs).
@@ -75,6 +77,7 @@ class NeighborSearch {
   std::int64_t rebuild_count() const { return rebuilds_; }
 
  private:
+  void choose_blocks(const System& sys);
   HistoryArchive archive_pairs(const System& sys) const;
   HistoryArchive archive_walls(const System& sys) const;
 
@@ -93,7 +96,9 @@ class NeighborSearch {
 double largest_radius(const ParticleStore& p);
 // Smallest particle radius (m), +∞ for an empty store.
 double smallest_radius(const ParticleStore& p);
-// Edge (in cells) of the traversal blocks for this grid and search range.
-int traversal_block_edge(const CellGrid& grid, const SearchRange& range);
+// Edges (in cells, per axis) of the traversal blocks for this grid and search range, when the
+// grains occupy the cells [lo, hi] (inclusive, per axis).
+std::array<int, 3> traversal_block_edges(const CellGrid& grid, const SearchRange& range, const std::array<int, 3>& lo,
+                                         const std::array<int, 3>& hi);
 
 }  // namespace sable
