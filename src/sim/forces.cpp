@@ -15,13 +15,10 @@ namespace sable {
 
 namespace {
 
+// The resultants of grains [first, last) zeroed, gravity added, the evaluation's counts reset.
 template <bool Water>
-void clear_grains(System& sys) {
-  auto& p = sys.particles;
-  const long n = static_cast<long>(p.size());
-  const Vec3 g = sys.gravity;
-#pragma omp parallel for schedule(static) if (n >= static_cast<long>(kParallelParticles))
-  for (long i = 0; i < n; ++i) {
+void clear_grains(ParticleStore& p, const Vec3& g, std::uint32_t first, std::uint32_t last) {
+  for (std::uint32_t i = first; i < last; ++i) {
     p.force[i] = (1.0 / p.inv_mass[i]) * g;
     p.torque[i] = {};
     p.contact_count_next[i] = 0;
@@ -30,13 +27,12 @@ void clear_grains(System& sys) {
   }
 }
 
-
 template <class Law>
 constexpr bool holds_water_v = std::decay_t<Law>::holds_water;
 
 // Any scene's pairs, one at a time: the law decides which act (a cohesive pair may act at a gap).
-template <class Law>
-void pairs_one_at_a_time(const Law& law, ParticleStore& p, PairList& list, const NeighborSearch& nb) {
+template <class Law, class Before>
+void pairs_one_at_a_time(const Law& law, ParticleStore& p, PairList& list, const NeighborSearch& nb, Before&& before) {
   for_each_pair_colored(nb.bins(), list, nb.plan(), [&](std::uint32_t i, std::uint32_t j, std::uint32_t k) {
     if (!law.may_act(p, i, j, list.state(k))) return;
     double water_before = 0.0;
@@ -53,12 +49,12 @@ void pairs_one_at_a_time(const Law& law, ParticleStore& p, PairList& list, const
       p.work_cohesion[i] += coh;
       p.work_cohesion[j] += coh;
     }
-  });
+  }, before);
 }
 
 // A dry scene's touching pairs in batches, each thread its own (sim/dry_pair_batch.hpp).
-template <class Law>
-void dry_pairs_batched(const Law& law, ParticleStore& p, PairList& list, const NeighborSearch& nb) {
+template <class Law, class Before>
+void dry_pairs_batched(const Law& law, ParticleStore& p, PairList& list, const NeighborSearch& nb, Before&& before) {
   struct BatchWorker {
     const CellBinning& bins;
     PairList& list;
@@ -68,15 +64,20 @@ void dry_pairs_batched(const Law& law, ParticleStore& p, PairList& list, const N
     }
     void color_done() { batch.flush(); }
   };
-  for_each_block_colored(nb.bins(), nb.plan(), [&] { return BatchWorker{nb.bins(), list, DryPairBatch<Law>(law, p, list)}; });
+  for_each_block_colored(nb.bins(), nb.plan(), [&] { return BatchWorker{nb.bins(), list, DryPairBatch<Law>(law, p, list)}; },
+                         before);
 }
 
 }  // namespace
 
 void clear_and_apply_gravity(System& sys) {
   // A dry scene's water_change stays zero: it is neither cleared nor applied.
+  auto& p = sys.particles;
   with_interaction(sys.laws, sys.dt, [&](const auto& law) {
-    clear_grains<holds_water_v<decltype(law)>>(sys);
+    constexpr bool water = holds_water_v<decltype(law)>;
+    const long n = static_cast<long>(p.size());
+#pragma omp parallel for schedule(static) if (n >= static_cast<long>(kParallelParticles))
+    for (long i = 0; i < n; ++i) clear_grains<water>(p, sys.gravity, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1));
     return 0;
   });
 }
@@ -84,16 +85,19 @@ void clear_and_apply_gravity(System& sys) {
 void compute_pair_forces(System& sys, NeighborSearch& nb, PairKernel kernel) {
   auto& p = sys.particles;
   PairList& list = nb.pairs();
+  const Vec3 g = sys.gravity;
   with_interaction(sys.laws, sys.dt, [&](const auto& law) {
     using Law = std::decay_t<decltype(law)>;
+    // Each thread zeroes the grains of its share inside the traversal's parallel region.
+    auto clear = [&p, g](std::uint32_t first, std::uint32_t last) { clear_grains<Law::holds_water>(p, g, first, last); };
     const bool batched = kernel == PairKernel::batched || (kernel == PairKernel::automatic && kBatchContacts);
     if constexpr (!Law::cohesive) {
       if (batched) {
-        dry_pairs_batched(law, p, list, nb);
+        dry_pairs_batched(law, p, list, nb, clear);
         return 0;
       }
     }
-    pairs_one_at_a_time(law, p, list, nb);
+    pairs_one_at_a_time(law, p, list, nb, clear);
     return 0;
   });
 }

@@ -43,20 +43,27 @@ void kick(System& sys, double h) {
   kick_walls(sys, h);
 }
 
-double kick_drift(System& sys, double h, double dt, double stage_time) {
+DriftPass kick_drift(System& sys, double h, double dt, double stage_time, double travel2) {
   auto& p = sys.particles;
   const long n = static_cast<long>(p.owned());
   double drift2 = 0.0;
+  std::int64_t first_fault = GrainScan::kNone;
+  double deepest = 0.0;
   // One pass: the same operations as kick then drift, each velocity read once.
-#pragma omp parallel for schedule(static) reduction(max : drift2) if (n >= static_cast<long>(kParallelParticles))
+#pragma omp parallel for schedule(static) reduction(max : drift2, deepest) reduction(min : first_fault) \
+    if (n >= static_cast<long>(kParallelParticles))
   for (long i = 0; i < n; ++i) {
     kick_grain(p, i, h);
     p.position[i] += dt * p.velocity[i];
     drift2 = std::max(drift2, norm2(p.position[i] - p.position_at_build[i]));
+    GrainScan g;
+    g.look(p, static_cast<std::size_t>(i), travel2);
+    first_fault = std::min(first_fault, g.first_fault);
+    deepest = std::max(deepest, g.deepest_overlap);
   }
   kick_walls(sys, h);
   drift_walls(sys, dt, stage_time);
-  return drift2;
+  return {drift2, GrainScan{first_fault, deepest}};
 }
 
 }  // namespace sable

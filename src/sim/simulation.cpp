@@ -29,8 +29,7 @@ Simulation::Simulation(System sys, double skin, Distribution d, ParallelSettings
 void Simulation::forces() {
   {
     auto t = timer_.time(Phase::pair_forces);
-    clear_and_apply_gravity(sys_);
-    compute_pair_forces(sys_, nb_);
+    compute_pair_forces(sys_, nb_);  // zeroes the resultants and adds gravity first
   }
   auto t = timer_.time(Phase::wall_forces);
   compute_wall_forces(sys_, nb_);
@@ -94,21 +93,21 @@ void Simulation::sync_ghosts() {
 
 void Simulation::step() {
   const double dt = sys_.dt;
-  double drift2 = 0.0;
+  DriftPass drift;
   {
     auto t = timer_.time(Phase::integrate);
-    drift2 = kick_drift(sys_, 0.5 * dt, dt, stage_time());
+    drift = kick_drift(sys_, 0.5 * dt, dt, stage_time(), GrainScan::travel2(sys_.guard, dt));
   }
   enum : unsigned { kRebuildDue = 1, kFault = 2, kStop = 4, kDeepOverlap = 8 };
   unsigned flags = 0;
   {
     auto t = timer_.time(Phase::neighbor);
-    if (nb_.rebuild_due(sys_, drift2)) flags |= kRebuildDue;
+    if (nb_.rebuild_due(sys_, drift.drift2)) flags |= kRebuildDue;
   }
   {
     // The overlaps are those of the last force evaluation.
     auto t = timer_.time(Phase::guard);
-    const StepScan scan = scan_step(sys_, sys_.guard);
+    const StepScan scan = step_scan_result(sys_, sys_.guard, drift.scan);
     if (scan.fault) flags |= kFault;
     if (stop_flag_ && *stop_flag_ != 0) flags |= kStop;
     if (!overlap_warned_ && scan.deepest_overlap > sys_.guard.overlap_warning) flags |= kDeepOverlap;

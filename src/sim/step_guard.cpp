@@ -10,7 +10,7 @@
 namespace sable {
 namespace {
 
-constexpr std::int64_t kNone = std::numeric_limits<std::int64_t>::max();
+constexpr std::int64_t kNone = GrainScan::kNone;
 
 std::string vec(const Vec3& v) {
   std::ostringstream m;
@@ -41,21 +41,25 @@ std::size_t index_of(const ParticleStore& p, std::int64_t id) {
 
 StepScan scan_step(const System& sys, const GuardLimits& limits) {
   const auto& p = sys.particles;
-  const double travel2 = limits.max_travel * limits.max_travel / (sys.dt * sys.dt);
+  const double travel2 = GrainScan::travel2(limits, sys.dt);
   const long n = static_cast<long>(p.owned());
   std::int64_t first = kNone;
   double deepest = 0.0;
-  // Written so that a NaN fails: every comparison with a NaN is false.
 #pragma omp parallel for reduction(min : first) reduction(max : deepest) schedule(static) if (n >= static_cast<long>(kParallelParticles))
   for (long i = 0; i < n; ++i) {
-    const double r2 = p.radius[i] * p.radius[i];
-    const bool ok = norm2(p.velocity[i]) <= travel2 * r2 && norm2(p.angular_velocity[i]) < HUGE_VAL &&
-                    norm2(p.position[i]) < HUGE_VAL;
-    if (!ok && p.id[i] < first) first = p.id[i];
-    deepest = std::max(deepest, p.deepest_overlap[i] / p.radius[i]);
+    GrainScan g;
+    g.look(p, static_cast<std::size_t>(i), travel2);
+    first = std::min(first, g.first_fault);
+    deepest = std::max(deepest, g.deepest_overlap);
   }
+  return step_scan_result(sys, limits, GrainScan{first, deepest});
+}
+
+StepScan step_scan_result(const System& sys, const GuardLimits& limits, const GrainScan& grains) {
+  const auto& p = sys.particles;
+  const std::int64_t first = grains.first_fault;
   StepScan scan;
-  scan.deepest_overlap = deepest;
+  scan.deepest_overlap = grains.deepest_overlap;
   if (first == kNone) return scan;
   const std::size_t i = index_of(p, first);
   std::ostringstream m;

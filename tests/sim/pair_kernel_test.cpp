@@ -67,7 +67,6 @@ struct Evaluation {
 Evaluation evaluate(const Simulation& sim, PairKernel kernel) {
   System sys = sim.system();
   NeighborSearch nb = sim.neighbors();
-  clear_and_apply_gravity(sys);
   compute_pair_forces(sys, nb, kernel);
   return {sys.particles, nb.pairs().history};
 }

@@ -97,11 +97,17 @@ void for_each_pair_in_block(const CellBinning& bins, const PairList& list, const
 // plan_traversal(bins, particles)). make_worker() is called once by each thread; its worker gets
 // worker.block(b) for each block the thread runs and worker.color_done() after the thread's last
 // block of each color, before the threads meet: a kernel that gathers contacts into batches across
-// blocks flushes them there (blocks of one color never share a grain they write).
-template <class MakeWorker>
-void for_each_block_colored(const CellBinning& bins, const TraversalPlan& plan, MakeWorker&& make_worker) {
+// blocks flushes them there (blocks of one color never share a grain they write). Before any block
+// runs, each thread calls before(first, last) on its share of the particles [first, last) (all of
+// them when one thread runs): per-particle work that must precede the pairs (zeroing the
+// resultants) needs no parallel region of its own, and leaves the grains in the cache of the
+// thread that works on them next.
+template <class MakeWorker, class Before>
+void for_each_block_colored(const CellBinning& bins, const TraversalPlan& plan, MakeWorker&& make_worker,
+                            Before&& before) {
   const bool threaded = bins.cells.size() >= kParallelCells && omp_get_max_threads() > 1;
   if (!threaded) {
+    before(std::uint32_t{0}, plan.particles);
     auto worker = make_worker();
     for (const auto& blocks : bins.blocks_of_color) {
       for (const auto& block : blocks) worker.block(block);
@@ -118,6 +124,7 @@ void for_each_block_colored(const CellBinning& bins, const TraversalPlan& plan, 
     // This thread's share of the storage, [lo, hi) as a static schedule over the particles, gives
     // its run of each color's blocks.
     auto share_edge = [&](int t) { return static_cast<std::uint32_t>(std::uint64_t{plan.particles} * t / threads); };
+    before(share_edge(me), share_edge(me + 1));
     for (int color = 0; color < kColors; ++color) {
       const auto& sorted = plan.sorted_first[static_cast<std::size_t>(color)];
       const auto at = [&](std::uint32_t edge) {
@@ -150,9 +157,15 @@ void for_each_block_colored(const CellBinning& bins, const TraversalPlan& plan, 
   }
 }
 
-// body(i, j, k) is called for every entry k = (i, j) of the list.
-template <class Body>
-void for_each_pair_colored(const CellBinning& bins, const PairList& list, const TraversalPlan& plan, Body&& body) {
+template <class MakeWorker>
+void for_each_block_colored(const CellBinning& bins, const TraversalPlan& plan, MakeWorker&& make_worker) {
+  for_each_block_colored(bins, plan, make_worker, [](std::uint32_t, std::uint32_t) {});
+}
+
+// body(i, j, k) is called for every entry k = (i, j) of the list, after before(first, last) as above.
+template <class Body, class Before>
+void for_each_pair_colored(const CellBinning& bins, const PairList& list, const TraversalPlan& plan, Body&& body,
+                           Before&& before) {
   struct PairWorker {
     const CellBinning& bins;
     const PairList& list;
@@ -160,7 +173,12 @@ void for_each_pair_colored(const CellBinning& bins, const PairList& list, const 
     void block(const CellBinning::Block& b) { for_each_pair_in_block(bins, list, b, body); }
     void color_done() {}
   };
-  for_each_block_colored(bins, plan, [&] { return PairWorker{bins, list, body}; });
+  for_each_block_colored(bins, plan, [&] { return PairWorker{bins, list, body}; }, before);
+}
+
+template <class Body>
+void for_each_pair_colored(const CellBinning& bins, const PairList& list, const TraversalPlan& plan, Body&& body) {
+  for_each_pair_colored(bins, list, plan, body, [](std::uint32_t, std::uint32_t) {});
 }
 
 }  // namespace sable

@@ -9,6 +9,7 @@
 
 namespace sable {
 
+// Zeroes every grain's resultants (owned and ghosts), adds gravity, resets the evaluation's counts.
 void clear_and_apply_gravity(System& sys);
 // How dry scenes evaluate their grain pairs (cohesive scenes: always one pair at a time). Both give
 // the same bits; `automatic` batches where the build has vectors of 4 or more doubles.
@@ -23,6 +24,8 @@ inline constexpr bool kBatchContacts = true;
 inline constexpr bool kBatchContacts = false;
 #endif
 
+// clear_and_apply_gravity, then the grain pairs: the zeroing runs in the pair traversal's parallel
+// region, each thread on the grains it then works on.
 void compute_pair_forces(System& sys, NeighborSearch& nb, PairKernel kernel = PairKernel::automatic);
 // Grain–wall contacts, batched or one at a time by the same switch (walls are never cohesive, so
 // every scene can batch them); both give the same bits.

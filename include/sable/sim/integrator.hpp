@@ -3,16 +3,23 @@
 // as in LAMMPS' fix nve/sphere. Second order for smooth forces.
 #pragma once
 
+#include "sable/sim/step_guard.hpp"
 #include "sable/sim/system.hpp"
 
 namespace sable {
 
+// What the drift pass saw of the owned grains it moved.
+struct DriftPass {
+  double drift2 = 0.0;  // largest |x − x_at_build|² (m²), for the neighbor search's rebuild check
+  GrainScan scan;       // the guard's per-grain checks (sim/step_guard.hpp) on the moved grains
+};
+
 // v += h F/m and ω += h T/I for every owned grain; walls under load control likewise.
 void kick(System& sys, double h);
 // kick(h), then x += dt v for grains, in one pass over them; walls follow their prescribed velocity
-// (at mid-step) or their own velocity. Returns the largest |x − x_at_build|² of the owned grains
-// (m²), which the neighbor search's rebuild check reads: the same pass, not another over them.
-double kick_drift(System& sys, double h, double dt, double stage_time);
+// (at mid-step) or their own velocity. The same pass measures what the rebuild check and the
+// guard read (travel2: GrainScan::travel2), instead of two more passes over the grains.
+DriftPass kick_drift(System& sys, double h, double dt, double stage_time, double travel2);
 // The second half of the walls' work over the step, with the forces of the new positions.
 void wall_work_after_forces(System& sys, double dt);
 

@@ -1,5 +1,6 @@
 // Time stepping as an explicit sequence of named, timed phases:
-//   kick(dt/2) and drift(dt), one pass → guard (one reduction: rebuild due? a fault? a stop asked for?)
+//   kick(dt/2) and drift(dt), one pass that also runs the guard's per-grain checks → guard (one
+//   reduction: rebuild due? a fault? a stop asked for?)
 //   → [rebuild if due: containment check, migrate, ghosts, lists | else: ghost update]
 //   → forces (gravity, pairs, walls, water) → kick(dt/2)
 // On several ranks (System::comm) each rank steps its own particles; the halo keeps the ghosts.

@@ -1,5 +1,5 @@
 // Guards against a run going on in a state it cannot recover from. Two checks:
-//   check_step, after every drift (cheap: one pass over positions, velocities and spins):
+//   check_step, after every drift (in the drift's own pass over the grains, GrainScan):
 //     every value finite, and no grain travelling more than `max_travel` of its radius in one step
 //     (contacts are then no longer resolved and the kinetic energy runs away);
 //   check_containment, at every neighbor rebuild (when the wall list is built anyway):
@@ -8,7 +8,10 @@
 // that failed, with its position, velocity and the quantity that failed.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -18,6 +21,25 @@
 
 namespace sable {
 
+// The per-grain part of check_step, for any pass over the owned grains (the integrator's drift
+// pass runs it on each grain it has just moved): the smallest id of a grain that fails and the
+// deepest overlap relative to the radius. Written so that a NaN fails: every comparison with a
+// NaN is false.
+struct GrainScan {
+  static constexpr std::int64_t kNone = std::numeric_limits<std::int64_t>::max();
+  std::int64_t first_fault = kNone;
+  double deepest_overlap = 0.0;  // largest deepest_overlap / radius of the grains seen
+
+  // travel2 = (max_travel / dt)²: the largest allowed |v|² per radius².
+  static double travel2(const GuardLimits& limits, double dt) { return limits.max_travel * limits.max_travel / (dt * dt); }
+  void look(const ParticleStore& p, std::size_t i, double travel2) {
+    const double r2 = p.radius[i] * p.radius[i];
+    const bool ok = norm2(p.velocity[i]) <= travel2 * r2 && norm2(p.angular_velocity[i]) < HUGE_VAL &&
+                    norm2(p.position[i]) < HUGE_VAL;
+    if (!ok && p.id[i] < first_fault) first_fault = p.id[i];
+    deepest_overlap = std::max(deepest_overlap, p.deepest_overlap[i] / p.radius[i]);
+  }
+};
 
 // What failed on this rank (empty if nothing did); local, no communication.
 struct GrainFault {
@@ -28,6 +50,8 @@ struct StepScan {
   std::optional<GrainFault> fault;
   double deepest_overlap = 0.0;  // largest deepest_overlap / radius of the owned grains
 };
+// The report of a scan of every owned grain (local).
+StepScan step_scan_result(const System& sys, const GuardLimits& limits, const GrainScan& scan);
 StepScan scan_step(const System& sys, const GuardLimits& limits);
 std::optional<GrainFault> find_containment_fault(const System& sys);
 
