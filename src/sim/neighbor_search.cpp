@@ -23,26 +23,30 @@ double smallest_radius(const ParticleStore& p) {
 
 std::array<int, 3> traversal_block_edges(const CellGrid& grid, const SearchRange& range, const std::array<int, 3>& lo,
                                          const std::array<int, 3>& hi) {
-  // The least edge that keeps 8 colors race-free is twice the write span (cell_grid.hpp). Larger
+  // The least edge that keeps 8 colors race-free is twice the write span (cell_grid.hpp). Longer
   // blocks stream better: a color's blocks reread the cells their rows reach beyond their faces, a
-  // share that shrinks as the edge grows (108 000 grains on one core: edge 2 4.2e6, 4 6.0e6, 8 7.5e6
-  // particle-steps/s, docs/performance.md). But each color must keep enough blocks for the
-  // threads to share. So, from the least edge, the shortest edge is doubled while every color
-  // that has blocks in the grains' box keeps at least kBlocksPerColor there, up to kLongestEdge
-  // cells (blocks do not depend on the rank count, so a rank's share of a large grid must still
-  // hold many). An axis left with one block empties half the colors: their passes are skipped.
-  constexpr long kBlocksPerColor = 32;
-  const int needed = 2 * range.write_span();
+  // share that shrinks as the edges grow (108 000 grains on one core: cubes of 2 cells 4.2e6, 4
+  // 6.0e6, 8 7.5e6 particle-steps/s, docs/performance.md), and an axis along which the grains' box
+  // is one block leaves half the colors empty, whose passes and barriers are skipped (3600 beads
+  // on two threads: 2 × 2 × 8 cells 1.40e7 against cubes of 2 1.29e7). But each color must keep
+  // enough blocks for the threads to share. So, from the least edge, the edge along which the box
+  // has the fewest blocks is doubled while every color with blocks in the box keeps at least
+  // kBlocksPerColor there. Edges stop at kLongestEdge cells (blocks do not depend on the rank
+  // count, so a rank's share of a large grid must still hold many), except to take the box's whole
+  // extent along an axis up to twice that (a settled layer's height).
+  constexpr long kBlocksPerColor = 16;
   constexpr int kLongestEdge = 8;
+  const int needed = 2 * range.write_span();
   const int longest = std::max(needed, kLongestEdge);
   const auto d = grid.dims();
+  auto blocks_along = [&](const std::array<int, 3>& e, int a) { return static_cast<long>(hi[a] / e[a] - lo[a] / e[a] + 1); };
   auto fewest_per_color = [&](const std::array<int, 3>& e) {
     long fewest = -1;
     for (int color = 0; color < kColors; ++color) {
       long n = 1;
       for (int a = 0; a < 3; ++a) {
-        const long first = lo[a] / e[a], last = hi[a] / e[a];  // blocks the box spans along a
-        const long odd = (last + 1) / 2 - first / 2;
+        const long first = lo[a] / e[a], last = hi[a] / e[a];
+        const long odd = (last + 1) / 2 - first / 2;  // odd block indices in [first, last]
         n *= (color >> a) & 1 ? odd : last - first + 1 - odd;
       }
       if (n > 0 && (fewest < 0 || n < fewest)) fewest = n;
@@ -53,11 +57,14 @@ std::array<int, 3> traversal_block_edges(const CellGrid& grid, const SearchRange
   for (;;) {
     int best = -1;
     for (int a = 0; a < 3; ++a) {
-      if (e[a] >= d[a] || 2 * e[a] > longest) continue;  // one block already, or as long as allowed
+      if (e[a] >= d[a] || blocks_along(e, a) == 1) continue;  // one block already
       std::array<int, 3> wider = e;
       wider[a] *= 2;
-      if (fewest_per_color(wider) < kBlocksPerColor) continue;
-      if (best < 0 || e[a] < e[best]) best = a;
+      const bool whole_box = blocks_along(wider, a) == 1 && wider[a] <= 2 * longest;
+      if ((wider[a] > longest && !whole_box) || fewest_per_color(wider) < kBlocksPerColor) continue;
+      if (best < 0 || blocks_along(e, a) < blocks_along(e, best) ||
+          (blocks_along(e, a) == blocks_along(e, best) && e[a] < e[best]))
+        best = a;
     }
     if (best < 0) return e;
     e[best] *= 2;

@@ -52,10 +52,10 @@ State run(int threads, const std::string& normal, const std::string& tangential,
   sim.setup();
   for (int s = 0; s < 2500; ++s) sim.step();
   EXPECT_GE(sim.neighbors().rebuild_count(), 5);
-  if (flat) {  // one block across the height, longer ones along the layer
-    const auto& g = sim.neighbors().grid();
-    EXPECT_GE(g.block_edges()[2], g.dims()[2]);
-    EXPECT_GT(g.block_edges()[0], 2);
+  if (flat) {  // one block across the height (the odd-z colors empty), longer ones along the layer
+    const auto& nb = sim.neighbors();
+    for (int color = 4; color < kColors; ++color) EXPECT_TRUE(nb.bins().blocks_of_color[static_cast<std::size_t>(color)].empty());
+    EXPECT_GT(nb.grid().block_edges()[0] * nb.grid().block_edges()[1], 4);
   }
   State st;
   const auto& p = sim.system().particles;

@@ -1,5 +1,6 @@
 // The traversal blocks a grid and a grains' box get (sim/neighbor_search.cpp): never below the
-// race-free edge, longer where the grains leave every color enough blocks for the threads.
+// race-free edge, longer where the grains leave every color enough blocks for the threads, and
+// one block across an axis the box is thin along.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -27,36 +28,46 @@ CellGrid grid_of(int nx, int ny, int nz, const std::array<int, 3>& edges = {2, 2
 
 SearchRange one_size() { return SearchRange::for_sizes(0.25, 0.25, 0.5); }  // cells of 1, write span 1
 
-TEST(TraversalBlocks, TheStudysBoxKeepsTheLeastEdge) {
-  // The 3600 beads of bench/peers.py: 18 × 18 × 24 cells, grains in z cells 1–8. Longer blocks
-  // would leave a color fewer than 32 blocks for the threads.
-  const CellGrid g = grid_of(18, 18, 24);
-  EXPECT_EQ(traversal_block_edges(g, one_size(), {0, 0, 1}, {17, 17, 8}), (std::array<int, 3>{2, 2, 2}));
-}
-
-TEST(TraversalBlocks, AWideFlatPackingGetsLongBlocksAndSkipsHalfTheColors) {
-  // 108 000 beads (89 × 107 × 24 cells, grains in z 1–8): one block across the layer's height,
-  // 8 cells along x and y, every color that has blocks keeps at least 32 of them.
-  const CellGrid g = grid_of(89, 107, 24);
-  const std::array<int, 3> lo{1, 1, 1}, hi{87, 105, 8};
-  const auto e = traversal_block_edges(g, one_size(), lo, hi);
-  EXPECT_EQ(e, (std::array<int, 3>{8, 8, 8}));
-  const CellGrid blocked = grid_of(89, 107, 24, e);
-  const auto n = blocks_per_color(blocked, e, lo, hi);
+// Every color with blocks in the box has at least 16; returns how many colors have none.
+int expect_colors_shareable(const std::array<int, 3>& dims, const std::array<int, 3>& e, const std::array<int, 3>& lo,
+                            const std::array<int, 3>& hi) {
+  const auto n = blocks_per_color(grid_of(dims[0], dims[1], dims[2], e), e, lo, hi);
   int empty = 0;
   for (const long k : n) {
     if (k == 0) {
       ++empty;
     } else {
-      EXPECT_GE(k, 32);
+      EXPECT_GE(k, 16);
     }
   }
-  EXPECT_EQ(empty, 0);  // z cells 1–8 still touch two blocks of 8: every color has some
-  // Grains in z cells 0–7 only: one block across the height, the four odd-z colors empty.
-  const auto e2 = traversal_block_edges(g, one_size(), {1, 1, 0}, {87, 105, 7});
-  const auto n2 = blocks_per_color(grid_of(89, 107, 24, e2), e2, {1, 1, 0}, {87, 105, 7});
-  EXPECT_EQ(e2[2], 8);
-  for (int color = 4; color < kColors; ++color) EXPECT_EQ(n2[static_cast<std::size_t>(color)], 0);
+  return empty;
+}
+
+TEST(TraversalBlocks, TheStudysLayerIsOneBlockHighAndHalfTheColorsEmpty) {
+  // The 3600 beads of bench/peers.py: 18 × 18 × 24 cells, grains in z cells 1–8. Longer blocks
+  // along x or y would leave a color fewer than 16 blocks for the threads; one block across the
+  // height leaves the four odd-z colors without any.
+  const std::array<int, 3> dims{18, 18, 24}, lo{0, 0, 1}, hi{17, 17, 8};
+  const auto e = traversal_block_edges(grid_of(18, 18, 24), one_size(), lo, hi);
+  EXPECT_EQ(e, (std::array<int, 3>{2, 2, 16}));
+  EXPECT_EQ(expect_colors_shareable(dims, e, lo, hi), 4);
+}
+
+TEST(TraversalBlocks, AWideFlatPackingGetsLongBlocks) {
+  // 108 000 beads (89 × 107 × 24 cells, grains in z 1–8): 8 cells along x and y, one block across
+  // the height (16 cells: the box's whole extent may take twice the longest edge).
+  const std::array<int, 3> dims{89, 107, 24}, lo{1, 1, 1}, hi{87, 105, 8};
+  const auto e = traversal_block_edges(grid_of(89, 107, 24), one_size(), lo, hi);
+  EXPECT_EQ(e, (std::array<int, 3>{8, 8, 16}));
+  EXPECT_EQ(expect_colors_shareable(dims, e, lo, hi), 4);
+}
+
+TEST(TraversalBlocks, ATallBoxKeepsEveryColor) {
+  // Grains filling 60 cells in z: no axis is one block, all eight colors keep blocks.
+  const std::array<int, 3> dims{40, 40, 60}, lo{0, 0, 0}, hi{39, 39, 59};
+  const auto e = traversal_block_edges(grid_of(40, 40, 60), one_size(), lo, hi);
+  for (const int edge : e) EXPECT_LE(edge, 8);
+  EXPECT_EQ(expect_colors_shareable(dims, e, lo, hi), 0);
 }
 
 TEST(TraversalBlocks, EdgesStayAtLeastTwiceTheWriteSpanAndAtMostEight) {
