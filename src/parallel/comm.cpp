@@ -53,6 +53,11 @@ void Comm::sum(std::span<std::int64_t> values) const {
   MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_INT64_T, MPI_SUM, comm_);
 }
 
+void Comm::max(std::span<std::int64_t> values) const {
+  if (values.empty() || size() == 1) return;
+  MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_INT64_T, MPI_MAX, comm_);
+}
+
 void Comm::sum(std::span<ExactSum> values) const {
   const int n = size();
   if (values.empty() || n == 1) return;

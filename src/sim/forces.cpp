@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <stdexcept>
 #include <vector>
 
 #include "sable/neighbor/colored_traversal.hpp"
@@ -85,6 +86,9 @@ void clear_and_apply_gravity(System& sys) {
 void compute_pair_forces(System& sys, NeighborSearch& nb, PairKernel kernel) {
   auto& p = sys.particles;
   PairList& list = nb.pairs();
+  // The traversal's shares, which also zero the grains, cover the particles of the last rebuild.
+  if (nb.plan().particles != p.size())
+    throw std::logic_error("compute_pair_forces: the particles changed since the lists were built (rebuild first)");
   const Vec3 g = sys.gravity;
   with_interaction(sys.laws, sys.dt, [&](const auto& law) {
     using Law = std::decay_t<decltype(law)>;

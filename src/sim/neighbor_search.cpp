@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 
 #include "sable/neighbor/contact_history.hpp"
 #include "sable/sim/step_guard.hpp"
@@ -133,16 +134,15 @@ void NeighborSearch::choose_blocks(const System& sys) {
   // chooses the blocks the run it continues had.
   const auto& p = sys.particles;
   const auto d = grid_.dims();
-  std::array<std::int64_t, 3> lo{d[0], d[1], d[2]}, hi{-1, -1, -1};
+  // −lo and hi per axis, so that one element-wise maximum gives both ends.
+  std::array<std::int64_t, 6> ends{-std::int64_t{d[0]}, -std::int64_t{d[1]}, -std::int64_t{d[2]}, -1, -1, -1};
   for (std::size_t i = 0; i < p.owned(); ++i) {
     const auto c = grid_.coords(p.position[i]);
-    for (int a = 0; a < 3; ++a) lo[a] = std::min<std::int64_t>(lo[a], c[a]), hi[a] = std::max<std::int64_t>(hi[a], c[a]);
+    for (int a = 0; a < 3; ++a) ends[a] = std::max<std::int64_t>(ends[a], -c[a]), ends[3 + a] = std::max<std::int64_t>(ends[3 + a], c[a]);
   }
+  sys.comm.max(std::span<std::int64_t>(ends));
   std::array<int, 3> box_lo{}, box_hi{};
-  for (int a = 0; a < 3; ++a) {
-    box_lo[a] = static_cast<int>(-sys.comm.max(-lo[a]));
-    box_hi[a] = static_cast<int>(sys.comm.max(hi[a]));
-  }
+  for (int a = 0; a < 3; ++a) box_lo[a] = static_cast<int>(-ends[a]), box_hi[a] = static_cast<int>(ends[3 + a]);
   if (box_hi[0] < box_lo[0]) return;  // no grains anywhere
   grid_.set_block_edges(traversal_block_edges(grid_, range_, box_lo, box_hi));
 }

@@ -33,8 +33,9 @@ class Comm {
   double max(double local) const;
   std::int64_t sum(std::int64_t local) const;
   std::int64_t max(std::int64_t local) const;
-  // Element-wise sums of integer vectors (all ranks pass the same length).
+  // Element-wise sums and maxima of integer vectors (all ranks pass the same length).
   void sum(std::span<std::int64_t> values) const;
+  void max(std::span<std::int64_t> values) const;
   // Exact sums over ranks: every rank ends with the same bits.
   void sum(std::span<ExactSum> values) const;
   void sum(std::span<ExactSum3> values) const;

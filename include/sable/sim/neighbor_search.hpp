@@ -5,8 +5,8 @@
 //   archive → (drop ghosts, migrate) → sort_owned → (build ghosts) → build_lists.
 #pragma once
 
-#include <array>
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <vector>
 
