@@ -1,11 +1,7 @@
 #include "sable/sim/step_guard.hpp"
 
-#include <algorithm>
 #include <cmath>
-#include <limits>
 #include <sstream>
-
-#include "sable/core/parallel.hpp"
 
 namespace sable {
 namespace {
@@ -38,22 +34,6 @@ std::size_t index_of(const ParticleStore& p, std::int64_t id) {
 }
 
 }  // namespace
-
-StepScan scan_step(const System& sys, const GuardLimits& limits) {
-  const auto& p = sys.particles;
-  const double travel2 = GrainScan::travel2(limits, sys.dt);
-  const long n = static_cast<long>(p.owned());
-  std::int64_t first = kNone;
-  double deepest = 0.0;
-#pragma omp parallel for reduction(min : first) reduction(max : deepest) schedule(static) if (n >= static_cast<long>(kParallelParticles))
-  for (long i = 0; i < n; ++i) {
-    GrainScan g;
-    g.look(p, static_cast<std::size_t>(i), travel2);
-    first = std::min(first, g.first_fault);
-    deepest = std::max(deepest, g.deepest_overlap);
-  }
-  return step_scan_result(sys, limits, GrainScan{first, deepest});
-}
 
 StepScan step_scan_result(const System& sys, const GuardLimits& limits, const GrainScan& grains) {
   const auto& p = sys.particles;
@@ -144,7 +124,6 @@ void raise_if_any(const Comm& comm, const std::optional<GrainFault>& local) {
   throw StepFailure(report_of_smallest_id(comm, local));
 }
 
-void check_step(const System& sys, const GuardLimits& limits) { raise_if_any(sys.comm, scan_step(sys, limits).fault); }
 void check_containment(const System& sys) { raise_if_any(sys.comm, find_containment_fault(sys)); }
 
 }  // namespace sable

@@ -157,11 +157,6 @@ void for_each_block_colored(const CellBinning& bins, const TraversalPlan& plan, 
   }
 }
 
-template <class MakeWorker>
-void for_each_block_colored(const CellBinning& bins, const TraversalPlan& plan, MakeWorker&& make_worker) {
-  for_each_block_colored(bins, plan, make_worker, [](std::uint32_t, std::uint32_t) {});
-}
-
 // body(i, j, k) is called for every entry k = (i, j) of the list, after before(first, last) as above.
 template <class Body, class Before>
 void for_each_pair_colored(const CellBinning& bins, const PairList& list, const TraversalPlan& plan, Body&& body,
@@ -174,11 +169,6 @@ void for_each_pair_colored(const CellBinning& bins, const PairList& list, const 
     void color_done() {}
   };
   for_each_block_colored(bins, plan, [&] { return PairWorker{bins, list, body}; }, before);
-}
-
-template <class Body>
-void for_each_pair_colored(const CellBinning& bins, const PairList& list, const TraversalPlan& plan, Body&& body) {
-  for_each_pair_colored(bins, list, plan, body, [](std::uint32_t, std::uint32_t) {});
 }
 
 }  // namespace sable

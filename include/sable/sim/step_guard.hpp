@@ -1,5 +1,5 @@
 // Guards against a run going on in a state it cannot recover from. Two checks:
-//   check_step, after every drift (in the drift's own pass over the grains, GrainScan):
+//   the step check, after every drift (in the drift's own pass over the grains, GrainScan):
 //     every value finite, and no grain travelling more than `max_travel` of its radius in one step
 //     (contacts are then no longer resolved and the kinetic energy runs away);
 //   check_containment, at every neighbor rebuild (when the wall list is built anyway):
@@ -21,7 +21,7 @@
 
 namespace sable {
 
-// The per-grain part of check_step, for any pass over the owned grains (the integrator's drift
+// The per-grain part of the step check, for any pass over the owned grains (the integrator's drift
 // pass runs it on each grain it has just moved): the smallest id of a grain that fails and the
 // deepest overlap relative to the radius. Written so that a NaN fails: every comparison with a
 // NaN is false.
@@ -52,7 +52,6 @@ struct StepScan {
 };
 // The report of a scan of every owned grain (local).
 StepScan step_scan_result(const System& sys, const GuardLimits& limits, const GrainScan& scan);
-StepScan scan_step(const System& sys, const GuardLimits& limits);
 std::optional<GrainFault> find_containment_fault(const System& sys);
 
 // Collective: the warning for the deepest overlap over all ranks (the grain of smallest id among
@@ -62,8 +61,7 @@ std::string deep_overlap_warning(const System& sys, double local_deepest);
 // Collective: throws StepFailure on every rank if any rank has a fault (the smallest id's report).
 void raise_if_any(const Comm& comm, const std::optional<GrainFault>& local);
 
-// Both checks with their reductions, for callers stepping without a Simulation.
-void check_step(const System& sys, const GuardLimits& limits);
+// The containment check with its reduction (the rebuild's).
 void check_containment(const System& sys);
 
 }  // namespace sable
