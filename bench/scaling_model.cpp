@@ -54,7 +54,7 @@ Costs measure_costs(const std::string& cache, int nx, int ny, int steps) {
   for (int s = 0; s < steps; ++s) sim.step();
   const PhaseTimer spent = sim.timer().since(before);
   double compute = 0.0;
-  for (const Phase ph : {Phase::integrate, Phase::guard, Phase::neighbor, Phase::pair_forces, Phase::wall_forces})
+  for (const Phase ph : {Phase::integrate, Phase::guard, Phase::neighbor, Phase::contact_forces})
     compute += spent.seconds(ph);
   const double exchange = spent.seconds(Phase::exchange);
   const Comm& comm = sim.system().comm;

@@ -5,12 +5,14 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
 #include "sable/neighbor/colored_traversal.hpp"
 #include "sable/sim/dry_pair_batch.hpp"
 #include "sable/sim/pair_interaction.hpp"
+#include "sable/sim/wall_contacts.hpp"
 
 namespace sable {
 
@@ -32,9 +34,12 @@ template <class Law>
 constexpr bool holds_water_v = std::decay_t<Law>::holds_water;
 
 // Any scene's pairs, one at a time: the law decides which act (a cohesive pair may act at a gap).
-template <class Law, class Before>
-void pairs_one_at_a_time(const Law& law, ParticleStore& p, PairList& list, const NeighborSearch& nb, Before&& before) {
-  for_each_pair_colored(nb.bins(), list, nb.plan(), [&](std::uint32_t i, std::uint32_t j, std::uint32_t k) {
+template <class Law>
+struct PairsOneAtATime {
+  const Law& law;
+  ParticleStore& p;
+  PairList& list;
+  void offer(std::uint32_t i, std::uint32_t j, std::uint32_t k) {
     if (!law.may_act(p, i, j, list.state(k))) return;
     double water_before = 0.0;
     if constexpr (Law::holds_water) water_before = law.bridge_water(list.state(k));
@@ -50,23 +55,68 @@ void pairs_one_at_a_time(const Law& law, ParticleStore& p, PairList& list, const
       p.work_cohesion[i] += coh;
       p.work_cohesion[j] += coh;
     }
-  }, before);
-}
+  }
+  void flush() {}
+};
 
-// A dry scene's touching pairs in batches, each thread its own (sim/dry_pair_batch.hpp).
-template <class Law, class Before>
-void dry_pairs_batched(const Law& law, ParticleStore& p, PairList& list, const NeighborSearch& nb, Before&& before) {
-  struct BatchWorker {
-    const CellBinning& bins;
-    PairList& list;
-    DryPairBatch<Law> batch;
-    void block(const CellBinning::Block& b) {
-      for_each_pair_in_block(bins, list, b, [&](std::uint32_t i, std::uint32_t j, std::uint32_t k) { batch.offer(i, j, k); });
-    }
-    void color_done() { batch.flush(); }
-  };
-  for_each_block_colored(nb.bins(), nb.plan(), [&] { return BatchWorker{nb.bins(), list, DryPairBatch<Law>(law, p, list)}; },
-                         before);
+// A grain's wall contacts, one at a time or into a batch (sim/wall_batch.hpp).
+template <class Law>
+struct WallsOneAtATime {
+  const Law& law;
+  ParticleStore& p;
+  PairList& list;
+  const std::vector<Wall>& walls;
+  WallReactions& reactions;
+  void grain(std::uint32_t i) { wall_contacts_of_grain(law, p, list, walls, i, reactions); }
+  void flush() {}
+};
+
+template <class Law>
+struct WallsBatched {
+  PairList& list;
+  WallBatch<Law> batch;
+  void grain(std::uint32_t i) {
+    for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) batch.offer(i, k);
+  }
+  void flush() { batch.flush(); }
+};
+
+// What a thread does with each block it runs: the block's pair entries, then the wall contacts of
+// the block's grains, while they are in its cache. Pair and wall batches are flushed in an order
+// that keeps, for every grain, its pair contributions of a color before its wall contributions
+// (the pairs are flushed before a block's first wall contact is offered, and a wall batch holds
+// only grains whose blocks are done): the same bits for any batch boundary and thread count.
+template <class Pairs, class Walls>
+struct ContactWorker {
+  const CellBinning& bins;
+  const PairList& pair_list;
+  const PairList& wall_list;
+  Pairs pairs;
+  Walls walls;
+  void block(const CellBinning::Block& b) {
+    for_each_pair_in_block(bins, pair_list, b, [this](std::uint32_t i, std::uint32_t j, std::uint32_t k) { pairs.offer(i, j, k); });
+    bool flushed = false;
+    for_each_wall_row_in_block(bins, wall_list, b, [this, &flushed](std::uint32_t i) {
+      if (!flushed) pairs.flush();
+      flushed = true;
+      walls.grain(i);
+    });
+  }
+  void color_done() {
+    pairs.flush();
+    walls.flush();
+  }
+};
+
+// Every block's pairs and wall contacts, color after color (neighbor/colored_traversal.hpp), each
+// thread with its own pair and wall parts; before(first, last) on each thread's share first.
+template <class MakePairs, class MakeWalls, class Before>
+void traverse_contacts(const NeighborSearch& nb, const PairList& pairs, const PairList& walls, MakePairs&& make_pairs,
+                       MakeWalls&& make_walls, Before&& before) {
+  for_each_block_colored(nb.bins(), nb.plan(), [&] {
+    using Worker = ContactWorker<decltype(make_pairs()), decltype(make_walls())>;
+    return Worker{nb.bins(), pairs, walls, make_pairs(), make_walls()};
+  }, before);
 }
 
 }  // namespace
@@ -83,27 +133,56 @@ void clear_and_apply_gravity(System& sys) {
   });
 }
 
-void compute_pair_forces(System& sys, NeighborSearch& nb, PairKernel kernel) {
+void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) {
   auto& p = sys.particles;
-  PairList& list = nb.pairs();
+  PairList& pairs = nb.pairs();
+  PairList& wall_list = nb.walls();
   // The traversal's shares, which also zero the grains, cover the particles of the last rebuild.
   if (nb.plan().particles != p.size())
-    throw std::logic_error("compute_pair_forces: the particles changed since the lists were built (rebuild first)");
+    throw std::logic_error("compute_contact_forces: the particles changed since the lists were built (rebuild first)");
   const Vec3 g = sys.gravity;
+  const std::size_t nw = sys.walls.size();
+  std::vector<WallReactions> reactions(static_cast<std::size_t>(omp_get_max_threads()), WallReactions(nw));
+  const bool batched = kernel == PairKernel::batched || (kernel == PairKernel::automatic && kBatchContacts);
   with_interaction(sys.laws, sys.dt, [&](const auto& law) {
     using Law = std::decay_t<decltype(law)>;
     // Each thread zeroes the grains of its share inside the traversal's parallel region.
     auto clear = [&p, g](std::uint32_t first, std::uint32_t last) { clear_grains<Law::holds_water>(p, g, first, last); };
-    const bool batched = kernel == PairKernel::batched || (kernel == PairKernel::automatic && kBatchContacts);
+    // Called by each thread in the traversal's parallel region: the thread's own sums.
+    auto thread_reactions = [&reactions]() -> WallReactions& { return reactions[static_cast<std::size_t>(omp_get_thread_num())]; };
+    auto with_walls = [&](auto&& make_pairs) {
+      if (batched) {
+        traverse_contacts(nb, pairs, wall_list, make_pairs, [&] {
+          WallReactions& r = thread_reactions();
+          return WallsBatched<Law>{wall_list, WallBatch<Law>(law, p, wall_list, sys.walls, r.force, r.torque)};
+        }, clear);
+      } else {
+        traverse_contacts(nb, pairs, wall_list, make_pairs,
+                          [&] { return WallsOneAtATime<Law>{law, p, wall_list, sys.walls, thread_reactions()}; }, clear);
+      }
+    };
     if constexpr (!Law::cohesive) {
       if (batched) {
-        dry_pairs_batched(law, p, list, nb, clear);
+        with_walls([&] { return DryPairBatch<Law>(law, p, pairs); });
         return 0;
       }
     }
-    pairs_one_at_a_time(law, p, list, nb, clear);
+    with_walls([&] { return PairsOneAtATime<Law>{law, p, pairs}; });
     return 0;
   });
+  // Over threads and ranks, exactly (order-free): the load-controlled lid reads these.
+  std::vector<ExactSum3> force(nw), torque(nw);
+  for (const WallReactions& r : reactions)
+    for (std::size_t w = 0; w < nw; ++w) {
+      force[w].add(r.force[w]);
+      torque[w].add(r.torque[w]);
+    }
+  sys.comm.sum(std::span<ExactSum3>(force));
+  sys.comm.sum(std::span<ExactSum3>(torque));
+  for (std::size_t w = 0; w < nw; ++w) {
+    sys.walls[w].force = force[w].value();
+    sys.walls[w].torque = torque[w].value();
+  }
 }
 
 void finish_contact_counts(System& sys) { sys.particles.contact_count.swap(sys.particles.contact_count_next); }

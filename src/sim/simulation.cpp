@@ -27,12 +27,8 @@ Simulation::Simulation(System sys, double skin, Distribution d, ParallelSettings
       initial_history_{HistoryArchive(nb_.pairs().width), HistoryArchive(nb_.walls().width)} {}
 
 void Simulation::forces() {
-  {
-    auto t = timer_.time(Phase::pair_forces);
-    compute_pair_forces(sys_, nb_);  // zeroes the resultants and adds gravity first
-  }
-  auto t = timer_.time(Phase::wall_forces);
-  compute_wall_forces(sys_, nb_);
+  auto t = timer_.time(Phase::contact_forces);
+  compute_contact_forces(sys_, nb_);  // zeroes the resultants, adds gravity, walls, then pairs
   finish_contact_counts(sys_);
   apply_water_change(sys_);
 }

@@ -120,7 +120,7 @@ TEST(Cli, RunReportsTheSteppingLoopTimeAndEachPhaseShareOfIt) {
   const auto shares = o.output.find("stepping loop on rank 0:");
   ASSERT_NE(shares, std::string::npos) << o.output;
   double sum = 0.0;
-  for (const char* phase : {"integrate", "guard", "neighbor", "exchange", "pair_forces", "wall_forces", "measure", "output"}) {
+  for (const char* phase : {"integrate", "guard", "neighbor", "exchange", "contact_forces", "measure", "output"}) {
     const auto k = o.output.find(std::string(" ") + phase + " ", shares);
     ASSERT_NE(k, std::string::npos) << phase << " missing in: " << o.output;
     sum += std::atof(o.output.c_str() + k + std::string(phase).size() + 2);

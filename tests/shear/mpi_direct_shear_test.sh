@@ -21,6 +21,6 @@ cmp "$dir/one/summary.json" <(sed 's/"wall_seconds": .*/X/' "$dir/many/summary.j
   diff <(grep -v wall_seconds "$dir/one/summary.json") <(grep -v wall_seconds "$dir/many/summary.json")
 "$sable" compare "$dir"/one/snapshots/*.h5 "$dir"/many/snapshots/*.h5
 # The end of the run reports the shear's stepping loop and each named phase's share of it.
-grep -Eq "^shear stepping loop on rank 0: integrate [0-9.]+%, guard .*pair_forces [0-9.]+%" "$dir/one.log" ||
+grep -Eq "^shear stepping loop on rank 0: integrate [0-9.]+%, guard .*contact_forces [0-9.]+%" "$dir/one.log" ||
   { echo "no phase report in:"; cat "$dir/one.log"; exit 1; }
 echo "mpi direct shear: $ranks ranks give the bits of one"

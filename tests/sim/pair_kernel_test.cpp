@@ -3,8 +3,8 @@
 // torques, energies, contact counts, deepest overlaps, every contact history and the walls'
 // resultants, for each normal × tangential law, with one material (batches read the laws'
 // parameters once) and with two mixed (each lane looks its pair up; a wall batch is cut where the
-// material pair changes); wall contacts also under a cohesion law (walls never cohere, so wet
-// scenes batch them too).
+// material pair changes); under a cohesion law the pairs go one at a time either way and the wall
+// contacts are batched or not (walls never cohere, so wet scenes batch them too).
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -61,63 +61,15 @@ Simulation jostled_lattice(const Case& c) {
 
 struct Evaluation {
   ParticleStore p;
-  std::vector<double> history;
+  std::vector<double> pair_history, wall_history;
+  std::vector<Vec3> wall_force, wall_torque;
 };
 
 Evaluation evaluate(const Simulation& sim, PairKernel kernel) {
   System sys = sim.system();
   NeighborSearch nb = sim.neighbors();
-  compute_pair_forces(sys, nb, kernel);
-  return {sys.particles, nb.pairs().history};
-}
-
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-
-// What a force evaluation writes to the grains.
-void expect_same_grain_bits(const ParticleStore& a, const ParticleStore& b) {
-  EXPECT_TRUE(same_bits(a.force, b.force));
-  EXPECT_TRUE(same_bits(a.torque, b.torque));
-  EXPECT_TRUE(same_bits(a.dissipated_damping, b.dissipated_damping));
-  EXPECT_TRUE(same_bits(a.work_tangential, b.work_tangential));
-  EXPECT_TRUE(same_bits(a.contact_count_next, b.contact_count_next));
-  EXPECT_TRUE(same_bits(a.deepest_overlap, b.deepest_overlap));
-}
-
-class PairKernels : public ::testing::TestWithParam<Case> {};
-
-TEST_P(PairKernels, BatchedAndOneAtATimeGiveTheSameBits) {
-  const Simulation sim = jostled_lattice(GetParam());
-  int touching = 0;
-  for (const auto n : sim.system().particles.contact_count) touching += n;
-  ASSERT_GT(touching, 2000);  // the packing is in contact: the comparison means something
-  const Evaluation a = evaluate(sim, PairKernel::batched);
-  const Evaluation b = evaluate(sim, PairKernel::one_pair_at_a_time);
-  expect_same_grain_bits(a.p, b.p);
-  EXPECT_TRUE(same_bits(a.history, b.history));
-  // And the evaluation did something: forces differ from gravity alone.
-  const Evaluation g = [&] {
-    System sys = sim.system();
-    clear_and_apply_gravity(sys);
-    return Evaluation{sys.particles, {}};
-  }();
-  EXPECT_FALSE(same_bits(a.p.force, g.p.force));
-}
-
-struct WallEvaluation {
-  ParticleStore p;
-  std::vector<double> history;
-  std::vector<Vec3> wall_force, wall_torque;
-};
-
-WallEvaluation evaluate_walls(const Simulation& sim, PairKernel kernel) {
-  System sys = sim.system();
-  NeighborSearch nb = sim.neighbors();
-  clear_and_apply_gravity(sys);
-  compute_wall_forces(sys, nb, kernel);
-  WallEvaluation e{sys.particles, nb.walls().history, {}, {}};
+  compute_contact_forces(sys, nb, kernel);
+  Evaluation e{sys.particles, nb.pairs().history, nb.walls().history, {}, {}};
   for (const auto& w : sys.walls) {
     e.wall_force.push_back(w.force);
     e.wall_torque.push_back(w.torque);
@@ -125,42 +77,54 @@ WallEvaluation evaluate_walls(const Simulation& sim, PairKernel kernel) {
   return e;
 }
 
-class WallKernels : public ::testing::TestWithParam<Case> {};
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
 
-TEST_P(WallKernels, BatchedAndOneAtATimeGiveTheSameBits) {
+class ContactKernels : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ContactKernels, BatchedAndOneAtATimeGiveTheSameBits) {
   const Simulation sim = jostled_lattice(GetParam());
-  const WallEvaluation a = evaluate_walls(sim, PairKernel::batched);
-  const WallEvaluation b = evaluate_walls(sim, PairKernel::one_pair_at_a_time);
   int touching = 0;
-  for (const auto n : a.p.contact_count_next) touching += n;
-  ASSERT_GT(touching, 200);  // the lattice presses on the floor and the four sides
-  expect_same_grain_bits(a.p, b.p);
-  EXPECT_TRUE(same_bits(a.history, b.history));
+  for (const auto n : sim.system().particles.contact_count) touching += n;
+  ASSERT_GT(touching, 2000);  // the packing is in contact: the comparison means something
+  const Evaluation a = evaluate(sim, PairKernel::batched);
+  const Evaluation b = evaluate(sim, PairKernel::one_pair_at_a_time);
+  // What a force evaluation writes to the grains, the contacts and the walls.
+  EXPECT_TRUE(same_bits(a.p.force, b.p.force));
+  EXPECT_TRUE(same_bits(a.p.torque, b.p.torque));
+  EXPECT_TRUE(same_bits(a.p.dissipated_damping, b.p.dissipated_damping));
+  EXPECT_TRUE(same_bits(a.p.work_tangential, b.p.work_tangential));
+  EXPECT_TRUE(same_bits(a.p.contact_count_next, b.p.contact_count_next));
+  EXPECT_TRUE(same_bits(a.p.deepest_overlap, b.p.deepest_overlap));
+  EXPECT_TRUE(same_bits(a.pair_history, b.pair_history));
+  EXPECT_TRUE(same_bits(a.wall_history, b.wall_history));
   EXPECT_TRUE(same_bits(a.wall_force, b.wall_force));
   EXPECT_TRUE(same_bits(a.wall_torque, b.wall_torque));
+  // And the evaluation did something: forces differ from gravity alone, the lattice presses on
+  // the floor and the four sides.
+  const ParticleStore gravity_only = [&] {
+    System sys = sim.system();
+    clear_and_apply_gravity(sys);
+    return sys.particles;
+  }();
+  EXPECT_FALSE(same_bits(a.p.force, gravity_only.force));
   int pushed = 0;
   for (const Vec3& f : a.wall_force) pushed += norm(f) > 0.0 ? 1 : 0;
   EXPECT_GE(pushed, 5);
 }
 
-INSTANTIATE_TEST_SUITE_P(Laws, WallKernels,
+INSTANTIATE_TEST_SUITE_P(Laws, ContactKernels,
                          ::testing::Values(Case{"hertz", "spring", false}, Case{"hertz", "spring", true},
                                            Case{"linear", "regularized", false}, Case{"linear", "regularized", true},
-                                           Case{"hertz", "none", false}, Case{"linear", "regularized", false, "constant"},
+                                           Case{"linear", "spring", true}, Case{"hertz", "none", false},
+                                           Case{"linear", "regularized", false, "constant"},
                                            Case{"hertz", "spring", true, "linear"}),
                          [](const auto& info) {
                            return std::string(info.param.normal) + "_" + info.param.tangential +
                                   (info.param.two_materials ? "_two_materials" : "_one_material") + "_" +
                                   info.param.cohesion;
-                         });
-
-INSTANTIATE_TEST_SUITE_P(Laws, PairKernels,
-                         ::testing::Values(Case{"hertz", "spring", false}, Case{"hertz", "spring", true},
-                                           Case{"linear", "regularized", false}, Case{"linear", "regularized", true},
-                                           Case{"linear", "spring", true}, Case{"hertz", "none", false}),
-                         [](const auto& info) {
-                           return std::string(info.param.normal) + "_" + info.param.tangential +
-                                  (info.param.two_materials ? "_two_materials" : "_one_material");
                          });
 
 }  // namespace

@@ -40,8 +40,9 @@ class DryPairBatch {
   DryPairBatch& operator=(const DryPairBatch&) = delete;
   // The caller flushes before anyone reads the grains (the traversal's color_done).
 
-  // List entry k = (i, j).
-  void offer(std::uint32_t i, std::uint32_t j, std::uint32_t k) {
+  // List entry k = (i, j). Inlined into the traversal's block loop whatever the caller's inline
+  // budget (a worker that also runs wall contacts made GCC call it: the pair phase 10 % slower).
+  [[gnu::always_inline]] void offer(std::uint32_t i, std::uint32_t j, std::uint32_t k) {
     const Vec3 d = p_.position[i] - p_.position[j];
     const double dist2 = norm2(d);
     const double ri = p_.radius[i], rj = p_.radius[j];
@@ -74,7 +75,7 @@ class DryPairBatch {
  private:
   using Lanes = ContactLanes<Law, GrainPairInputs<Law>>;
 
-  void apply() {
+  [[gnu::always_inline]] void apply() {
     const Lanes& r = lanes_;
     const double half_dt = 0.5 * law_.dt;  // energy bookkeeping, half to each grain
     for (int l = 0; l < r.n; ++l) {

@@ -1,5 +1,5 @@
-// The force phase: zero the resultants, add gravity, grain–grain contacts over colored cells and
-// grain–wall contacts per grain. Every contribution to a grain is added in an order that depends
+// The force phase: zero the resultants, add gravity, grain–wall contacts per grain and grain–grain
+// contacts over colored cells. Every contribution to a grain is added in an order that depends
 // only on the state, and wall resultants are exact sums over threads and ranks: results are bit-identical for any thread
 // and rank count.
 #pragma once
@@ -24,12 +24,12 @@ inline constexpr bool kBatchContacts = true;
 inline constexpr bool kBatchContacts = false;
 #endif
 
-// clear_and_apply_gravity, then the grain pairs: the zeroing runs in the pair traversal's parallel
-// region, each thread on the grains it then works on.
-void compute_pair_forces(System& sys, NeighborSearch& nb, PairKernel kernel = PairKernel::automatic);
-// Grain–wall contacts, batched or one at a time by the same switch (walls are never cohesive, so
-// every scene can batch them); both give the same bits.
-void compute_wall_forces(System& sys, NeighborSearch& nb, PairKernel kernel = PairKernel::automatic);
+// The force evaluation in one traversal of the pair list's colored blocks: each thread first zeroes
+// the grains of its share, adds gravity and their wall contacts (in its parallel region, on the
+// grains it then works on), then the grain pairs; the walls' resultants are exact sums over threads
+// and ranks. `kernel` picks batched or one-at-a-time evaluation of the dry pairs and of every wall
+// contact (walls are never cohesive, so every scene can batch them); both give the same bits.
+void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel = PairKernel::automatic);
 // The contact counts made by this force evaluation become the ones the next reads.
 void finish_contact_counts(System& sys);
 // Adds the water the bridges took and returned in this evaluation to the owned grains.

@@ -7,10 +7,10 @@
 
 namespace sable {
 
-enum class Phase { integrate, guard, neighbor, exchange, pair_forces, wall_forces, measure, output, count };
+enum class Phase { integrate, guard, neighbor, exchange, contact_forces, measure, output, count };
 
 inline constexpr std::array<std::string_view, static_cast<int>(Phase::count)> kPhaseNames = {
-    "integrate", "guard", "neighbor", "exchange", "pair_forces", "wall_forces", "measure", "output"};
+    "integrate", "guard", "neighbor", "exchange", "contact_forces", "measure", "output"};
 
 class PhaseTimer {
  public:
