@@ -28,7 +28,7 @@ Simulation::Simulation(System sys, double skin, Distribution d, ParallelSettings
 
 void Simulation::forces() {
   auto t = timer_.time(Phase::contact_forces);
-  compute_contact_forces(sys_, nb_);  // zeroes the resultants, adds gravity, walls, then pairs
+  compute_contact_forces(sys_, nb_);  // zeroes the resultants, adds gravity, then pairs and walls
   finish_contact_counts(sys_);
   apply_water_change(sys_);
 }

@@ -41,7 +41,7 @@ class DryPairBatch {
   // The caller flushes before anyone reads the grains (the traversal's color_done).
 
   // List entry k = (i, j). Inlined into the traversal's block loop whatever the caller's inline
-  // budget (a worker that also runs wall contacts made GCC call it: the pair phase 10 % slower).
+  // budget (a worker that also runs wall contacts made GCC call it: the pair phase ~15 % slower).
   [[gnu::always_inline]] void offer(std::uint32_t i, std::uint32_t j, std::uint32_t k) {
     const Vec3 d = p_.position[i] - p_.position[j];
     const double dist2 = norm2(d);

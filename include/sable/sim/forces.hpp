@@ -1,7 +1,7 @@
-// The force phase: zero the resultants, add gravity, grain–wall contacts per grain and grain–grain
-// contacts over colored cells. Every contribution to a grain is added in an order that depends
-// only on the state, and wall resultants are exact sums over threads and ranks: results are bit-identical for any thread
-// and rank count.
+// The force phase: zero the resultants, add gravity, then over colored blocks of cells each block's
+// grain–grain contacts and its grains' wall contacts. Every contribution to a grain is added in an
+// order that depends only on the state, and wall resultants are exact sums over threads and ranks:
+// results are bit-identical for any thread and rank count.
 #pragma once
 
 #include "sable/sim/neighbor_search.hpp"
@@ -25,9 +25,10 @@ inline constexpr bool kBatchContacts = false;
 #endif
 
 // The force evaluation in one traversal of the pair list's colored blocks: each thread first zeroes
-// the grains of its share, adds gravity and their wall contacts (in its parallel region, on the
-// grains it then works on), then the grain pairs; the walls' resultants are exact sums over threads
-// and ranks. `kernel` picks batched or one-at-a-time evaluation of the dry pairs and of every wall
+// the grains of its share and adds gravity (in the traversal's parallel region, on the grains it
+// then works on), then runs its blocks: a block's pairs, then the wall contacts of its grains while
+// they are in the cache. A grain's contributions come in the order (color, block, pairs, walls);
+// the walls' resultants are exact sums over threads and ranks. `kernel` picks batched or one-at-a-time evaluation of the dry pairs and of every wall
 // contact (walls are never cohesive, so every scene can batch them); both give the same bits.
 void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel = PairKernel::automatic);
 // The contact counts made by this force evaluation become the ones the next reads.
