@@ -85,9 +85,9 @@ inline double tangential_mobility(const ParticleStore& p, std::uint32_t i) {
 // contact count and deepest overlap when touching, the force f on i (−f on j), the torque −R t on
 // each with t = n × F_t, and the works over a step of the normal dashpot and of the tangential
 // force (their powers times dt/2), half to each grain.
-[[gnu::always_inline]] inline void add_pair_to_grains(ParticleStore& p, std::uint32_t i, std::uint32_t j, bool touching, double overlap,
-                               const Vec3& f, const Vec3& t, double damping_power, double tangential_power,
-                               double half_dt) {
+[[gnu::always_inline]] inline void add_pair_to_grains(ParticleStore& p, std::uint32_t i, std::uint32_t j, bool touching,
+                                                      double overlap, const Vec3& f, const Vec3& t, double damping_power,
+                                                      double tangential_power, double half_dt) {
   if (touching) {
     ++p.contact_count_next[i];
     ++p.contact_count_next[j];
