@@ -157,18 +157,4 @@ void for_each_block_colored(const CellBinning& bins, const TraversalPlan& plan, 
   }
 }
 
-// body(i, j, k) is called for every entry k = (i, j) of the list, after before(first, last) as above.
-template <class Body, class Before>
-void for_each_pair_colored(const CellBinning& bins, const PairList& list, const TraversalPlan& plan, Body&& body,
-                           Before&& before) {
-  struct PairWorker {
-    const CellBinning& bins;
-    const PairList& list;
-    Body& body;
-    void block(const CellBinning::Block& b) { for_each_pair_in_block(bins, list, b, body); }
-    void color_done() {}
-  };
-  for_each_block_colored(bins, plan, [&] { return PairWorker{bins, list, body}; }, before);
-}
-
 }  // namespace sable

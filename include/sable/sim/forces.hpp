@@ -28,8 +28,9 @@ inline constexpr bool kBatchContacts = false;
 // the grains of its share and adds gravity (in the traversal's parallel region, on the grains it
 // then works on), then runs its blocks: a block's pairs, then the wall contacts of its grains while
 // they are in the cache. A grain's contributions come in the order (color, block, pairs, walls);
-// the walls' resultants are exact sums over threads and ranks. `kernel` picks batched or one-at-a-time evaluation of the dry pairs and of every wall
-// contact (walls are never cohesive, so every scene can batch them); both give the same bits.
+// the walls' resultants are exact sums over threads and ranks. `kernel` picks batched or
+// one-at-a-time evaluation of the dry pairs and of every wall contact (walls are never cohesive,
+// so every scene can batch them); both give the same bits.
 void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel = PairKernel::automatic);
 // The contact counts made by this force evaluation become the ones the next reads.
 void finish_contact_counts(System& sys);
