@@ -93,6 +93,7 @@ struct PackingSpec {
   double stiffness = 1e6;  // N/m, linear law (seed Table 1)
   double dt = 1e-6;        // s
   int tiles_x = 1, tiles_y = 1;  // the settled box repeated side by side
+  int settle_substeps = 1;  // the pour and settle run at dt / settle_substeps (as many more steps)
 };
 
 // The packing repeated tx × ty times along x and y (seams where the tiles meet).
@@ -119,7 +120,8 @@ std::vector<PlacedSphere> settled_packing(const PackingSpec& spec, const std::st
   const auto t0 = std::chrono::steady_clock::now();
   auto loose = generate_spheres(BoxRegion{{0, 0, 0}, {spec.side, spec.side, spec.pour_height}}, spec.sizes, spec.count,
                                 1, 4000, "bench");
-  System sys = make_system("linear", loose, spec.side, spec.side, spec.pour_height, spec.stiffness, spec.dt);
+  const int sub = spec.settle_substeps;
+  System sys = make_system("linear", loose, spec.side, spec.side, spec.pour_height, spec.stiffness, spec.dt / sub);
   sys.law_names.tangential = "regularized";
   sys.rebind_laws();
   sys.gravity = {0, 0, -spec.pour_gravity};
@@ -127,14 +129,14 @@ std::vector<PlacedSphere> settled_packing(const PackingSpec& spec, const std::st
   sim.setup();
   // Pour under the strong gravity, then bring gravity down to 1 g slowly, so that the bed lets its
   // elastic energy go without launching grains, then settle at 1 g.
-  for (int s = 0; s < spec.pour_steps; ++s) sim.step();
-  const int ramp = spec.settle_steps;
+  for (int s = 0; s < spec.pour_steps * sub; ++s) sim.step();
+  const int ramp = spec.settle_steps * sub;
   for (int s = 0; s < ramp; ++s) {
     const double g = spec.pour_gravity + (9.81 - spec.pour_gravity) * (s + 1) / ramp;
     sim.system().gravity = {0, 0, -g};
     sim.step();
   }
-  for (int s = 0; s < spec.settle_steps; ++s) sim.step();
+  for (int s = 0; s < ramp; ++s) sim.step();
   const auto m = measure(sim.system(), sim.neighbors());
   std::fprintf(stderr, "[bench] settled in %.0f s: kinetic energy %.3g J, coordination %.2f\n",
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), m.energy.kinetic(),
@@ -242,10 +244,7 @@ Result time_case(const std::string& normal, const std::vector<PlacedSphere>& gra
           range.write_span(), rebuild_secs * secs_per_step_inverse(secs, steps)};
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  sable::MpiSession mpi(&argc, &argv);
+int run(int argc, char** argv) {
   std::int64_t large = 100000;
   int steps = 2000;
   std::vector<int> threads = {1, 2};
@@ -289,9 +288,12 @@ int main(int argc, char** argv) {
   const std::vector<PackingSpec> specs = {
       {"beads", 3600, {2.9e-3, 3.1e-3}, 0.060, 0.075, 9.81 * 20, 60000, 30000},
       {"poly" + std::to_string(large), large, {2.0e-3, 4.0e-3}, poly_side, 0.14, 9.81 * 100, 30000, 15000},
-      // Softer springs (k_n = 2e4 N/m) keep dt = 1e-6 s stable for the 0.4 mm grains (m = 8.5e-8 kg).
+      // Softer springs (k_n = 2e4 N/m) keep dt = 1e-6 s stable for the 0.4 mm grains (m = 8.5e-8 kg)
+      // of the settled bed. The pour at 100 g, half a millimetre of overlap under a falling 4 mm
+      // grain, launches small grains at 20 m/s, past the guard's 0.1 R a step at 1e-6 s (session 12,
+      // with either friction law): it runs at half the step.
       {"wide", 25000, {0.4e-3, 4.0e-3, SizeDistribution::Weighting::mass}, 0.040, 0.060, 9.81 * 100, 15000, 10000,
-       2e4, 1e-6, wide_x, wide_y}};
+       2e4, 1e-6, wide_x, wide_y, 2}};
   std::printf("%-12s %-7s %8s %7s %16s %10s %12s\n", "case", "law", "grains", "threads", "particle-steps/s",
               "contacts/g", "bytes/grain");
   for (const auto& spec : specs) {
@@ -316,4 +318,16 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  sable::MpiSession mpi(&argc, &argv);
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // a diverged settle or timed run: say so, no core dump
+    std::fprintf(stderr, "bench: %s\n", e.what());
+    return 1;
+  }
 }
