@@ -73,11 +73,8 @@ struct WallsOneAtATime {
 
 template <class Law>
 struct WallsBatched {
-  PairList& list;
   WallBatch<Law> batch;
-  void grain(std::uint32_t i) {
-    for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) batch.offer(i, k);
-  }
+  void grain(std::uint32_t i) { batch.offer_grain(i); }
   void flush() { batch.flush(); }
 };
 
@@ -154,7 +151,7 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
       if (batched) {
         traverse_contacts(nb, pairs, wall_list, make_pairs, [&] {
           WallReactions& r = thread_reactions();
-          return WallsBatched<Law>{wall_list, WallBatch<Law>(law, p, wall_list, sys.walls, r.force, r.torque)};
+          return WallsBatched<Law>{WallBatch<Law>(law, p, wall_list, sys.walls, r.force, r.torque)};
         }, clear);
       } else {
         traverse_contacts(nb, pairs, wall_list, make_pairs,

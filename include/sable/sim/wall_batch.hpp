@@ -45,6 +45,16 @@ class WallBatch {
   WallBatch& operator=(const WallBatch&) = delete;
   // The caller flushes before anyone reads the grains or the sums.
 
+  // Grain i's wall list entries, in list order.
+  void offer_grain(std::uint32_t i) {
+    for (std::uint32_t k = list_.row_start[i]; k < list_.row_start[i + 1]; ++k) offer(i, k);
+  }
+
+  void flush() { lanes_.flush(law_, [this] { apply(); }); }
+
+ private:
+  using Lanes = ContactLanes<Law, GrainWallInputs<Law>>;
+
   // Wall list entry k of grain i.
   void offer(std::uint32_t i, std::uint32_t k) {
     const std::uint32_t wi = list_.partner[k];
@@ -75,11 +85,6 @@ class WallBatch {
     lanes_.load_state(l, list_.state(k));
     if (++lanes_.n == Lanes::capacity) flush();
   }
-
-  void flush() { lanes_.flush(law_, [this] { apply(); }); }
-
- private:
-  using Lanes = ContactLanes<Law, GrainWallInputs<Law>>;
 
   void apply() {
     const Lanes& r = lanes_;
