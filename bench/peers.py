@@ -60,8 +60,11 @@ def packing(build, case="beads"):
     path = os.path.join(ROOT, "build", "bench-cache", f"{case}_settled.csv")
     if not os.path.exists(path):
         print(f"[peers] settling the {case} packing once (sable_bench_throughput)", file=sys.stderr)
-        subprocess.run([os.path.join(build, "bench", "sable_bench_throughput"), "--cases", case, "--threads", "1",
-                        "--steps", "20", "--cache", os.path.dirname(path)], check=True, cwd=ROOT)
+        done = subprocess.run([os.path.join(build, "bench", "sable_bench_throughput"), "--cases", case, "--threads",
+                               "1", "--steps", "20", "--cache", os.path.dirname(path)], cwd=ROOT)
+        if done.returncode != 0 or not os.path.exists(path):
+            sys.exit(f"[peers] settling the {case} packing failed (sable_bench_throughput exit {done.returncode}, "
+                     "its message above); nothing was timed")
     return [tuple(map(float, l.split())) for l in open(path) if l.strip()]
 
 
