@@ -130,13 +130,13 @@ std::vector<PlacedSphere> settled_packing(const PackingSpec& spec, const std::st
   // Pour under the strong gravity, then bring gravity down to 1 g slowly, so that the bed lets its
   // elastic energy go without launching grains, then settle at 1 g.
   for (int s = 0; s < spec.pour_steps * sub; ++s) sim.step();
-  const int ramp = spec.settle_steps * sub;
-  for (int s = 0; s < ramp; ++s) {
-    const double g = spec.pour_gravity + (9.81 - spec.pour_gravity) * (s + 1) / ramp;
+  const int settle = spec.settle_steps * sub;  // the ramp's steps, then as many at 1 g
+  for (int s = 0; s < settle; ++s) {
+    const double g = spec.pour_gravity + (9.81 - spec.pour_gravity) * (s + 1) / settle;
     sim.system().gravity = {0, 0, -g};
     sim.step();
   }
-  for (int s = 0; s < ramp; ++s) sim.step();
+  for (int s = 0; s < settle; ++s) sim.step();
   const auto m = measure(sim.system(), sim.neighbors());
   std::fprintf(stderr, "[bench] settled in %.0f s: kinetic energy %.3g J, coordination %.2f\n",
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), m.energy.kinetic(),

@@ -59,7 +59,7 @@ struct PairsOneAtATime {
   void flush() {}
 };
 
-// A grain's wall contacts, one at a time or into a batch (sim/wall_batch.hpp).
+// A grain's wall contacts one at a time; WallBatch (sim/wall_batch.hpp) is the batched twin.
 template <class Law>
 struct WallsOneAtATime {
   const Law& law;
@@ -67,15 +67,8 @@ struct WallsOneAtATime {
   PairList& list;
   const std::vector<Wall>& walls;
   WallReactions& reactions;
-  void grain(std::uint32_t i) { wall_contacts_of_grain(law, p, list, walls, i, reactions); }
+  void offer_grain(std::uint32_t i) { wall_contacts_of_grain(law, p, list, walls, i, reactions); }
   void flush() {}
-};
-
-template <class Law>
-struct WallsBatched {
-  WallBatch<Law> batch;
-  void grain(std::uint32_t i) { batch.offer_grain(i); }
-  void flush() { batch.flush(); }
 };
 
 // What a thread does with each block it runs: the block's pair entries, then the wall contacts of
@@ -96,7 +89,7 @@ struct ContactWorker {
     for_each_wall_row_in_block(bins, wall_list, b, [this, &flushed](std::uint32_t i) {
       if (!flushed) pairs.flush();
       flushed = true;
-      walls.grain(i);
+      walls.offer_grain(i);
     });
   }
   void color_done() {
@@ -151,7 +144,7 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
       if (batched) {
         traverse_contacts(nb, pairs, wall_list, make_pairs, [&] {
           WallReactions& r = thread_reactions();
-          return WallsBatched<Law>{WallBatch<Law>(law, p, wall_list, sys.walls, r.force, r.torque)};
+          return WallBatch<Law>(law, p, wall_list, sys.walls, r.force, r.torque);
         }, clear);
       } else {
         traverse_contacts(nb, pairs, wall_list, make_pairs,
