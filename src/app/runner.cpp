@@ -38,6 +38,9 @@ void apply_stage(const Scene& scene, std::size_t k, Simulation& sim) {
 
 namespace {
 
+// Steps between two progress lines (each measures the state).
+constexpr std::int64_t kProgressEvery = 200;
+
 std::vector<Column> series_columns(const System& sys) {
   std::vector<Column> c = {
       {"step", "-"}, {"time", "s"}, {"stage", "-"},
@@ -148,23 +151,34 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
     // not the setup or the snapshot closing a stage.
     const auto loop_start = std::chrono::steady_clock::now();
     const PhaseTimer phases_before = sim.timer();
-    for (std::int64_t s = first_step; s < stage_steps[k]; ++s) {
+    const bool checks = st.stop.kinetic_energy_below || st.stop.max_speed_below;
+    for (std::int64_t next = first_step; next < stage_steps[k];) {
+      // The steps up to the next one after which something looks at the state run in one call
+      // (Simulation::advance: one pass over the grains fewer per step).
+      const std::int64_t at = sys.step;
+      std::int64_t run = std::min<std::int64_t>(stage_steps[k] - next, kProgressEvery - at % kProgressEvery);
+      if (opt.write_outputs) run = std::min(run, scene.output.series_every - at % scene.output.series_every);
+      if (checks) run = std::min(run, st.stop.check_every - next % st.stop.check_every);
+      if (opt.write_outputs && scene.output.snapshot_every > 0)
+        run = std::min(run, scene.output.snapshot_every - at % scene.output.snapshot_every);
       try {
-        sim.step();
+        run = sim.advance(run);
       } catch (const StepFailure& e) {
         // Every rank is here: keep the failed state for a look (ParaView, h5py) and say where it is.
         if (!opt.write_outputs) throw;
         const std::string path = diagnostic_path(summary.out_dir, sys.step);
         sim.sync_ghosts();
         write_snapshot(path, sys, sim.neighbors(), scene.text,
-                       RunPosition{static_cast<std::int64_t>(k), s, sim.stage_start()}, e.what());
+                       RunPosition{static_cast<std::int64_t>(k), next + (sys.step - at), sim.stage_start()}, e.what());
         throw StepFailure(std::string(e.what()) + "\ndiagnostic snapshot of the failed step: " + path);
       }
-      ++done;
+      done += run;
+      next += run;
+      const std::int64_t s = next - 1;  // the step just done, in the stage
       for (; warned < sim.warnings().size(); ++warned) warn(sim.warnings()[warned]);
       const bool series_due = opt.write_outputs && sys.step % scene.output.series_every == 0;
-      const bool check_due = (st.stop.kinetic_energy_below || st.stop.max_speed_below) && (s + 1) % st.stop.check_every == 0;
-      const bool progress_due = sys.step % 200 == 0;
+      const bool check_due = checks && (s + 1) % st.stop.check_every == 0;
+      const bool progress_due = sys.step % kProgressEvery == 0;
       // A snapshot at the last step of a stage is the start of the next one.
       const RunPosition here = s + 1 < stage_steps[k] ? RunPosition{static_cast<std::int64_t>(k), s + 1, sim.stage_start()}
                                                       : RunPosition{static_cast<std::int64_t>(k + 1), 0, sys.time};

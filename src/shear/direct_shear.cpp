@@ -62,9 +62,11 @@ enum class Rest {
 // Unwinds a direct shear run that was asked to stop (a signal) from wherever it is stepping.
 struct StopRequested {};
 
-void advance(Simulation& sim) {
-  sim.step();
+// Runs `count` steps at once (Simulation::advance); unwinds if a stop was asked for.
+std::int64_t run_steps(Simulation& sim, std::int64_t count) {
+  const std::int64_t done = sim.advance(count);
   if (sim.stop_requested()) throw StopRequested{};
+  return done;
 }
 
 // A step failed (StepFailure, on every rank): a diagnostic snapshot of the state, and the report
@@ -95,9 +97,7 @@ std::int64_t settle(Simulation& sim, const DirectShearScene& ds, const std::stri
   Progress progress(progress_bar && sys.comm.root());
   std::int64_t s = 0;
   while (true) {
-    advance(sim);
-    ++s;
-    if (s % q.check_every != 0) continue;
+    s += run_steps(sim, q.check_every - s % q.check_every);
     sim.sync_ghosts();
     const Measurement m = measure(sys, sim.neighbors());
     const BoxReadings b = read_box(sys, ds.box);
@@ -151,7 +151,7 @@ std::int64_t restore_friction(Simulation& sim, const DirectShearScene& ds, doubl
     const double mu = mu_from + (mu_to - mu_from) * k / stages;
     sys.pair_properties = k == stages ? ds.scene.base_interactions : with_grain_friction(ds, mu);
     sys.rebind_laws();
-    for (std::int64_t s = 0; s < per_stage; ++s) advance(sim);
+    run_steps(sim, per_stage);
     char fig[96];
     std::snprintf(fig, sizeof fig, "friction %.4f c=%.4f", mu, solid_fraction(sys, ds.box));
     if (sys.comm.root()) progress.update(static_cast<double>(k) / stages, label, fig);
@@ -489,9 +489,13 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   const std::int64_t every = ds.scene.output.series_every;
   const auto loop_start = std::chrono::steady_clock::now();
   const PhaseTimer phases_before = sim.timer();
-  for (std::int64_t k = 1; k <= n_steps; ++k) {
+  for (std::int64_t k = 0; k < n_steps;) {  // k: the steps done
+    // The steps up to the next row or snapshot in one call (Simulation::advance).
+    std::int64_t run = std::min(n_steps - k, every - k % every);
+    if (opt.write_outputs && ds.scene.output.snapshot_every > 0)
+      run = std::min(run, ds.scene.output.snapshot_every - k % ds.scene.output.snapshot_every);
     try {
-      sim.step();
+      k += sim.advance(run);
     } catch (const StepFailure& e) {
       fail_with_diagnostic(e, sim, ds, here);
     }

@@ -13,16 +13,6 @@ void kick_grain(ParticleStore& p, long i, double h) {
   p.angular_velocity[i] += (h * p.inv_inertia[i]) * p.torque[i];
 }
 
-void kick_walls(System& sys, double h) {
-  for (auto& w : sys.walls) {
-    if (const auto* lc = std::get_if<LoadControl>(&w.motion)) {
-      // Along the axis only: external load + the grains' push − damping.
-      const double along = lc->force + dot(w.force, lc->axis) - lc->damping * dot(w.velocity, lc->axis);
-      w.velocity = (dot(w.velocity, lc->axis) + h * along / lc->mass) * lc->axis;
-    }
-  }
-}
-
 void drift_walls(System& sys, double dt, double stage_time) {
   for (auto& w : sys.walls) {
     if (const auto* prof = std::get_if<VelocityProfile>(&w.motion)) w.velocity = prof->at(stage_time + 0.5 * dt);
@@ -33,7 +23,52 @@ void drift_walls(System& sys, double dt, double stage_time) {
   }
 }
 
+// The pass of kick_drift; with Pending, each grain first gets the half kick `pending` that the
+// previous step left to it (Simulation::advance).
+template <bool Pending>
+DriftPass kick_drift_grains(ParticleStore& p, double pending, double h, double dt, double travel2) {
+  const long n = static_cast<long>(p.owned());
+  double drift2 = 0.0;
+  std::int64_t first_fault = GrainScan::kNone;
+  double deepest = 0.0;
+  // One pass: the same operations as kick then drift, each velocity read once.
+#pragma omp parallel for schedule(static) reduction(max : drift2, deepest) reduction(min : first_fault) \
+    if (n >= static_cast<long>(kParallelParticles))
+  for (long i = 0; i < n; ++i) {
+    // kick_grain's operations on values held in registers: storing the velocity between the two
+    // kicks and loading it again made the pass 1.7× slower (the loads wait for the stores).
+    const Vec3 f = p.force[i], t = p.torque[i];
+    const double im = p.inv_mass[i], ii = p.inv_inertia[i];
+    Vec3 v = p.velocity[i], w = p.angular_velocity[i];
+    if constexpr (Pending) {
+      v += (pending * im) * f;
+      w += (pending * ii) * t;
+    }
+    v += (h * im) * f;
+    w += (h * ii) * t;
+    p.velocity[i] = v;
+    p.angular_velocity[i] = w;
+    p.position[i] += dt * v;
+    drift2 = std::max(drift2, norm2(p.position[i] - p.position_at_build[i]));
+    GrainScan g;
+    g.look(p, static_cast<std::size_t>(i), travel2);
+    first_fault = std::min(first_fault, g.first_fault);
+    deepest = std::max(deepest, g.deepest_overlap);
+  }
+  return {drift2, GrainScan{first_fault, deepest}};
+}
+
 }  // namespace
+
+void kick_walls(System& sys, double h) {
+  for (auto& w : sys.walls) {
+    if (const auto* lc = std::get_if<LoadControl>(&w.motion)) {
+      // Along the axis only: external load + the grains' push − damping.
+      const double along = lc->force + dot(w.force, lc->axis) - lc->damping * dot(w.velocity, lc->axis);
+      w.velocity = (dot(w.velocity, lc->axis) + h * along / lc->mass) * lc->axis;
+    }
+  }
+}
 
 void kick(System& sys, double h) {
   auto& p = sys.particles;
@@ -43,27 +78,12 @@ void kick(System& sys, double h) {
   kick_walls(sys, h);
 }
 
-DriftPass kick_drift(System& sys, double h, double dt, double stage_time, double travel2) {
-  auto& p = sys.particles;
-  const long n = static_cast<long>(p.owned());
-  double drift2 = 0.0;
-  std::int64_t first_fault = GrainScan::kNone;
-  double deepest = 0.0;
-  // One pass: the same operations as kick then drift, each velocity read once.
-#pragma omp parallel for schedule(static) reduction(max : drift2, deepest) reduction(min : first_fault) \
-    if (n >= static_cast<long>(kParallelParticles))
-  for (long i = 0; i < n; ++i) {
-    kick_grain(p, i, h);
-    p.position[i] += dt * p.velocity[i];
-    drift2 = std::max(drift2, norm2(p.position[i] - p.position_at_build[i]));
-    GrainScan g;
-    g.look(p, static_cast<std::size_t>(i), travel2);
-    first_fault = std::min(first_fault, g.first_fault);
-    deepest = std::max(deepest, g.deepest_overlap);
-  }
+DriftPass kick_drift(System& sys, double pending, double h, double dt, double stage_time, double travel2) {
+  const DriftPass pass = pending != 0.0 ? kick_drift_grains<true>(sys.particles, pending, h, dt, travel2)
+                                        : kick_drift_grains<false>(sys.particles, 0.0, h, dt, travel2);
   kick_walls(sys, h);
   drift_walls(sys, dt, stage_time);
-  return {drift2, GrainScan{first_fault, deepest}};
+  return pass;
 }
 
 }  // namespace sable

@@ -87,12 +87,38 @@ void Simulation::sync_ghosts() {
   ghosts_synced_ = true;
 }
 
-void Simulation::step() {
+void Simulation::step() { advance(1); }
+
+std::int64_t Simulation::advance(std::int64_t count) {
+  // The grains' half kick that the step just done left to the next one's first pass (0: none).
+  // Only this loop knows of it: every step it runs ends as step() does, but the last half kick of
+  // one step and the first of the next use the same forces, so one pass does both with the same
+  // operations (integrator.hpp, kick_drift), instead of two streams through the grains.
+  double pending = 0.0;
+  std::int64_t done = 0;
+  while (done < count) {
+    const bool last = done + 1 == count;
+    step_once(pending);
+    ++done;
+    pending = 0.0;
+    const double h = 0.5 * sys_.dt;
+    auto t = timer_.time(Phase::integrate);
+    if (last || stop_requested_) {
+      kick(sys_, h);
+      break;
+    }
+    kick_walls(sys_, h);
+    pending = h;
+  }
+  return done;
+}
+
+void Simulation::step_once(double pending) {
   const double dt = sys_.dt;
   DriftPass drift;
   {
     auto t = timer_.time(Phase::integrate);
-    drift = kick_drift(sys_, 0.5 * dt, dt, stage_time(), GrainScan::travel2(sys_.guard, dt));
+    drift = kick_drift(sys_, pending, 0.5 * dt, dt, stage_time(), GrainScan::travel2(sys_.guard, dt));
   }
   enum : unsigned { kRebuildDue = 1, kFault = 2, kStop = 4, kDeepOverlap = 8 };
   unsigned flags = 0;
@@ -131,7 +157,6 @@ void Simulation::step() {
   {
     auto t = timer_.time(Phase::integrate);
     wall_work_after_forces(sys_, dt);
-    kick(sys_, 0.5 * dt);
   }
   sys_.time += dt;
   ++sys_.step;

@@ -9,10 +9,13 @@
 
 #include "sable/scene/particle_generation.hpp"
 #include "sable/sim/measure.hpp"
+#include "support/same_bits.hpp"
 #include "support/test_system.hpp"
 
 namespace sable {
 namespace {
+
+using test::same_bits;
 
 struct State {
   std::vector<std::int64_t> id;
@@ -68,11 +71,6 @@ State run(int threads, const std::string& normal, const std::string& tangential,
   for (const auto& w : sim.system().walls) st.wall_force.push_back(w.force);
   st.energy_balance = measure(sim.system(), sim.neighbors()).energy.balance();
   return st;
-}
-
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 struct Combo {

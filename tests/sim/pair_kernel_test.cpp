@@ -13,10 +13,13 @@
 #include <vector>
 
 #include "sable/sim/forces.hpp"
+#include "support/same_bits.hpp"
 #include "support/test_system.hpp"
 
 namespace sable {
 namespace {
+
+using test::same_bits;
 
 struct Case {
   const char* normal;
@@ -75,11 +78,6 @@ Evaluation evaluate(const Simulation& sim, PairKernel kernel) {
     e.wall_torque.push_back(w.torque);
   }
   return e;
-}
-
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 class ContactKernels : public ::testing::TestWithParam<Case> {};

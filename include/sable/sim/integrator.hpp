@@ -16,10 +16,15 @@ struct DriftPass {
 
 // v += h F/m and ω += h T/I for every owned grain; walls under load control likewise.
 void kick(System& sys, double h);
+// The same for the walls under load control only (the grains' half kick left to the next pass).
+void kick_walls(System& sys, double h);
 // kick(h), then x += dt v for grains, in one pass over them; walls follow their prescribed velocity
 // (at mid-step) or their own velocity. The same pass measures what the rebuild check and the
-// guard read (travel2: GrainScan::travel2), instead of two more passes over the grains.
-DriftPass kick_drift(System& sys, double h, double dt, double stage_time, double travel2);
+// guard read (travel2: GrainScan::travel2), instead of two more passes over the grains. A
+// non-zero `pending` is the grains' half kick that the previous step left undone: each grain gets
+// it first, with the same forces, so the two passes kick(pending) and kick_drift(h) become one
+// with the same bits.
+DriftPass kick_drift(System& sys, double pending, double h, double dt, double stage_time, double travel2);
 // The second half of the walls' work over the step, with the forces of the new positions.
 void wall_work_after_forces(System& sys, double dt);
 

@@ -2,11 +2,13 @@
 //   kick(dt/2) and drift(dt), one pass that also runs the guard's per-grain checks → guard (one
 //   reduction: rebuild due? a fault? a stop asked for?)
 //   → [rebuild if due: containment check, migrate, ghosts, lists | else: ghost update]
-//   → forces (gravity, pairs, walls, water) → kick(dt/2)
+//   → forces (gravity, pairs, walls, water) → kick(dt/2), which advance() leaves to the next
+//   step's first pass when nobody looks at the grains in between
 // On several ranks (System::comm) each rank steps its own particles; the halo keeps the ghosts.
 #pragma once
 
 #include <csignal>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -36,6 +38,10 @@ class Simulation {
   // One step; throws StepFailure on every rank (state left as after the drift) if the guard finds
   // a fault (sim/step_guard.hpp).
   void step();
+  // Up to `count` steps, as many step() calls give them (the same bits), for a caller that looks
+  // at nothing between them: the last half kick of each step is done by the next one's first pass
+  // over the grains. Stops early after a step that saw the stop flag; returns the steps done.
+  std::int64_t advance(std::int64_t count);
   // A flag (set by a signal handler) asking the run to stop; read every step and agreed over the
   // ranks, so that all stop after the same step.
   void watch_stop(const volatile std::sig_atomic_t* flag) { stop_flag_ = flag; }
@@ -70,6 +76,9 @@ class Simulation {
   void resume(HistoryArchives history);
 
  private:
+  // A step whose first pass also gives the grains the half kick `pending` (0: none) that the
+  // previous one left; it ends after the forces, before its own last half kick.
+  void step_once(double pending);
   void forces();
   void rebuild(HistoryArchives history, bool at_build_positions = false);
 

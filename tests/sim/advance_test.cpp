@@ -1,0 +1,114 @@
+// Simulation::advance(n) runs n steps with each step's last half kick folded into the next step's
+// first pass over the grains: the state after it must have the bits of n calls to step(), for any
+// thread count, with a load-controlled lid (kicked by the walls' own pass) and a moving floor.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <csignal>
+#include <cstring>
+#include <vector>
+
+#include "support/same_bits.hpp"
+#include "support/test_system.hpp"
+
+namespace sable {
+namespace {
+
+using test::same_bits;
+
+// 2548 grains (the per-grain loops are threaded) on a cubic lattice, each overlapping its
+// neighbours by 2 µm and moving at up to 0.03 m/s, on a floor that slides along x, under a lid
+// that falls onto them and presses with 2 N (load control).
+Simulation make_simulation() {
+  constexpr int kSide = 14, kLayers = 13;
+  constexpr double R = 1e-3, spacing = 2 * R - 2e-6, L = kSide * spacing;
+  test::SystemBuilder b({test::glass()}, "hertz", "spring", "none");
+  b.all_pairs([](PairProperties& p) { p.friction = 0.3; });
+  int k = 0;
+  for (int z = 0; z < kLayers; ++z)
+    for (int y = 0; y < kSide; ++y)
+      for (int x = 0; x < kSide; ++x, ++k) {
+        const double u = 0.03 * ((k * 37) % 11 - 5) / 5.0, w = 0.03 * ((k * 53) % 7 - 3) / 3.0;  // ±0.03 m/s
+        b.grain(0, R, {(x + 0.5) * spacing, (y + 0.5) * spacing, (z + 0.5) * spacing}, {u, w, -u}, {0.0, 1000.0 * w, 0.0});
+      }
+  b.cube_walls(L, 0);
+  System sys = b.build();
+  sys.gravity = {0, 0, -9.81};
+  sys.dt = 2e-7;
+  for (auto& w : sys.walls) {
+    if (w.name == "z0") w.motion = VelocityProfile::constant({0.02, 0, 0});
+    if (w.name == "z1") w.motion = LoadControl{{0, 0, -1}, 2.0, 1e-3, 0.05};
+  }
+  Simulation sim(std::move(sys), 2e-5);  // a thin skin: rebuilds inside the runs
+  sim.setup();
+  return sim;
+}
+
+struct State {
+  std::vector<Vec3> x, v, w, f;
+  std::vector<double> history;
+  std::vector<Vec3> wall_velocity, wall_displacement, wall_force;
+  double time = 0.0;
+};
+
+State state_of(const Simulation& sim) {
+  const auto& s = sim.system();
+  State st{s.particles.position, s.particles.velocity, s.particles.angular_velocity, s.particles.force,
+           sim.neighbors().pairs().history, {}, {}, {}, s.time};
+  for (const auto& w : s.walls) {
+    st.wall_velocity.push_back(w.velocity);
+    st.wall_displacement.push_back(w.displacement);
+    st.wall_force.push_back(w.force);
+  }
+  return st;
+}
+
+void expect_same_bits(const State& a, const State& b) {
+  EXPECT_TRUE(same_bits(a.x, b.x));
+  EXPECT_TRUE(same_bits(a.v, b.v));
+  EXPECT_TRUE(same_bits(a.w, b.w));
+  EXPECT_TRUE(same_bits(a.f, b.f));
+  EXPECT_TRUE(same_bits(a.history, b.history));
+  EXPECT_TRUE(same_bits(a.wall_velocity, b.wall_velocity));
+  EXPECT_TRUE(same_bits(a.wall_displacement, b.wall_displacement));
+  EXPECT_TRUE(same_bits(a.wall_force, b.wall_force));
+  EXPECT_EQ(std::memcmp(&a.time, &b.time, sizeof(double)), 0);
+}
+
+class Advance : public ::testing::TestWithParam<int> {};
+
+TEST_P(Advance, StepsRunInOneCallHaveTheBitsOfOneStepAtATime) {
+  omp_set_num_threads(GetParam());
+  constexpr int kSteps = 3000;
+  Simulation one = make_simulation();
+  for (int s = 0; s < kSteps; ++s) one.step();
+  Simulation many = make_simulation();
+  ASSERT_EQ(many.system().particles.owned(), 2548u);
+  // Unequal runs, as an output schedule gives them.
+  for (const int n : {1, 2, 1997, 1000}) EXPECT_EQ(many.advance(n), n);
+  EXPECT_GE(many.neighbors().rebuild_count(), 2);
+  long touching = 0;
+  for (const auto c : many.system().particles.contact_count) touching += c;
+  EXPECT_GT(touching, 500);  // hundreds of contacts act at the end
+  EXPECT_GT(std::abs(many.system().walls.back().velocity.z), 0.0);  // the lid moves
+  expect_same_bits(state_of(one), state_of(many));
+}
+
+TEST_P(Advance, StopsAfterTheStepThatSawTheStopFlagWithTheStateOfThatStep) {
+  omp_set_num_threads(GetParam());
+  Simulation one = make_simulation();
+  for (int s = 0; s < 11; ++s) one.step();
+  Simulation many = make_simulation();
+  EXPECT_EQ(many.advance(10), 10);
+  volatile std::sig_atomic_t stop = 1;
+  many.watch_stop(&stop);
+  EXPECT_EQ(many.advance(1000), 1);
+  EXPECT_TRUE(many.stop_requested());
+  expect_same_bits(state_of(one), state_of(many));
+}
+
+INSTANTIATE_TEST_SUITE_P(Threads, Advance, ::testing::Values(1, 2),
+                         [](const auto& info) { return std::to_string(info.param) + "_threads"; });
+
+}  // namespace
+}  // namespace sable
