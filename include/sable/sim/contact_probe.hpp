@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "sable/sim/neighbor_search.hpp"
@@ -23,11 +24,19 @@ struct ContactView {
   double tangential_elastic_energy = 0.0;  // J
 };
 
-// Calls f(const ContactView&) for every grain–grain and grain–wall contact that acts, serially,
-// in storage order. On several ranks each rank visits the contacts it counts (a pair on two ranks
-// is visited by the owner of its grain of smaller id), so that sums over ranks count each once.
+// The rows of the lists (one per grain, ghosts included): for_each_contact_in_rows' range.
+inline std::uint32_t contact_rows(const NeighborSearch& nb) {
+  return static_cast<std::uint32_t>(std::max(nb.pairs().row_start.size(), nb.walls().row_start.size()) - 1);
+}
+
+// Calls f(const ContactView&) for every grain–grain and grain–wall contact that acts in the rows
+// [first, last) of the lists (the contacts of grains first..last-1 with their list partners),
+// serially, in storage order: the grain pairs, then the wall contacts. On several ranks each rank
+// visits the contacts it counts (a pair on two ranks is visited by the owner of its grain of
+// smaller id), so that sums over ranks count each once.
 template <class F>
-void for_each_contact(const System& sys, const NeighborSearch& nb, F&& f) {
+void for_each_contact_in_rows(const System& sys, const NeighborSearch& nb, std::uint32_t first, std::uint32_t last,
+                              F&& f) {
   const auto& p = sys.particles;
   with_interaction(sys.laws, sys.dt, [&](const auto& law) {
     using Law = std::decay_t<decltype(law)>;
@@ -35,7 +44,8 @@ void for_each_contact(const System& sys, const NeighborSearch& nb, F&& f) {
     using T = typename std::decay_t<decltype(law.tangential)>::law;
     auto visit_list = [&](const PairList& list, bool walls) {
       std::vector<double> copy(static_cast<std::size_t>(list.width));
-      for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i) {
+      const auto rows = static_cast<std::uint32_t>(list.row_start.size() - 1);
+      for (std::uint32_t i = first; i < std::min(last, rows); ++i) {
         for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
           const std::uint32_t j = list.partner[k];
           if (!walls && !p.counts_pair(i, j)) continue;
@@ -59,6 +69,12 @@ void for_each_contact(const System& sys, const NeighborSearch& nb, F&& f) {
     (void)sizeof(Law);
     return 0;
   });
+}
+
+// Every contact that acts (all rows).
+template <class F>
+void for_each_contact(const System& sys, const NeighborSearch& nb, F&& f) {
+  for_each_contact_in_rows(sys, nb, 0, contact_rows(nb), std::forward<F>(f));
 }
 
 }  // namespace sable
