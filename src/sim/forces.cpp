@@ -26,7 +26,6 @@ void clear_grains(ParticleStore& p, const Vec3& g, std::uint32_t first, std::uin
     p.torque[i] = {};
     p.contact_count_next[i] = 0;
     if constexpr (Water) p.water_change[i] = 0.0;
-    p.deepest_overlap[i] = 0.0;
   }
 }
 
@@ -39,6 +38,7 @@ struct PairsOneAtATime {
   const Law& law;
   ParticleStore& p;
   PairList& list;
+  DeepestOverlap& deepest;
   void offer(std::uint32_t i, std::uint32_t j, std::uint32_t k) {
     if (!law.may_act(p, i, j, list.state(k))) return;
     double water_before = 0.0;
@@ -48,7 +48,7 @@ struct PairsOneAtATime {
     if constexpr (Law::holds_water) law.exchange_water(p, i, j, water_before, law.bridge_water(list.state(k)));
     if (!out.acting) return;
     const double half_dt = 0.5 * law.dt;
-    add_pair_to_grains(p, i, j, out.g.touching(), out.g.overlap(), out.force_on_i(), cross(out.g.normal, out.tangential),
+    add_pair_to_grains(p, deepest, i, j, out.g.touching(), out.g.overlap(), out.force_on_i(), cross(out.g.normal, out.tangential),
                        out.normal.damping * out.g.overlap_rate, dot(out.tangential, out.g.tangential_velocity), half_dt);
     if constexpr (Law::cohesive) {  // a dry scene pays nothing for cohesion
       const double coh = out.cohesion * out.g.overlap_rate * half_dt;
@@ -67,7 +67,8 @@ struct WallsOneAtATime {
   PairList& list;
   const std::vector<Wall>& walls;
   WallReactions& reactions;
-  void offer_grain(std::uint32_t i) { wall_contacts_of_grain(law, p, list, walls, i, reactions); }
+  DeepestOverlap& deepest;
+  void offer_grain(std::uint32_t i) { wall_contacts_of_grain(law, p, list, walls, i, reactions, deepest); }
   void flush() {}
 };
 
@@ -132,7 +133,9 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
     throw std::logic_error("compute_contact_forces: the particles changed since the lists were built (rebuild first)");
   const Vec3 g = sys.gravity;
   const std::size_t nw = sys.walls.size();
-  std::vector<WallReactions> reactions(static_cast<std::size_t>(omp_get_max_threads()), WallReactions(nw));
+  const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+  std::vector<WallReactions> reactions(threads, WallReactions(nw));
+  std::vector<DeepestOverlap> deepest(threads);
   const bool batched = kernel == PairKernel::batched || (kernel == PairKernel::automatic && kBatchContacts);
   with_interaction(sys.laws, sys.dt, [&](const auto& law) {
     using Law = std::decay_t<decltype(law)>;
@@ -140,26 +143,30 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
     auto clear = [&p, g](std::uint32_t first, std::uint32_t last) { clear_grains<Law::holds_water>(p, g, first, last); };
     // Called by each thread in the traversal's parallel region: the thread's own sums.
     auto thread_reactions = [&reactions]() -> WallReactions& { return reactions[static_cast<std::size_t>(omp_get_thread_num())]; };
+    auto thread_deepest = [&deepest]() -> DeepestOverlap& { return deepest[static_cast<std::size_t>(omp_get_thread_num())]; };
     auto with_walls = [&](auto&& make_pairs) {
       if (batched) {
         traverse_contacts(nb, pairs, wall_list, make_pairs, [&] {
           WallReactions& r = thread_reactions();
-          return WallBatch<Law>(law, p, wall_list, sys.walls, r.force, r.torque);
+          return WallBatch<Law>(law, p, wall_list, sys.walls, r.force, r.torque, thread_deepest());
         }, clear);
       } else {
         traverse_contacts(nb, pairs, wall_list, make_pairs,
-                          [&] { return WallsOneAtATime<Law>{law, p, wall_list, sys.walls, thread_reactions()}; }, clear);
+                          [&] { return WallsOneAtATime<Law>{law, p, wall_list, sys.walls, thread_reactions(), thread_deepest()}; },
+                          clear);
       }
     };
     if constexpr (!Law::cohesive) {
       if (batched) {
-        with_walls([&] { return DryPairBatch<Law>(law, p, pairs); });
+        with_walls([&] { return DryPairBatch<Law>(law, p, pairs, thread_deepest()); });
         return 0;
       }
     }
-    with_walls([&] { return PairsOneAtATime<Law>{law, p, pairs}; });
+    with_walls([&] { return PairsOneAtATime<Law>{law, p, pairs, thread_deepest()}; });
     return 0;
   });
+  sys.deepest_overlap = DeepestOverlap{};
+  for (const DeepestOverlap& d : deepest) sys.deepest_overlap.merge(d);
   // Over threads and ranks, exactly (order-free): the load-controlled lid reads these.
   std::vector<ExactSum3> force(nw), torque(nw);
   for (const WallReactions& r : reactions)

@@ -30,9 +30,8 @@ DriftPass kick_drift_grains(ParticleStore& p, double pending, double h, double d
   const long n = static_cast<long>(p.owned());
   double drift2 = 0.0;
   std::int64_t first_fault = GrainScan::kNone;
-  double deepest = 0.0;
   // One pass: the same operations as kick then drift, each velocity read once.
-#pragma omp parallel for schedule(static) reduction(max : drift2, deepest) reduction(min : first_fault) \
+#pragma omp parallel for schedule(static) reduction(max : drift2) reduction(min : first_fault) \
     if (n >= static_cast<long>(kParallelParticles))
   for (long i = 0; i < n; ++i) {
     // kick_grain's operations on values held in registers: storing the velocity between the two
@@ -53,9 +52,8 @@ DriftPass kick_drift_grains(ParticleStore& p, double pending, double h, double d
     GrainScan g;
     g.look(p, static_cast<std::size_t>(i), travel2);
     first_fault = std::min(first_fault, g.first_fault);
-    deepest = std::max(deepest, g.deepest_overlap);
   }
-  return {drift2, GrainScan{first_fault, deepest}};
+  return {drift2, GrainScan{first_fault}};
 }
 
 }  // namespace

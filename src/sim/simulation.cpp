@@ -136,7 +136,7 @@ void Simulation::step_once(double pending) {
     flags = sys_.comm.any_bits(flags);
     if (flags & kFault) raise_if_any(sys_.comm, scan.fault);
     if (flags & kDeepOverlap) {
-      warnings_.push_back(deep_overlap_warning(sys_, scan.deepest_overlap));
+      warnings_.push_back(deep_overlap_warning(sys_));
       overlap_warned_ = true;
     }
   }

@@ -39,7 +39,7 @@ StepScan step_scan_result(const System& sys, const GuardLimits& limits, const Gr
   const auto& p = sys.particles;
   const std::int64_t first = grains.first_fault;
   StepScan scan;
-  scan.deepest_overlap = grains.deepest_overlap;
+  scan.deepest_overlap = sys.deepest_overlap.ratio;
   if (first == kNone) return scan;
   const std::size_t i = index_of(p, first);
   std::ostringstream m;
@@ -70,12 +70,10 @@ std::string report_of_smallest_id(const Comm& comm, const std::optional<GrainFau
   return report;
 }
 
-std::string deep_overlap_warning(const System& sys, double local_deepest) {
-  const double deepest = sys.comm.max(local_deepest);
+std::string deep_overlap_warning(const System& sys) {
+  const double deepest = sys.comm.max(sys.deepest_overlap.ratio);
   const auto& p = sys.particles;
-  std::int64_t id = kNone;
-  for (std::size_t i = 0; i < p.owned(); ++i)
-    if (p.deepest_overlap[i] / p.radius[i] == deepest && p.id[i] < id) id = p.id[i];
+  const std::int64_t id = sys.deepest_overlap.ratio == deepest ? sys.deepest_overlap.id : kNone;
   std::optional<GrainFault> local;
   if (id != kNone) {
     std::ostringstream m;

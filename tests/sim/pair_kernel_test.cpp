@@ -66,13 +66,14 @@ struct Evaluation {
   ParticleStore p;
   std::vector<double> pair_history, wall_history;
   std::vector<Vec3> wall_force, wall_torque;
+  DeepestOverlap deepest;
 };
 
 Evaluation evaluate(const Simulation& sim, PairKernel kernel) {
   System sys = sim.system();
   NeighborSearch nb = sim.neighbors();
   compute_contact_forces(sys, nb, kernel);
-  Evaluation e{sys.particles, nb.pairs().history, nb.walls().history, {}, {}};
+  Evaluation e{sys.particles, nb.pairs().history, nb.walls().history, {}, {}, sys.deepest_overlap};
   for (const auto& w : sys.walls) {
     e.wall_force.push_back(w.force);
     e.wall_torque.push_back(w.torque);
@@ -95,7 +96,9 @@ TEST_P(ContactKernels, BatchedAndOneAtATimeGiveTheSameBits) {
   EXPECT_TRUE(same_bits(a.p.dissipated_damping, b.p.dissipated_damping));
   EXPECT_TRUE(same_bits(a.p.work_tangential, b.p.work_tangential));
   EXPECT_TRUE(same_bits(a.p.contact_count_next, b.p.contact_count_next));
-  EXPECT_TRUE(same_bits(a.p.deepest_overlap, b.p.deepest_overlap));
+  EXPECT_EQ(std::memcmp(&a.deepest.ratio, &b.deepest.ratio, sizeof(double)), 0);
+  EXPECT_EQ(a.deepest.id, b.deepest.id);
+  EXPECT_GT(a.deepest.ratio, 0.0);
   EXPECT_TRUE(same_bits(a.pair_history, b.pair_history));
   EXPECT_TRUE(same_bits(a.wall_history, b.wall_history));
   EXPECT_TRUE(same_bits(a.wall_force, b.wall_force));

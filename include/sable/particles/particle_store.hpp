@@ -60,9 +60,6 @@ class ParticleStore {
   // scheme), and the count being made in the current one.
   std::vector<std::int32_t> contact_count;
   std::vector<std::int32_t> contact_count_next;
-  // Deepest overlap of the grain's contacts at the last force evaluation (m); the guard divides
-  // by the radius once per grain and warns past guard.overlap_warning.
-  std::vector<double> deepest_overlap;
 
   // Every field with its description; the const overload visits the same list read-only.
   template <class F>
@@ -90,7 +87,6 @@ class ParticleStore {
     f(FieldInfo{"water_created", "m3", GhostCarry::never}, water_created);
     f(FieldInfo{"contact_count", "-", GhostCarry::every_step}, contact_count);
     f(FieldInfo{"contact_count_next", "-", GhostCarry::never, false}, contact_count_next);
-    f(FieldInfo{"deepest_overlap", "m", GhostCarry::never, false}, deepest_overlap);
   }
 
   std::size_t size() const { return id.size(); }  // owned + ghosts

@@ -35,7 +35,9 @@ struct GrainPairInputs {
 template <class Law>
 class DryPairBatch {
  public:
-  DryPairBatch(const Law& law, ParticleStore& p, PairList& list) : law_(law), p_(p), list_(list) {}
+  // deepest: this thread's deepest overlap.
+  DryPairBatch(const Law& law, ParticleStore& p, PairList& list, DeepestOverlap& deepest)
+      : law_(law), p_(p), list_(list), deepest_(deepest) {}
   DryPairBatch(const DryPairBatch&) = delete;
   DryPairBatch& operator=(const DryPairBatch&) = delete;
   // The caller flushes before anyone reads the grains (the traversal's color_done).
@@ -78,16 +80,19 @@ class DryPairBatch {
   [[gnu::always_inline]] void apply() {
     const Lanes& r = lanes_;
     const double half_dt = 0.5 * law_.dt;  // energy bookkeeping, half to each grain
+    DeepestOverlap deepest = deepest_;      // a local: the grains' stores cannot change it
     for (int l = 0; l < r.n; ++l) {
-      add_pair_to_grains(p_, gi_[l], gj_[l], true, r.overlap[l], {r.fx[l], r.fy[l], r.fz[l]}, {r.tx[l], r.ty[l], r.tz[l]},
+      add_pair_to_grains(p_, deepest, gi_[l], gj_[l], true, r.overlap[l], {r.fx[l], r.fy[l], r.fz[l]}, {r.tx[l], r.ty[l], r.tz[l]},
                          r.damping_power[l], r.tangential_power[l], half_dt);
       r.store_state(l, list_.state(entry_[l]));
     }
+    deepest_ = deepest;
   }
 
   const Law& law_;
   ParticleStore& p_;
   PairList& list_;
+  DeepestOverlap& deepest_;
   Lanes lanes_;
   std::array<std::uint32_t, kContactLanes> gi_, gj_, entry_;
 };

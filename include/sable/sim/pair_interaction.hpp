@@ -11,6 +11,7 @@
 #include "sable/core/exact_sum.hpp"
 #include "sable/laws/law_registry.hpp"
 #include "sable/particles/particle_store.hpp"
+#include "sable/sim/deepest_overlap.hpp"
 #include "sable/walls/wall.hpp"
 
 namespace sable {
@@ -82,17 +83,18 @@ inline double tangential_mobility(const ParticleStore& p, std::uint32_t i) {
 }
 
 // Adds one grain pair's outcome to its grains, in the order every kernel keeps (same bits): the
-// contact count and deepest overlap when touching, the force f on i (−f on j), the torque −R t on
+// contact count (and the overlap to the thread's deepest) when touching, the force f on i (−f on j), the torque −R t on
 // each with t = n × F_t, and the works over a step of the normal dashpot and of the tangential
 // force (their powers times dt/2), half to each grain.
-[[gnu::always_inline]] inline void add_pair_to_grains(ParticleStore& p, std::uint32_t i, std::uint32_t j, bool touching,
-                                                      double overlap, const Vec3& f, const Vec3& t, double damping_power,
-                                                      double tangential_power, double half_dt) {
+[[gnu::always_inline]] inline void add_pair_to_grains(ParticleStore& p, DeepestOverlap& deepest, std::uint32_t i,
+                                                      std::uint32_t j, bool touching, double overlap, const Vec3& f,
+                                                      const Vec3& t, double damping_power, double tangential_power,
+                                                      double half_dt) {
   if (touching) {
     ++p.contact_count_next[i];
     ++p.contact_count_next[j];
-    p.deepest_overlap[i] = std::max(p.deepest_overlap[i], overlap);
-    p.deepest_overlap[j] = std::max(p.deepest_overlap[j], overlap);
+    deepest.offer(p, i, overlap);
+    deepest.offer(p, j, overlap);
   }
   p.force[i] += f;
   p.force[j] -= f;
@@ -111,11 +113,12 @@ inline double tangential_mobility(const ParticleStore& p, std::uint32_t i) {
 // −R t with t = n × F_t, the works over the step (their powers times dt: the wall does not move
 // with the grain, the whole work is the grain's), and −f with its moment about the wall's
 // reference point.
-inline void add_wall_contact_to_grain(ParticleStore& p, std::uint32_t i, const Wall& w, ExactSum3& wall_force,
-                                      ExactSum3& wall_torque, double overlap, const Vec3& n, const Vec3& f,
-                                      const Vec3& t, double damping_power, double tangential_power, double dt) {
+inline void add_wall_contact_to_grain(ParticleStore& p, DeepestOverlap& deepest, std::uint32_t i, const Wall& w,
+                                      ExactSum3& wall_force, ExactSum3& wall_torque, double overlap, const Vec3& n,
+                                      const Vec3& f, const Vec3& t, double damping_power, double tangential_power,
+                                      double dt) {
   ++p.contact_count_next[i];
-  p.deepest_overlap[i] = std::max(p.deepest_overlap[i], overlap);
+  deepest.offer(p, i, overlap);
   p.force[i] += f;
   p.torque[i] -= p.radius[i] * t;
   p.dissipated_damping[i] += damping_power * dt;

@@ -22,13 +22,11 @@
 namespace sable {
 
 // The per-grain part of the step check, for any pass over the owned grains (the integrator's drift
-// pass runs it on each grain it has just moved): the smallest id of a grain that fails and the
-// deepest overlap relative to the radius. Written so that a NaN fails: every comparison with a
-// NaN is false.
+// pass runs it on each grain it has just moved): the smallest id of a grain that fails. Written so
+// that a NaN fails: every comparison with a NaN is false.
 struct GrainScan {
   static constexpr std::int64_t kNone = std::numeric_limits<std::int64_t>::max();
   std::int64_t first_fault = kNone;
-  double deepest_overlap = 0.0;  // largest deepest_overlap / radius of the grains seen
 
   // travel2 = (max_travel / dt)²: the largest allowed |v|² per radius².
   static double travel2(const GuardLimits& limits, double dt) { return limits.max_travel * limits.max_travel / (dt * dt); }
@@ -37,7 +35,6 @@ struct GrainScan {
     const bool ok = norm2(p.velocity[i]) <= travel2 * r2 && norm2(p.angular_velocity[i]) < HUGE_VAL &&
                     norm2(p.position[i]) < HUGE_VAL;
     if (!ok && p.id[i] < first_fault) first_fault = p.id[i];
-    deepest_overlap = std::max(deepest_overlap, p.deepest_overlap[i] / p.radius[i]);
   }
 };
 
@@ -48,7 +45,7 @@ struct GrainFault {
 };
 struct StepScan {
   std::optional<GrainFault> fault;
-  double deepest_overlap = 0.0;  // largest deepest_overlap / radius of the owned grains
+  double deepest_overlap = 0.0;  // largest overlap / radius of the owned grains' contacts (last forces)
 };
 // The report of a scan of every owned grain (local).
 StepScan step_scan_result(const System& sys, const GuardLimits& limits, const GrainScan& scan);
@@ -56,7 +53,7 @@ std::optional<GrainFault> find_containment_fault(const System& sys);
 
 // Collective: the warning for the deepest overlap over all ranks (the grain of smallest id among
 // those at the largest value), for a run that just went past guard.overlap_warning.
-std::string deep_overlap_warning(const System& sys, double local_deepest);
+std::string deep_overlap_warning(const System& sys);
 
 // Collective: throws StepFailure on every rank if any rank has a fault (the smallest id's report).
 void raise_if_any(const Comm& comm, const std::optional<GrainFault>& local);

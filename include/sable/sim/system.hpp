@@ -11,6 +11,7 @@
 #include "sable/parallel/comm.hpp"
 #include "sable/particles/material.hpp"
 #include "sable/particles/particle_store.hpp"
+#include "sable/sim/deepest_overlap.hpp"
 #include "sable/sim/guard_limits.hpp"
 #include "sable/walls/wall.hpp"
 
@@ -36,6 +37,7 @@ struct System {
   double time = 0.0;          // s
   std::int64_t step = 0;
   GuardLimits guard;          // what the per-step check allows (sim/step_guard.hpp)
+  DeepestOverlap deepest_overlap;  // of the owned grains' contacts at the last force evaluation
   // The ranks sharing this system (each holds its own particles and ghosts; walls everywhere).
   Comm comm = Comm::world();
 

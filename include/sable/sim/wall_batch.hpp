@@ -37,10 +37,11 @@ struct GrainWallInputs {
 template <class Law>
 class WallBatch {
  public:
-  // force, torque: this thread's sums of the grains' push on each wall (one per wall).
+  // force, torque: this thread's sums of the grains' push on each wall (one per wall); deepest:
+  // this thread's deepest overlap.
   WallBatch(const Law& law, ParticleStore& p, PairList& list, const std::vector<Wall>& walls,
-            std::span<ExactSum3> force, std::span<ExactSum3> torque)
-      : law_(law), p_(p), list_(list), walls_(walls), force_(force), torque_(torque) {}
+            std::span<ExactSum3> force, std::span<ExactSum3> torque, DeepestOverlap& deepest)
+      : law_(law), p_(p), list_(list), walls_(walls), force_(force), torque_(torque), deepest_(deepest) {}
   WallBatch(const WallBatch&) = delete;
   WallBatch& operator=(const WallBatch&) = delete;
   // The caller flushes before anyone reads the grains or the sums.
@@ -91,7 +92,7 @@ class WallBatch {
     const double dt = law_.dt;
     for (int l = 0; l < r.n; ++l) {
       const std::uint32_t wi = wall_[l];
-      add_wall_contact_to_grain(p_, grain_[l], walls_[wi], force_[wi], torque_[wi], r.overlap[l],
+      add_wall_contact_to_grain(p_, deepest_, grain_[l], walls_[wi], force_[wi], torque_[wi], r.overlap[l],
                                 {r.in.nx[l], r.in.ny[l], r.in.nz[l]}, {r.fx[l], r.fy[l], r.fz[l]},
                                 {r.tx[l], r.ty[l], r.tz[l]}, r.damping_power[l], r.tangential_power[l], dt);
       r.store_state(l, list_.state(entry_[l]));
@@ -103,6 +104,7 @@ class WallBatch {
   PairList& list_;
   const std::vector<Wall>& walls_;
   std::span<ExactSum3> force_, torque_;
+  DeepestOverlap& deepest_;
   Lanes lanes_;
   std::array<std::uint32_t, kContactLanes> grain_, wall_, entry_;
 };
