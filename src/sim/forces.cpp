@@ -135,7 +135,11 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
   const std::size_t nw = sys.walls.size();
   const auto threads = static_cast<std::size_t>(omp_get_max_threads());
   std::vector<WallReactions> reactions(threads, WallReactions(nw));
-  std::vector<DeepestOverlap> deepest(threads);
+  // One cache line per thread: the threads update theirs at every batch of contacts.
+  struct alignas(64) ThreadDeepest {
+    DeepestOverlap value;
+  };
+  std::vector<ThreadDeepest> deepest(threads);
   const bool batched = kernel == PairKernel::batched || (kernel == PairKernel::automatic && kBatchContacts);
   with_interaction(sys.laws, sys.dt, [&](const auto& law) {
     using Law = std::decay_t<decltype(law)>;
@@ -143,7 +147,7 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
     auto clear = [&p, g](std::uint32_t first, std::uint32_t last) { clear_grains<Law::holds_water>(p, g, first, last); };
     // Called by each thread in the traversal's parallel region: the thread's own sums.
     auto thread_reactions = [&reactions]() -> WallReactions& { return reactions[static_cast<std::size_t>(omp_get_thread_num())]; };
-    auto thread_deepest = [&deepest]() -> DeepestOverlap& { return deepest[static_cast<std::size_t>(omp_get_thread_num())]; };
+    auto thread_deepest = [&deepest]() -> DeepestOverlap& { return deepest[static_cast<std::size_t>(omp_get_thread_num())].value; };
     auto with_walls = [&](auto&& make_pairs) {
       if (batched) {
         traverse_contacts(nb, pairs, wall_list, make_pairs, [&] {
@@ -166,7 +170,7 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
     return 0;
   });
   sys.deepest_overlap = DeepestOverlap{};
-  for (const DeepestOverlap& d : deepest) sys.deepest_overlap.merge(d);
+  for (const ThreadDeepest& d : deepest) sys.deepest_overlap.merge(d.value);
   // Over threads and ranks, exactly (order-free): the load-controlled lid reads these.
   std::vector<ExactSum3> force(nw), torque(nw);
   for (const WallReactions& r : reactions)
