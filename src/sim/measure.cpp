@@ -97,7 +97,9 @@ Measurement measure(const System& sys, const NeighborSearch& nb) {
     const auto t = static_cast<std::uint64_t>(omp_get_thread_num());
     const auto n = static_cast<std::uint64_t>(omp_get_num_threads());
     auto edge = [&](std::uint64_t total, std::uint64_t k) { return static_cast<std::uint32_t>(total * k / n); };
-    measure_share(sys, nb, edge(owned, t), edge(owned, t + 1), edge(rows, t), edge(rows, t + 1), shares[t]);
+    Partial mine;  // on this thread's stack: the threads' shares do not share cache lines
+    measure_share(sys, nb, edge(owned, t), edge(owned, t + 1), edge(rows, t), edge(rows, t + 1), mine);
+    shares[t] = mine;
   }
   Partial all;
   for (const Partial& share : shares) all.add(share);
