@@ -7,6 +7,7 @@
 namespace sable {
 
 System keep_share(System sys, Distribution d) {
+  sys.deepest_overlap = DeepestOverlap{};  // of forces this simulation has not evaluated yet
   const int n = sys.comm.size();
   if (n == 1 || d == Distribution::partitioned) return sys;
   // Any disjoint split will do: the first rebuild sends every particle to the owner of its cell.

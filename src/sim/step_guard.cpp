@@ -26,10 +26,10 @@ std::string grain(const System& sys, std::size_t i) {
 
 bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-// The owned grain with the given id (which exists).
+// The owned grain with the given id, or p.owned() if none has it.
 std::size_t index_of(const ParticleStore& p, std::int64_t id) {
   std::size_t i = 0;
-  while (p.id[i] != id) ++i;
+  while (i < p.owned() && p.id[i] != id) ++i;
   return i;
 }
 
@@ -74,12 +74,13 @@ std::string deep_overlap_warning(const System& sys) {
   const double deepest = sys.comm.max(sys.deepest_overlap.ratio);
   const auto& p = sys.particles;
   const std::int64_t id = sys.deepest_overlap.ratio == deepest ? sys.deepest_overlap.id : kNone;
+  const std::size_t i = index_of(p, id);
   std::optional<GrainFault> local;
-  if (id != kNone) {
+  if (i < p.owned()) {
     std::ostringstream m;
     m.precision(3);
     m << "overlap " << 100.0 * deepest << " % of the radius (warned past " << 100.0 * sys.guard.overlap_warning
-      << " %, key guard.overlap_warning) for " << grain(sys, index_of(p, id))
+      << " %, key guard.overlap_warning) for " << grain(sys, i)
       << "; the contact laws are small-overlap theories: the impact is too fast or the contacts too soft for them";
     local = GrainFault{id, m.str()};
   }
