@@ -8,10 +8,18 @@ namespace sable {
 
 namespace {
 
-void kick_grain(ParticleStore& p, long i, double h) {
-  p.velocity[i] += (h * p.inv_mass[i]) * p.force[i];
-  p.angular_velocity[i] += (h * p.inv_inertia[i]) * p.torque[i];
-}
+// A grain's resultants and inverse inertias, read once for the half kicks h that use them:
+// v += (h/m) F and ω += (h/I) T, on values held in registers (storing the velocity between two
+// kicks and loading it again made the fused pass 1.7× slower: the loads wait for the stores).
+struct GrainKick {
+  Vec3 f, t;
+  double im, ii;
+  GrainKick(const ParticleStore& p, long i) : f(p.force[i]), t(p.torque[i]), im(p.inv_mass[i]), ii(p.inv_inertia[i]) {}
+  void apply(Vec3& v, Vec3& w, double h) const {
+    v += (h * im) * f;
+    w += (h * ii) * t;
+  }
+};
 
 void drift_walls(System& sys, double dt, double stage_time) {
   for (auto& w : sys.walls) {
@@ -34,17 +42,10 @@ DriftPass kick_drift_grains(ParticleStore& p, double pending, double h, double d
 #pragma omp parallel for schedule(static) reduction(max : drift2) reduction(min : first_fault) \
     if (n >= static_cast<long>(kParallelParticles))
   for (long i = 0; i < n; ++i) {
-    // kick_grain's operations on values held in registers: storing the velocity between the two
-    // kicks and loading it again made the pass 1.7× slower (the loads wait for the stores).
-    const Vec3 f = p.force[i], t = p.torque[i];
-    const double im = p.inv_mass[i], ii = p.inv_inertia[i];
+    const GrainKick kick(p, i);
     Vec3 v = p.velocity[i], w = p.angular_velocity[i];
-    if constexpr (Pending) {
-      v += (pending * im) * f;
-      w += (pending * ii) * t;
-    }
-    v += (h * im) * f;
-    w += (h * ii) * t;
+    if constexpr (Pending) kick.apply(v, w, pending);
+    kick.apply(v, w, h);
     p.velocity[i] = v;
     p.angular_velocity[i] = w;
     p.position[i] += dt * v;
@@ -72,7 +73,12 @@ void kick(System& sys, double h) {
   auto& p = sys.particles;
   const long n = static_cast<long>(p.owned());
 #pragma omp parallel for schedule(static) if (n >= static_cast<long>(kParallelParticles))
-  for (long i = 0; i < n; ++i) kick_grain(p, i, h);
+  for (long i = 0; i < n; ++i) {
+    Vec3 v = p.velocity[i], w = p.angular_velocity[i];
+    GrainKick(p, i).apply(v, w, h);
+    p.velocity[i] = v;
+    p.angular_velocity[i] = w;
+  }
   kick_walls(sys, h);
 }
 

@@ -128,12 +128,12 @@ void Simulation::step_once(double pending) {
     if (nb_.rebuild_due(sys_, drift.drift2)) flags |= kRebuildDue;
   }
   {
-    // The overlaps are those of the last force evaluation.
+    // The deepest overlap is that of the last force evaluation.
     auto t = timer_.time(Phase::guard);
     const StepScan scan = step_scan_result(sys_, sys_.guard, drift.scan);
     if (scan.fault) flags |= kFault;
     if (stop_flag_ && *stop_flag_ != 0) flags |= kStop;
-    if (!overlap_warned_ && scan.deepest_overlap > sys_.guard.overlap_warning) flags |= kDeepOverlap;
+    if (!overlap_warned_ && sys_.deepest_overlap.ratio > sys_.guard.overlap_warning) flags |= kDeepOverlap;
     flags = sys_.comm.any_bits(flags);
     if (flags & kFault) raise_if_any(sys_.comm, scan.fault);
     if (flags & kDeepOverlap) {

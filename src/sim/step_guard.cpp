@@ -39,7 +39,6 @@ StepScan step_scan_result(const System& sys, const GuardLimits& limits, const Gr
   const auto& p = sys.particles;
   const std::int64_t first = grains.first_fault;
   StepScan scan;
-  scan.deepest_overlap = sys.deepest_overlap.ratio;
   if (first == kNone) return scan;
   const std::size_t i = index_of(p, first);
   std::ostringstream m;

@@ -45,7 +45,6 @@ struct GrainFault {
 };
 struct StepScan {
   std::optional<GrainFault> fault;
-  double deepest_overlap = 0.0;  // largest overlap / radius of the owned grains' contacts (last forces)
 };
 // The report of a scan of every owned grain (local).
 StepScan step_scan_result(const System& sys, const GuardLimits& limits, const GrainScan& scan);
