@@ -78,11 +78,11 @@ Prediction predict(double grains, int ranks, const Costs& c, double latency) {
   const double cell = d + skin;  // reach: the largest grain's diameter plus the skin
   const double cells_per_side = std::max(1.0, std::floor(std::cbrt(volume) / cell));
   const double grains_per_cell = grains / (cells_per_side * cells_per_side * cells_per_side);
-  // About 32 blocks per rank, as Decomposition chooses.
-  const int edge = std::max(1, static_cast<int>(std::floor(cells_per_side / std::cbrt(32.0 * ranks))));
-  const int nb = static_cast<int>(std::ceil(cells_per_side / edge));
-  const std::array<int, 3> bd{nb, nb, nb};
+  // The blocks a run chooses (Decomposition).
   const int cd_side = static_cast<int>(cells_per_side);
+  const int edge = partition_block_edge(static_cast<std::int64_t>(cd_side) * cd_side * cd_side, ranks);
+  const int nb = (cd_side + edge - 1) / edge;
+  const std::array<int, 3> bd{nb, nb, nb};
   const std::array<int, 3> cd{cd_side, cd_side, cd_side};
   auto extent = [&](int b) { return std::min(edge, cd_side - b * edge); };
   const std::size_t n_blocks = static_cast<std::size_t>(nb) * nb * nb;
@@ -95,25 +95,58 @@ Prediction predict(double grains, int ranks, const Costs& c, double latency) {
   const std::vector<int> owner = partition_blocks(bd, cd, edge, work, ranks);
   std::vector<double> w(static_cast<std::size_t>(ranks), 0.0), g(static_cast<std::size_t>(ranks), 0.0);
   std::vector<std::set<int>> partners(static_cast<std::size_t>(ranks));
+  // A rank's work from its blocks' cells (the integer weights METIS gets are rounded: with blocks
+  // of a cell or two that rounding alone would make an imbalance).
+  for (int z = 0; z < nb; ++z)
+    for (int y = 0; y < nb; ++y)
+      for (int x = 0; x < nb; ++x)
+        w[static_cast<std::size_t>(owner[static_cast<std::size_t>(x + nb * (y + nb * z))])] +=
+            grains_per_cell * extent(x) * extent(y) * extent(z);
+  // What the halo sends: each cell of a block X (rank q) goes to every other rank r owning a cell
+  // next to it. Along one axis a cell of X is next to the neighbour block on the low side if it
+  // is X's first cell, on the high side if its last; so X's cells fall into at most 3 × 3 × 3
+  // classes (first, last, between; first and last at once if X is one cell thick), and a class is
+  // sent to r if any of the 26 neighbours it touches is r's: each ghost counted once per rank.
+  struct AxisClass {
+    bool low, high;
+    int cells;
+  };
   for (int z = 0; z < nb; ++z)
     for (int y = 0; y < nb; ++y)
       for (int x = 0; x < nb; ++x) {
-        const std::size_t b = static_cast<std::size_t>(x + nb * (y + nb * z));
-        const int r = owner[b];
-        w[static_cast<std::size_t>(r)] += static_cast<double>(work[b]);
-        for (int dz = -1; dz <= 1; ++dz)
-          for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-              const int X = x + dx, Y = y + dy, Z = z + dz;
-              if ((dx == 0 && dy == 0 && dz == 0) || X < 0 || Y < 0 || Z < 0 || X >= nb || Y >= nb || Z >= nb) continue;
-              const int q = owner[static_cast<std::size_t>(X + nb * (Y + nb * Z))];
-              if (q == r) continue;
-              // The layer of the neighbour block one cell deep against this block: a face, an edge
-              // or a corner of it, in cells.
-              const double layer = (dx == 0 ? extent(X) : 1) * (dy == 0 ? extent(Y) : 1) * (dz == 0 ? extent(Z) : 1);
-              g[static_cast<std::size_t>(r)] += layer * grains_per_cell;
-              partners[static_cast<std::size_t>(r)].insert(q);
-            }
+        const int q = owner[static_cast<std::size_t>(x + nb * (y + nb * z))];
+        std::array<int, 27> next{};  // owner of the neighbour at offset (dx, dy, dz), -1 outside
+        std::vector<int> others;
+        for (int k = 0; k < 27; ++k) {
+          const int X = x + k % 3 - 1, Y = y + (k / 3) % 3 - 1, Z = z + k / 9 - 1;
+          const bool in = X >= 0 && Y >= 0 && Z >= 0 && X < nb && Y < nb && Z < nb;
+          next[static_cast<std::size_t>(k)] = in ? owner[static_cast<std::size_t>(X + nb * (Y + nb * Z))] : -1;
+          const int r = next[static_cast<std::size_t>(k)];
+          if (r >= 0 && r != q && std::find(others.begin(), others.end(), r) == others.end()) others.push_back(r);
+        }
+        if (others.empty()) continue;
+        std::array<std::vector<AxisClass>, 3> classes;
+        const int e[3] = {extent(x), extent(y), extent(z)};
+        for (int a = 0; a < 3; ++a) {
+          if (e[a] == 1) classes[a] = {{true, true, 1}};
+          else classes[a] = {{true, false, 1}, {false, true, 1}, {false, false, e[a] - 2}};
+        }
+        auto touches = [](const AxisClass& c, int d) { return d == 0 || (d < 0 && c.low) || (d > 0 && c.high); };
+        for (const int r : others) {
+          double cells = 0.0;
+          for (const auto& cx : classes[0])
+            for (const auto& cy : classes[1])
+              for (const auto& cz : classes[2]) {
+                if (cx.cells * cy.cells * cz.cells == 0) continue;
+                bool sent = false;
+                for (int k = 0; k < 27 && !sent; ++k)
+                  sent = next[static_cast<std::size_t>(k)] == r && touches(cx, k % 3 - 1) && touches(cy, (k / 3) % 3 - 1) &&
+                         touches(cz, k / 9 - 1);
+                if (sent) cells += static_cast<double>(cx.cells) * cy.cells * cz.cells;
+              }
+          g[static_cast<std::size_t>(r)] += cells * grains_per_cell;
+          partners[static_cast<std::size_t>(r)].insert(q);
+        }
       }
   Prediction p;
   const double mean = grains / ranks;

@@ -97,23 +97,24 @@ std::vector<std::vector<std::byte>> Comm::exchange(const std::vector<std::vector
   std::vector<long long> send_bytes(static_cast<std::size_t>(n)), recv_bytes(static_cast<std::size_t>(n));
   for (int r = 0; r < n; ++r) send_bytes[static_cast<std::size_t>(r)] = static_cast<long long>(send[static_cast<std::size_t>(r)].size());
   MPI_Alltoall(send_bytes.data(), 1, MPI_LONG_LONG, recv_bytes.data(), 1, MPI_LONG_LONG, comm_);
-  std::vector<std::size_t> expected(recv_bytes.begin(), recv_bytes.end());
-  return exchange(send, expected);
+  for (int r = 0; r < n; ++r) recv[static_cast<std::size_t>(r)].resize(static_cast<std::size_t>(recv_bytes[static_cast<std::size_t>(r)]));
+  exchange(send, recv);
+  return recv;
 }
 
-std::vector<std::vector<std::byte>> Comm::exchange(const std::vector<std::vector<std::byte>>& send,
-                                                   std::span<const std::size_t> expected) const {
+void Comm::exchange(const std::vector<std::vector<std::byte>>& send, std::vector<std::vector<std::byte>>& recv) const {
   const int n = size();
-  std::vector<std::vector<std::byte>> recv(static_cast<std::size_t>(n));
+  if (static_cast<int>(send.size()) != n || static_cast<int>(recv.size()) != n)
+    throw RunError("Comm::exchange: one buffer per rank expected");
   if (n == 1) {
     recv[0] = send[0];
-    return recv;
+    return;
   }
   // Point to point: only ranks with something to say talk.
   std::vector<MPI_Request> req;
+  req.reserve(2 * static_cast<std::size_t>(n));
   for (int r = 0; r < n; ++r) {
     auto& buf = recv[static_cast<std::size_t>(r)];
-    buf.resize(expected[static_cast<std::size_t>(r)]);
     if (!buf.empty()) {
       req.emplace_back();
       MPI_Irecv(buf.data(), static_cast<int>(buf.size()), MPI_BYTE, r, 7, comm_, &req.back());
@@ -127,7 +128,6 @@ std::vector<std::vector<std::byte>> Comm::exchange(const std::vector<std::vector
     }
   }
   MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
-  return recv;
 }
 
 void Comm::broadcast(std::vector<int>& values, int root) const {

@@ -12,11 +12,15 @@ namespace sable {
 
 Decomposition::Decomposition(const CellGrid& grid, int ranks, int block_edge) : ranks_(std::max(1, ranks)) {
   cdims_ = grid.dims();
-  const double cells = static_cast<double>(grid.cells());
-  edge_ = block_edge > 0 ? block_edge : std::max(1, static_cast<int>(std::floor(std::cbrt(cells / (32.0 * ranks_)))));
+  edge_ = block_edge > 0 ? block_edge : partition_block_edge(static_cast<std::int64_t>(grid.cells()), ranks_);
   for (int a = 0; a < 3; ++a) bdims_[a] = (cdims_[a] + edge_ - 1) / edge_;
   owner_.assign(static_cast<std::size_t>(bdims_[0]) * bdims_[1] * bdims_[2], 0);
   partitioned_ = ranks_ == 1;
+}
+
+int partition_block_edge(std::int64_t cells, int ranks) {
+  const double blocks = std::max(kBlocksPerRank * std::max(1, ranks), kLeastBlocks);
+  return std::max(1, static_cast<int>(std::floor(std::cbrt(static_cast<double>(cells) / blocks))));
 }
 
 int Decomposition::block_of_cell(int cell) const {
@@ -51,6 +55,7 @@ std::vector<int> partition_blocks(const std::array<int, 3>& bd, const std::array
   if (parts <= 1 || nb <= 1) return std::vector<int>(nb, 0);
   // Cells of a block along each axis (blocks at the far faces may be partial).
   auto extent = [&](int b, int a) { return std::min(edge, cd[a] - b * edge); };
+  auto cells_of = [&](int x, int y, int z) { return static_cast<double>(extent(x, 0) * extent(y, 1) * extent(z, 2)); };
   std::vector<idx_t> xadj{0}, adjncy, adjwgt, vwgt;
   xadj.reserve(nb + 1);
   for (int z = 0; z < bd[2]; ++z)
@@ -65,9 +70,16 @@ std::vector<int> partition_blocks(const std::array<int, 3>& bd, const std::array
             int n[3] = {x, y, z};
             n[a] += s;
             if (n[a] < 0 || n[a] >= bd[a]) continue;
-            adjncy.push_back(static_cast<idx_t>(n[0] + bd[0] * (n[1] + bd[1] * n[2])));
+            const std::size_t nbr = static_cast<std::size_t>(n[0] + bd[0] * (n[1] + bd[1] * n[2]));
+            adjncy.push_back(static_cast<idx_t>(nbr));
+            // The ghosts a cut here makes: the shared face's cells times the work per cell of the
+            // two blocks (+1: never zero). Face area alone would make a cut through empty space
+            // as costly as one through the grains, and METIS would trade one for the other.
             const int b1 = (a + 1) % 3, b2 = (a + 2) % 3;
-            adjwgt.push_back(static_cast<idx_t>(extent(c[b1], b1) * extent(c[b2], b2)));
+            const double face = static_cast<double>(extent(c[b1], b1) * extent(c[b2], b2));
+            const double density = 0.5 * (static_cast<double>(block_work[b]) / cells_of(x, y, z) +
+                                          static_cast<double>(block_work[nbr]) / cells_of(n[0], n[1], n[2]));
+            adjwgt.push_back(static_cast<idx_t>(std::min(1.0 + std::round(face * density), 1e8)));
           }
         xadj.push_back(static_cast<idx_t>(adjncy.size()));
       }

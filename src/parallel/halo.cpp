@@ -32,8 +32,8 @@ void get_entries(ByteReader& in, HistoryArchive& a) {
 
 }  // namespace
 
-Halo::Halo(const Comm& comm, const CellGrid& grid, const SearchRange& range, double rebalance_threshold)
-    : comm_(comm), grid_(grid), range_(range), decomp_(grid, comm.size()), threshold_(rebalance_threshold) {}
+Halo::Halo(const Comm& comm, const CellGrid& grid, const SearchRange& range, double rebalance_threshold, int block_edge)
+    : comm_(comm), grid_(grid), range_(range), decomp_(grid, comm.size(), block_edge), threshold_(rebalance_threshold) {}
 
 void Halo::drop_ghosts(ParticleStore& p) const { p.resize(p.owned()); }
 
@@ -189,22 +189,18 @@ void Halo::build_ghosts(System& sys) {
   stats_.ghost_fraction = owned > 0 ? static_cast<double>(ghost_count) / static_cast<double>(owned) : 0.0;
 }
 
-void Halo::update_ghosts(ParticleStore& p) const {
+void Halo::update_ghosts(ParticleStore& p) {
   if (!active()) return;
-  const int nr = comm_.size();
-  std::vector<std::vector<std::byte>> send(static_cast<std::size_t>(nr));
-  for (int r = 0; r < nr; ++r) {
-    ByteWriter w(send[static_cast<std::size_t>(r)]);
-    for (const auto i : send_[static_cast<std::size_t>(r)]) pack_particle(p, i, Carry::ghost_update, w);
-  }
+  const auto nr = static_cast<std::size_t>(comm_.size());
+  update_send_.resize(nr);
+  update_recv_.resize(nr);
   const std::size_t per = packed_bytes(p, Carry::ghost_update);
-  std::vector<std::size_t> expected(static_cast<std::size_t>(nr));
-  for (int r = 0; r < nr; ++r) expected[static_cast<std::size_t>(r)] = recv_[static_cast<std::size_t>(r)].size() * per;
-  const auto recv = comm_.exchange(send, expected);
-  for (int r = 0; r < nr; ++r) {
-    ByteReader in(recv[static_cast<std::size_t>(r)]);
-    for (const auto slot : recv_[static_cast<std::size_t>(r)]) unpack_particle(p, slot, Carry::ghost_update, in);
+  for (std::size_t r = 0; r < nr; ++r) {
+    pack_fields(p, send_[r], Carry::ghost_update, update_send_[r]);
+    update_recv_[r].resize(recv_[r].size() * per);
   }
+  comm_.exchange(update_send_, update_recv_);
+  for (std::size_t r = 0; r < nr; ++r) unpack_fields(p, recv_[r], Carry::ghost_update, update_recv_[r]);
 }
 
 }  // namespace sable

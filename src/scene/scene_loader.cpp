@@ -482,10 +482,11 @@ Scene read_scene(const std::string& text, const std::string& file, const std::ve
   }
 
   if (auto par = root.find("parallel")) {
-    par->allow_keys({"rebalance_threshold"});
+    par->allow_keys({"rebalance_threshold", "block_edge"});
     // Repartitioning costs a migration of many grains: not for small gains (docs/scene-reference.md).
     scene.parallel.rebalance_threshold =
         par->number("rebalance_threshold", scene.parallel.rebalance_threshold, Range{1.0, std::numeric_limits<double>::infinity(), false, false});
+    scene.parallel.block_edge = static_cast<int>(par->integer("block_edge", scene.parallel.block_edge, 0, 1'000'000));
   }
   if (auto g = root.find("guard")) {
     g->allow_keys({"max_travel", "overlap_warning"});

@@ -171,18 +171,18 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
   });
   sys.deepest_overlap = DeepestOverlap{};
   for (const ThreadDeepest& d : deepest) sys.deepest_overlap.merge(d.value);
-  // Over threads and ranks, exactly (order-free): the load-controlled lid reads these.
-  std::vector<ExactSum3> force(nw), torque(nw);
+  // Over threads and ranks, exactly (order-free): the load-controlled lid reads these. Forces
+  // and torques in one reduction: it is one of the step's three meetings of the ranks.
+  std::vector<ExactSum3> resultant(2 * nw);
   for (const WallReactions& r : reactions)
     for (std::size_t w = 0; w < nw; ++w) {
-      force[w].add(r.force[w]);
-      torque[w].add(r.torque[w]);
+      resultant[w].add(r.force[w]);
+      resultant[nw + w].add(r.torque[w]);
     }
-  sys.comm.sum(std::span<ExactSum3>(force));
-  sys.comm.sum(std::span<ExactSum3>(torque));
+  sys.comm.sum(std::span<ExactSum3>(resultant));
   for (std::size_t w = 0; w < nw; ++w) {
-    sys.walls[w].force = force[w].value();
-    sys.walls[w].torque = torque[w].value();
+    sys.walls[w].force = resultant[w].value();
+    sys.walls[w].torque = resultant[nw + w].value();
   }
 }
 

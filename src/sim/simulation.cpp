@@ -24,7 +24,7 @@ System keep_share(System sys, Distribution d) {
 Simulation::Simulation(System sys, double skin, Distribution d, ParallelSettings par)
     : sys_(keep_share(std::move(sys), d)),
       nb_(sys_, skin),
-      halo_(sys_.comm, nb_.grid(), nb_.range(), par.rebalance_threshold),
+      halo_(sys_.comm, nb_.grid(), nb_.range(), par.rebalance_threshold, par.block_edge),
       initial_history_{HistoryArchive(nb_.pairs().width), HistoryArchive(nb_.walls().width)} {}
 
 void Simulation::forces() {

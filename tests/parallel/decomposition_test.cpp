@@ -73,5 +73,63 @@ TEST(Decomposition, ImbalanceIsLargestOverMeanWork) {
   EXPECT_DOUBLE_EQ(d.imbalance({3, 1, 0, 0}), 2.0 * 4.0 / 4.0);
 }
 
+TEST(Decomposition, BlocksAreAtLeastThirtyTwoPerRankAndEightThousandInAll) {
+  for (const std::int64_t cells : {std::int64_t{1}, std::int64_t{500}, std::int64_t{70'000}, std::int64_t{1} << 30})
+    for (const int ranks : {1, 2, 64, 4096}) {
+      const int e = partition_block_edge(cells, ranks);
+      ASSERT_GE(e, 1);
+      const double blocks = static_cast<double>(cells) / (static_cast<double>(e) * e * e);
+      if (e > 1) {
+        EXPECT_GE(blocks, kBlocksPerRank * ranks) << cells << " cells, " << ranks << " ranks";
+        EXPECT_GE(blocks, kLeastBlocks) << cells << " cells, " << ranks << " ranks";
+        // One cell more per edge would be too coarse: the edge is the largest that keeps both floors.
+        const double coarser = static_cast<double>(cells) / (static_cast<double>(e + 1) * (e + 1) * (e + 1));
+        EXPECT_LT(coarser, std::max(kBlocksPerRank * ranks, kLeastBlocks));
+      }
+    }
+}
+
+// Cells of part `rank` next to (26 neighbours) a loaded cell of another part: the ghosts it receives.
+std::int64_t ghost_cells(const CellGrid& grid, const Decomposition& d, int loaded_layers) {
+  const auto n = grid.dims();
+  std::int64_t ghosts = 0;
+  for (int z = 0; z < loaded_layers; ++z)
+    for (int y = 0; y < n[1]; ++y)
+      for (int x = 0; x < n[0]; ++x) {
+        const int owner = d.owner_of_cell(grid.index(x, y, z));
+        std::vector<int> to;
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              if (!grid.contains(x + dx, y + dy, z + dz) || z + dz >= loaded_layers) continue;
+              const int r = d.owner_of_cell(grid.index(x + dx, y + dy, z + dz));
+              if (r != owner && std::find(to.begin(), to.end(), r) == to.end()) to.push_back(r);
+            }
+        ghosts += static_cast<std::int64_t>(to.size());
+      }
+  return ghosts;
+}
+
+TEST(Decomposition, TwoRanksSplitASettledLayerNearlyAlongAPlane) {
+  // The strong-scaling scene's geometry: 54 × 54 × 24 cells, grains in the lowest 7 layers (the
+  // beads tiled 3 × 3 under gravity), uniform work there, 2 ranks. A plane through the middle
+  // sends each side one layer of 54 × 7 cells. Blocks of 10 cells (the rule before session 14)
+  // cut in steps and sent 1.19 times that, 1.37 times once the cut's cost counted the grains at
+  // the faces; blocks of 2 cells with that cost send 1.04 times (1.25 with faces alone, which
+  // counted a cut through the empty space above the grains as dearly as one through them).
+  const CellGrid grid({0, 0, 0}, {0.184, 0.184, 0.082}, 0.184 / 54.0 * (1.0 - 1e-9));
+  ASSERT_EQ(grid.dims()[0], 54);
+  Decomposition d(grid, 2);
+  const int layers = 7;
+  std::vector<std::int64_t> work(d.blocks(), 0);
+  for (int z = 0; z < layers; ++z)
+    for (int y = 0; y < 54; ++y)
+      for (int x = 0; x < 54; ++x) work[static_cast<std::size_t>(d.block_of_cell(grid.index(x, y, z)))] += 5;
+  d.partition(work, Comm::self());
+  EXPECT_LT(d.imbalance(work), 1.03);  // METIS' tolerance
+  const double plane = 2.0 * 54 * layers;
+  EXPECT_LT(static_cast<double>(ghost_cells(grid, d, layers)), 1.15 * plane);
+}
+
 }  // namespace
 }  // namespace sable

@@ -124,8 +124,9 @@ void expect_same_as_one_rank(const Outcome& one, const Outcome& many, const Comm
 TEST(RankDeterminism, WetGrainsMigratingAcrossRanksGiveTheBitsOfOneRank) {
   const Comm world = Comm::world();
   const Outcome one = run(wet_box(Comm::self(), 1200, "linear", "capillary"), 8000);
-  // A tight threshold: the grains settle to the floor and the blocks are repartitioned on the way.
-  const Outcome many = run(wet_box(world, 1200, "linear", "capillary"), 8000, ParallelSettings{1.03});
+  // A tight threshold and coarse blocks: the grains settle to the floor and the blocks are
+  // repartitioned on the way.
+  const Outcome many = run(wet_box(world, 1200, "linear", "capillary"), 8000, ParallelSettings{1.03, 3});
   expect_same_as_one_rank(one, many, world);
   EXPECT_GT(one.water.bridges, 50) << "bridges must exist for the test to mean anything";
   if (world.size() > 1) {

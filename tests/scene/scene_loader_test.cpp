@@ -130,6 +130,17 @@ INSTANTIATE_TEST_SUITE_P(
                       OutOfRange{"count: 20", "count: 0", "count", "ZeroCount"}),
     [](const ::testing::TestParamInfo<OutOfRange>& info) { return std::string(info.param.label); });
 
+TEST(SceneLoader, PartitionBlockEdgeIsReadAndANegativeOneRefusedWithItsRange) {
+  const std::string text = std::string(kMinimal) + "parallel: {rebalance_threshold: 1.1, block_edge: 3}\n";
+  const Scene s = load_scene_text(text, "par.yaml");
+  EXPECT_EQ(s.parallel.block_edge, 3);
+  EXPECT_DOUBLE_EQ(s.parallel.rebalance_threshold, 1.1);
+  EXPECT_EQ(load_scene_text(kMinimal, "default.yaml").parallel.block_edge, 0);
+  const auto e = error_of(std::string(kMinimal) + "parallel: {block_edge: -1}\n");
+  EXPECT_NE(e.find("block_edge"), std::string::npos) << e;
+  EXPECT_NE(e.find("allowed"), std::string::npos) << e;
+}
+
 TEST(SceneLoader, DiametersUniformByMassGiveMostlySmallGrains) {
   const Scene s = load_scene_text(replaced(kMinimal, "diameter: {min: 2.9e-3, max: 3.1e-3}",
                                            "diameter: {min: 0.6e-3, max: 3.0e-3, by: mass}"),

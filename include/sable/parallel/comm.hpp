@@ -42,9 +42,9 @@ class Comm {
 
   // Sends send[r] to rank r (empty buffers included) and returns what each rank sent here.
   std::vector<std::vector<std::byte>> exchange(const std::vector<std::vector<std::byte>>& send) const;
-  // The same when the receiver knows how many bytes each rank sends (no count exchange).
-  std::vector<std::vector<std::byte>> exchange(const std::vector<std::vector<std::byte>>& send,
-                                               std::span<const std::size_t> expected) const;
+  // The same when the receiver knows how many bytes each rank sends (no count exchange): recv[r]
+  // arrives sized to what rank r sends, and its storage is reused (the every-step ghost update).
+  void exchange(const std::vector<std::vector<std::byte>>& send, std::vector<std::vector<std::byte>>& recv) const;
   void broadcast(std::vector<int>& values, int root) const;
   void broadcast(std::string& text, int root) const;
   void barrier() const;

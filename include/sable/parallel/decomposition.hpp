@@ -1,6 +1,7 @@
 // Which rank owns which part of space. The global cell grid is grouped into coarse blocks of
 // cells; METIS partitions the graph of blocks (vertex weight: the work in a block, particles plus
-// contacts; edge weight: the cell faces two blocks share, a proxy for the ghosts between them).
+// contacts; edge weight: the cell faces two blocks share times the work per cell on both sides,
+// a proxy for the ghosts a cut there makes).
 // Every rank holds the same block → rank map, computed on rank 0 and broadcast.
 #pragma once
 
@@ -13,10 +14,21 @@
 
 namespace sable {
 
+// The blocks' edge in cells for a grid of `cells` cells on `ranks` ranks: at least
+// kBlocksPerRank blocks a rank (the granularity of the balance: a block's work is then a few per
+// cent of a rank's), and at least kLeastBlocks in all, so that on few ranks the cut between two
+// regions can follow a plane to within a cell or two instead of a coarse block's face. On 2 ranks,
+// 32 400 beads (70 000 cells): blocks of 10 cells gave 5.8 % ghosts and an imbalance of 1.023,
+// blocks of 2 cells 4.8 % and 1.008 (docs/performance.md, session 14). METIS then partitions ~10⁴
+// vertices, a few milliseconds at a repartition.
+inline constexpr double kBlocksPerRank = 32.0;
+inline constexpr double kLeastBlocks = 8192.0;
+int partition_block_edge(std::int64_t cells, int ranks);
+
 class Decomposition {
  public:
   Decomposition() = default;
-  // Blocks of `block_edge` cells per side; 0 chooses about 32 blocks per rank.
+  // Blocks of `block_edge` cells per side; 0 chooses partition_block_edge.
   Decomposition(const CellGrid& grid, int ranks, int block_edge = 0);
 
   std::size_t blocks() const { return owner_.size(); }

@@ -9,6 +9,7 @@
 // the order (color, block, cell, id) of the one global grid (docs/ARCHITECTURE.md).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -33,7 +34,8 @@ class Halo {
   Halo() = default;
   // rebalance_threshold: repartition at a rebuild when the imbalance exceeds it.
   // range: how far from its cell a grain can have partners (the ghost layer's depth per grain).
-  Halo(const Comm& comm, const CellGrid& grid, const SearchRange& range, double rebalance_threshold);
+  // block_edge: cells per edge of the partition's blocks (0: partition_block_edge chooses).
+  Halo(const Comm& comm, const CellGrid& grid, const SearchRange& range, double rebalance_threshold, int block_edge = 0);
 
   bool active() const { return comm_.size() > 1; }
   // Forgets the ghosts (before migration).
@@ -44,7 +46,7 @@ class Halo {
   // Appends ghost copies from the other ranks, sorted by (cell, id); owned particles must be sorted.
   void build_ghosts(System& sys);
   // Refreshes the ghosts' every-step fields (positions, velocities, spins, contact counts, water).
-  void update_ghosts(ParticleStore& p) const;
+  void update_ghosts(ParticleStore& p);
 
   const HaloStats& stats() const { return stats_; }
   const Decomposition& decomposition() const { return decomp_; }
@@ -62,6 +64,9 @@ class Halo {
   // Exchange plan, valid between rebuilds: owned indices sent to each rank, ghost slots filled from it.
   std::vector<std::vector<std::uint32_t>> send_;
   std::vector<std::vector<std::uint32_t>> recv_;
+  // The update's messages, kept from step to step so that a step allocates nothing.
+  std::vector<std::vector<std::byte>> update_send_;
+  std::vector<std::vector<std::byte>> update_recv_;
 };
 
 }  // namespace sable

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <span>
 #include <type_traits>
@@ -91,6 +92,36 @@ inline void unpack_particle(ParticleStore& p, std::size_t i, Carry c, ByteReader
   p.for_each_field([&](const FieldInfo& f, auto& field) {
     using T = typename std::decay_t<decltype(field)>::value_type;
     if (carried(f.ghost, c)) field[i] = in.get<T>();
+  });
+}
+
+// The carried fields of the particles `which`, one field after another (a gather per field), into
+// `out`, resized to fit: the every-step ghost update, where copying particle after particle spent
+// more time walking the field list than copying (docs/performance.md, session 14).
+inline void pack_fields(const ParticleStore& p, std::span<const std::uint32_t> which, Carry c, std::vector<std::byte>& out) {
+  out.resize(which.size() * packed_bytes(p, c));
+  std::byte* at = out.data();
+  p.for_each_field([&](const FieldInfo& f, const auto& field) {
+    using T = typename std::decay_t<decltype(field)>::value_type;
+    if (!carried(f.ghost, c)) return;
+    for (const auto i : which) {
+      std::memcpy(at, &field[i], sizeof(T));
+      at += sizeof(T);
+    }
+  });
+}
+
+// Writes what pack_fields packed into the slots `slots` (fields not carried are left as they are).
+inline void unpack_fields(ParticleStore& p, std::span<const std::uint32_t> slots, Carry c, std::span<const std::byte> in) {
+  if (in.size() != slots.size() * packed_bytes(p, c)) throw RunError("ghost update of unexpected size (internal error)");
+  const std::byte* at = in.data();
+  p.for_each_field([&](const FieldInfo& f, auto& field) {
+    using T = typename std::decay_t<decltype(field)>::value_type;
+    if (!carried(f.ghost, c)) return;
+    for (const auto s : slots) {
+      std::memcpy(&field[s], at, sizeof(T));
+      at += sizeof(T);
+    }
   });
 }
 

@@ -27,6 +27,7 @@ enum class Distribution {
 
 struct ParallelSettings {
   double rebalance_threshold = 1.2;  // repartition at a rebuild when max/mean rank work exceeds it
+  int block_edge = 0;                // cells per edge of the partition's blocks; 0: partition_block_edge chooses
 };
 
 class Simulation {

@@ -1,0 +1,69 @@
+// The bytes of the ghost exchange: the every-step update packed field after field lands, bit for
+// bit, in the slots it is unpacked into, leaves every other field of those slots as it was, and
+// is refused if its size does not fit the slots. Serial: runs on every rank alike.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "sable/core/error.hpp"
+#include "sable/parallel/particle_packing.hpp"
+
+namespace sable {
+namespace {
+
+ParticleStore grains(int n, double shift) {
+  ParticleStore p;
+  for (int k = 0; k < n; ++k) {
+    const double s = shift + k;
+    p.add(k, 0, 1e-3 * (1 + 0.01 * s), 2500, {s, 2 * s, 3 * s}, {0.1 * s, -0.2 * s, 0.3 * s}, {s / 3, s / 7, -s / 11});
+    p.water.back() = 1e-12 * s;
+    p.contact_count.back() = k + 1;
+    p.force.back() = {s, s, s};
+  }
+  return p;
+}
+
+template <class T>
+bool same_bits(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+TEST(ParticlePacking, TheEveryStepFieldsOfTheSentGrainsLandInTheirSlotsBitForBit) {
+  ParticleStore from = grains(10, 0.5);
+  ParticleStore to = grains(6, 100.0);
+  const std::vector<std::uint32_t> which{7, 2, 9}, slots{4, 0, 5};
+  std::vector<std::byte> bytes;
+  pack_fields(from, which, Carry::ghost_update, bytes);
+  EXPECT_EQ(bytes.size(), which.size() * packed_bytes(from, Carry::ghost_update));
+  const ParticleStore before = to;
+  unpack_fields(to, slots, Carry::ghost_update, bytes);
+  for (std::size_t k = 0; k < which.size(); ++k) {
+    const auto i = which[k], s = slots[k];
+    EXPECT_TRUE(same_bits(to.position[s], from.position[i]));
+    EXPECT_TRUE(same_bits(to.velocity[s], from.velocity[i]));
+    EXPECT_TRUE(same_bits(to.angular_velocity[s], from.angular_velocity[i]));
+    EXPECT_TRUE(same_bits(to.water[s], from.water[i]));
+    EXPECT_EQ(to.contact_count[s], from.contact_count[i]);
+    // Fields a ghost keeps from its build (or never carries) are untouched.
+    EXPECT_TRUE(same_bits(to.radius[s], before.radius[s]));
+    EXPECT_EQ(to.id[s], before.id[s]);
+    EXPECT_TRUE(same_bits(to.force[s], before.force[s]));
+  }
+  for (const std::uint32_t s : {1u, 2u, 3u}) {  // slots not written
+    EXPECT_TRUE(same_bits(to.position[s], before.position[s]));
+    EXPECT_TRUE(same_bits(to.velocity[s], before.velocity[s]));
+  }
+}
+
+TEST(ParticlePacking, AnUpdateOfTheWrongSizeIsRefused) {
+  ParticleStore from = grains(4, 0.0);
+  ParticleStore to = grains(4, 0.0);
+  std::vector<std::byte> bytes;
+  pack_fields(from, std::vector<std::uint32_t>{0, 1}, Carry::ghost_update, bytes);
+  EXPECT_THROW(unpack_fields(to, std::vector<std::uint32_t>{0, 1, 2}, Carry::ghost_update, bytes), RunError);
+  bytes.pop_back();
+  EXPECT_THROW(unpack_fields(to, std::vector<std::uint32_t>{0, 1}, Carry::ghost_update, bytes), RunError);
+}
+
+}  // namespace
+}  // namespace sable
