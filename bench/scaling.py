@@ -17,6 +17,8 @@ what any parallel scheme can reach here; the CSV lists it as configuration "copi
 Each configuration runs --repeat times, interleaved with the others, and its best run counts (the
 machine is shared: a single run can lose half its speed to a neighbour); a run is at least --steps
 steps and at least 1e7 particle-steps, so that a 3600-grain run is not over in a tenth of a second.
+The 1 x 1 reference runs pinned to each core in turn (core k mod cores on round k) and keeps its
+best, so that a core slowed for the hour by the host's other tenants does not become the yardstick.
 
 Usage: /usr/bin/python3 bench/scaling.py [--configs 1x1,1x2,2x1,2x2,4x1] [--steps 400] [--repeat 3] [--copies 1]
        [--out build/scaling] [--plot docs/figures/scaling.png]
@@ -60,10 +62,10 @@ def main():
         steps = max(args.steps, -(-10_000_000 // len(grains)))
         return work, steps, peers.sable_scene(work, grains, steps, lx, ly)
 
-    def run(kind, grains, lx, ly, ranks, threads):
+    def run(kind, grains, lx, ly, ranks, threads, places="cores"):
         work, steps, scene = scene_of(kind, grains, lx, ly)
         pss, rss, _ = peers.run_sable(sable, scene, os.path.join(work, f"run-{ranks}x{threads}"), ranks * threads,
-                                      ranks, steps)
+                                      ranks, steps, places)
         return pss, rss
 
     def copies(kind, grains, lx, ly):
@@ -90,10 +92,14 @@ def main():
             if key not in best or pss > best[key][0]:
                 best[key] = (pss, rss)
         with_copies = args.copies == 1 and cores_here >= 2 and (1, 1) in configs
-        for _ in range(args.repeat):
+        for k in range(args.repeat):
             for ranks, threads in configs:
                 grains, lx, ly = case(ranks * threads)
-                keep((ranks, threads), *run(kind, grains, lx, ly, ranks, threads))
+                # The one-core reference runs on each core in turn and keeps its best: on a shared
+                # host one core can be the slower for an hour, and a reference taken on it alone
+                # would put two cores above 100 %.
+                places = f"{{{k % cores_here}}}" if (ranks, threads) == (1, 1) and cores_here >= 2 else "cores"
+                keep((ranks, threads), *run(kind, grains, lx, ly, ranks, threads, places))
             if with_copies:
                 keep("copies", *copies(kind, *case(1)))
         reference[kind] = best[(1, 1)][0] if (1, 1) in best else float("nan")
