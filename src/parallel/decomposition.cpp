@@ -56,14 +56,15 @@ std::vector<int> partition_blocks(const std::array<int, 3>& bd, const std::array
   // Cells of a block along each axis (blocks at the far faces may be partial).
   auto extent = [&](int b, int a) { return std::min(edge, cd[a] - b * edge); };
   auto cells_of = [&](int x, int y, int z) { return static_cast<double>(extent(x, 0) * extent(y, 1) * extent(z, 2)); };
-  std::vector<idx_t> xadj{0}, adjncy, adjwgt, vwgt;
+  std::vector<idx_t> xadj{0}, adjncy;
+  std::vector<double> vertex, edge_cost;  // weights before METIS' integers
   xadj.reserve(nb + 1);
   for (int z = 0; z < bd[2]; ++z)
     for (int y = 0; y < bd[1]; ++y)
       for (int x = 0; x < bd[0]; ++x) {
         const std::size_t b = static_cast<std::size_t>(x + bd[0] * (y + bd[1] * z));
         // Work + 1: empty blocks still weigh something, so every rank gets a region.
-        vwgt.push_back(static_cast<idx_t>(std::min<std::int64_t>(block_work[b] + 1, 1 << 28)));
+        vertex.push_back(static_cast<double>(block_work[b]) + 1.0);
         const int c[3] = {x, y, z};
         for (int a = 0; a < 3; ++a)
           for (int s : {-1, 1}) {
@@ -79,10 +80,21 @@ std::vector<int> partition_blocks(const std::array<int, 3>& bd, const std::array
             const double face = static_cast<double>(extent(c[b1], b1) * extent(c[b2], b2));
             const double density = 0.5 * (static_cast<double>(block_work[b]) / cells_of(x, y, z) +
                                           static_cast<double>(block_work[nbr]) / cells_of(n[0], n[1], n[2]));
-            adjwgt.push_back(static_cast<idx_t>(std::min(1.0 + std::round(face * density), 1e8)));
+            edge_cost.push_back(1.0 + face * density);
           }
         xadj.push_back(static_cast<idx_t>(adjncy.size()));
       }
+  // METIS adds the weights in its 32-bit idx_t (Debian's build): scaled so that each total stays
+  // below 2^29 (a run of 1e9 grains has ~6e9 units of work), every weight at least 1.
+  auto integers = [](const std::vector<double>& w) {
+    double total = 0.0;
+    for (const double v : w) total += v;
+    const double scale = std::min(1.0, static_cast<double>(1 << 29) / std::max(total, 1.0));
+    std::vector<idx_t> out(w.size());
+    for (std::size_t k = 0; k < w.size(); ++k) out[k] = static_cast<idx_t>(std::max(1.0, std::round(w[k] * scale)));
+    return out;
+  };
+  std::vector<idx_t> vwgt = integers(vertex), adjwgt = integers(edge_cost);
   idx_t nv = static_cast<idx_t>(nb), ncon = 1, np = parts, objval = 0;
   idx_t options[METIS_NOPTIONS];
   METIS_SetDefaultOptions(options);

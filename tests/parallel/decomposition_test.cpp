@@ -31,6 +31,20 @@ TEST(Partition, UniformWorkIsSplitEvenlyAmongParts) {
   }
 }
 
+TEST(Partition, WorkBeyondMetisIntegersIsStillSplitEvenly) {
+  // 512 blocks of 1e8 units (a billion-grain run's blocks hold about that): the totals overflow
+  // METIS' 32-bit weights unless scaled.
+  const std::array<int, 3> blocks{8, 8, 8}, cells{64, 64, 64};
+  const std::vector<std::int64_t> work(512, 100'000'000);
+  const auto map = partition_blocks(blocks, cells, 8, work, 4);
+  std::vector<int> count(4, 0);
+  for (int r : map) {
+    ASSERT_TRUE(r >= 0 && r < 4);
+    ++count[static_cast<std::size_t>(r)];
+  }
+  for (int c : count) EXPECT_NEAR(c, 128, 5);
+}
+
 TEST(Partition, SameInputGivesTheSameMap) {
   const std::array<int, 3> blocks{6, 5, 4}, cells{12, 10, 8};
   std::vector<std::int64_t> work(120);
