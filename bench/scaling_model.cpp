@@ -160,8 +160,9 @@ Prediction predict(double grains, int ranks, const Costs& c, double latency) {
   }
   p.imbalance = *std::max_element(w.begin(), w.end()) / mean;
   p.ghost_fraction = ghosts / grains;
-  // The guard's reduction: a tree of log2(P) latencies.
-  p.step_seconds = slowest + std::log2(static_cast<double>(ranks)) * latency;
+  // The step's two reductions (the guard's flags, the walls' exact resultants): trees of log2(P)
+  // latencies each.
+  p.step_seconds = slowest + 2.0 * std::log2(static_cast<double>(ranks)) * latency;
   return p;
 }
 

@@ -58,18 +58,59 @@ void Comm::max(std::span<std::int64_t> values) const {
   MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_INT64_T, MPI_MAX, comm_);
 }
 
+namespace {
+
+// ExactSum's words (low and high halves of its 128-bit fixed-point integer, and its non-finite
+// flag) added as the integers they are, modulo 2^128 like ExactSum itself, flags or-ed: associative
+// and commutative, so any reduction tree over any number of ranks gives the same bits.
+void add_exact_sums(void* in, void* inout, int* len, MPI_Datatype*) {
+  static_assert(ExactSum::kWords == 3);
+  const auto* a = static_cast<const std::uint64_t*>(in);
+  auto* b = static_cast<std::uint64_t*>(inout);
+  for (int k = 0; k < *len; ++k, a += 3, b += 3) {
+    const std::uint64_t lo = a[0] + b[0];
+    b[1] = a[1] + b[1] + (lo < a[0] ? 1u : 0u);
+    b[0] = lo;
+    b[2] = a[2] | b[2];
+  }
+}
+
+// The MPI type of one ExactSum and the operation adding them, freed when the reduction is done.
+class ExactSumOp {
+ public:
+  ExactSumOp() {
+    MPI_Type_contiguous(ExactSum::kWords, MPI_UINT64_T, &type_);
+    MPI_Type_commit(&type_);
+    MPI_Op_create(&add_exact_sums, 1, &op_);
+  }
+  ~ExactSumOp() {
+    MPI_Op_free(&op_);
+    MPI_Type_free(&type_);
+  }
+  ExactSumOp(const ExactSumOp&) = delete;
+  ExactSumOp& operator=(const ExactSumOp&) = delete;
+  MPI_Datatype type() const { return type_; }
+  MPI_Op op() const { return op_; }
+
+ private:
+  MPI_Datatype type_ = MPI_DATATYPE_NULL;
+  MPI_Op op_ = MPI_OP_NULL;
+};
+
+}  // namespace
+
 void Comm::sum(std::span<ExactSum> values) const {
   const int n = size();
   if (values.empty() || n == 1) return;
-  // Gather every rank's accumulators and add them as integers: exact, so the order is irrelevant.
-  const std::size_t words = values.size() * ExactSum::kWords;
-  std::vector<std::uint64_t> mine(words), all(words * static_cast<std::size_t>(n));
-  for (std::size_t k = 0; k < values.size(); ++k) values[k].to_words(mine.data() + k * ExactSum::kWords);
-  MPI_Allgather(mine.data(), static_cast<int>(words), MPI_UINT64_T, all.data(), static_cast<int>(words), MPI_UINT64_T,
-                comm_);
+  // One reduction (log P messages of the values' size), not a gather of every rank's words: the
+  // wall resultants are summed every step, and an all-gather would grow with P.
+  std::vector<std::uint64_t> words(values.size() * ExactSum::kWords);
+  for (std::size_t k = 0; k < values.size(); ++k) values[k].to_words(words.data() + k * ExactSum::kWords);
+  const ExactSumOp add;
+  MPI_Allreduce(MPI_IN_PLACE, words.data(), static_cast<int>(values.size()), add.type(), add.op(), comm_);
   for (std::size_t k = 0; k < values.size(); ++k) {
     ExactSum s;
-    for (int r = 0; r < n; ++r) s.add_words(all.data() + static_cast<std::size_t>(r) * words + k * ExactSum::kWords);
+    s.add_words(words.data() + k * ExactSum::kWords);
     values[k] = s;
   }
 }

@@ -36,7 +36,8 @@ class Comm {
   // Element-wise sums and maxima of integer vectors (all ranks pass the same length).
   void sum(std::span<std::int64_t> values) const;
   void max(std::span<std::int64_t> values) const;
-  // Exact sums over ranks: every rank ends with the same bits.
+  // Exact sums over ranks: every rank ends with the same bits (one MPI_Allreduce whose operation
+  // adds the fixed-point integers: the volume does not grow with the number of ranks).
   void sum(std::span<ExactSum> values) const;
   void sum(std::span<ExactSum3> values) const;
 
