@@ -154,10 +154,7 @@ void Halo::build_ghosts(System& sys) {
     for (const int r : ranks) send_[static_cast<std::size_t>(r)].push_back(static_cast<std::uint32_t>(i));
   }
   std::vector<std::vector<std::byte>> send(static_cast<std::size_t>(nr));
-  for (int r = 0; r < nr; ++r) {
-    ByteWriter w(send[static_cast<std::size_t>(r)]);
-    for (const auto i : send_[static_cast<std::size_t>(r)]) pack_particle(p, i, Carry::ghost_build, w);
-  }
+  for (int r = 0; r < nr; ++r) pack_fields(p, send_[static_cast<std::size_t>(r)], Carry::ghost_build, send[static_cast<std::size_t>(r)]);
   const auto recv = comm_.exchange(send);
   const std::size_t per = packed_bytes(p, Carry::ghost_build);
   // Arrivals in rank order; slot_of[k] is where the k-th arrival ends up after sorting.
@@ -169,8 +166,9 @@ void Halo::build_ghosts(System& sys) {
     from_rank_begin[static_cast<std::size_t>(r)] = at;
     p.resize(at + count);
     if (count > 0) {
-      ByteReader in(buf);
-      for (std::size_t k = 0; k < count; ++k) unpack_particle(p, at + k, Carry::ghost_build, in);
+      std::vector<std::uint32_t> slots(count);
+      std::iota(slots.begin(), slots.end(), static_cast<std::uint32_t>(at));
+      unpack_fields(p, slots, Carry::ghost_build, buf);
     }
   }
   from_rank_begin[static_cast<std::size_t>(nr)] = p.size();

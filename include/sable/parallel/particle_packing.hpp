@@ -96,8 +96,8 @@ inline void unpack_particle(ParticleStore& p, std::size_t i, Carry c, ByteReader
 }
 
 // The carried fields of the particles `which`, one field after another (a gather per field), into
-// `out`, resized to fit: the every-step ghost update, where copying particle after particle spent
-// more time walking the field list than copying (docs/performance.md, session 14).
+// `out`, resized to fit: ghost builds and the every-step ghost update, where copying particle after
+// particle spent more time walking the field list than copying (docs/performance.md, session 14).
 inline void pack_fields(const ParticleStore& p, std::span<const std::uint32_t> which, Carry c, std::vector<std::byte>& out) {
   out.resize(which.size() * packed_bytes(p, c));
   std::byte* at = out.data();
