@@ -209,7 +209,9 @@ def run_liggghts(work, cores, steps):
 
 # ---- sable -------------------------------------------------------------------------------------
 
-def sable_scene(work, grains, steps, lx, ly, dt=DT):
+def sable_scene(work, grains, steps, lx, ly, dt=DT, energy_accounts=False):
+    """The case as a sable scene. LAMMPS books no energies, so by default neither does sable
+    (output.energy_accounts: false, the same motion to the bit; docs/performance.md)."""
     with open(os.path.join(work, "grains.csv"), "w") as f:
         f.write("# x y z radius (m)\n")
         for (x, y, z, r) in grains:
@@ -235,7 +237,7 @@ walls:
   - {{name: y1, material: glass, plane: {{point: [0, {ly:g}, 0], normal: [0, -1, 0]}}}}
 stages:
   - {{name: shear, duration: {steps * dt:.17g}}}
-output: {{series_every: {EVERY}, snapshot_every: 0}}
+output: {{series_every: {EVERY}, snapshot_every: 0, energy_accounts: {'true' if energy_accounts else 'false'}}}
 particles:
   - file: {{path: grains.csv, material: glass}}
 """)
@@ -286,12 +288,12 @@ def print_agreement(peer, sable_series, peer_series):
             print(f"    {q:<20} {ms:>12.5g} {ml:>12.5g} {d:>8.2%}")
 
 
-def compare_case(name, grains, lx, ly, steps, cores_list, build, out_root, repeat, peers, dt=DT):
+def compare_case(name, grains, lx, ly, steps, cores_list, build, out_root, repeat, peers, dt=DT, energy_accounts=False):
     work = os.path.join(out_root, name)
     os.makedirs(work, exist_ok=True)
     lammps_inputs(work, grains, steps, lx, ly, dt)
     liggghts_inputs(work, grains, steps, lx, ly, dt)
-    scene = sable_scene(work, grains, steps, lx, ly, dt)
+    scene = sable_scene(work, grains, steps, lx, ly, dt, energy_accounts)
     sable = os.path.join(build, "sable")
     rows = []
     print(f"\ncase {name}: {len(grains)} grains in {1e3 * lx:.0f} x {1e3 * ly:.0f} mm, {steps} steps, dt {dt:g} s, "
@@ -340,6 +342,8 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build", "release"))
     ap.add_argument("--out", default=os.path.join(ROOT, "build", "peers"))
     ap.add_argument("--peers", default="lammps,liggghts", help="lammps always runs (the ratios' reference)")
+    ap.add_argument("--energy-accounts", action="store_true",
+                    help="sable books its energy accounts, as a scene does by default (LAMMPS books none)")
     args = ap.parse_args()
     ensure_installed("lmp", "lammps")
     if "liggghts" in args.peers:
@@ -349,18 +353,18 @@ def main():
     rows = []
     if "beads" in args.cases:
         rows += compare_case("beads", grains, SIDE, SIDE, args.steps, cores, args.build, args.out, args.repeat,
-                             args.peers)
+                             args.peers, energy_accounts=args.energy_accounts)
     if "large" in args.cases:
         nx, ny = (int(v) for v in args.tiles.split("x"))
         rows += compare_case("large", tiled(grains, nx, ny), nx * SIDE, ny * SIDE, max(100, args.steps // 10), cores,
-                             args.build, args.out, args.repeat, args.peers)
+                             args.build, args.out, args.repeat, args.peers, energy_accounts=args.energy_accounts)
     if "wide" in args.cases:
         # A size ratio of 10 (0.4-4 mm) with the beads' Hertz-Mindlin glass; dt = 0.6 of the smallest
         # grain's Rayleigh step. LAMMPS runs its multi neighbor search (two collections).
         wide = packing(args.build, "wide")
         dt = 0.6 * rayleigh_step(min(r for (_, _, _, r) in wide))
         rows += compare_case("wide", wide, 0.04, 0.04, max(100, args.steps // 10), cores, args.build, args.out,
-                             args.repeat, args.peers, dt)
+                             args.repeat, args.peers, dt, args.energy_accounts)
     # Memory per grain without the fixed cost of each program (libraries, buffers): the slope
     # between the two cases, per code, at the first core count.
     by = {(r["case"], r["code"], r["cores"]): r for r in rows}

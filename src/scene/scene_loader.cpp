@@ -494,7 +494,8 @@ Scene read_scene(const std::string& text, const std::string& file, const std::ve
     sys.guard.overlap_warning = g->number("overlap_warning", sys.guard.overlap_warning, Range{0.0, 1.0, true, false});
   }
   if (auto out = root.find("output")) {
-    out->allow_keys({"series_every", "snapshot_every"});
+    out->allow_keys({"series_every", "snapshot_every", "energy_accounts"});
+    sys.energy_accounts = out->boolean("energy_accounts", sys.energy_accounts);
     scene.output.series_every = out->integer("series_every", scene.output.series_every, 1, std::int64_t{1} << 40);
     scene.output.snapshot_every = out->integer("snapshot_every", scene.output.snapshot_every, 0, std::int64_t{1} << 40);
   }

@@ -39,6 +39,7 @@ struct PairsOneAtATime {
   ParticleStore& p;
   PairList& list;
   DeepestOverlap& deepest;
+  bool energy;  // the scene keeps energy accounts
   void offer(std::uint32_t i, std::uint32_t j, std::uint32_t k) {
     if (!law.may_act(p, i, j, list.state(k))) return;
     double water_before = 0.0;
@@ -49,8 +50,10 @@ struct PairsOneAtATime {
     if (!out.acting) return;
     const double half_dt = 0.5 * law.dt;
     add_pair_to_grains(p, deepest, i, j, out.g.touching(), out.g.overlap(), out.force_on_i(), cross(out.g.normal, out.tangential),
-                       out.normal.damping * out.g.overlap_rate, dot(out.tangential, out.g.tangential_velocity), half_dt);
+                       out.normal.damping * out.g.overlap_rate, dot(out.tangential, out.g.tangential_velocity), half_dt,
+                       energy);
     if constexpr (Law::cohesive) {  // a dry scene pays nothing for cohesion
+      if (!energy) return;
       const double coh = out.cohesion * out.g.overlap_rate * half_dt;
       p.work_cohesion[i] += coh;
       p.work_cohesion[j] += coh;
@@ -68,7 +71,8 @@ struct WallsOneAtATime {
   const std::vector<Wall>& walls;
   WallReactions& reactions;
   DeepestOverlap& deepest;
-  void offer_grain(std::uint32_t i) { wall_contacts_of_grain(law, p, list, walls, i, reactions, deepest); }
+  bool energy;
+  void offer_grain(std::uint32_t i) { wall_contacts_of_grain(law, p, list, walls, i, reactions, deepest, energy); }
   void flush() {}
 };
 
@@ -141,6 +145,7 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
   };
   std::vector<ThreadDeepest> deepest(threads);
   const bool batched = kernel == PairKernel::batched || (kernel == PairKernel::automatic && kBatchContacts);
+  const bool energy = sys.energy_accounts;
   with_interaction(sys.laws, sys.dt, [&](const auto& law) {
     using Law = std::decay_t<decltype(law)>;
     // Each thread zeroes the grains of its share inside the traversal's parallel region.
@@ -152,21 +157,23 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
       if (batched) {
         traverse_contacts(nb, pairs, wall_list, make_pairs, [&] {
           WallReactions& r = thread_reactions();
-          return WallBatch<Law>(law, p, wall_list, sys.walls, r.force, r.torque, thread_deepest());
+          return WallBatch<Law>(law, p, wall_list, sys.walls, r.force, r.torque, thread_deepest(), energy);
         }, clear);
       } else {
         traverse_contacts(nb, pairs, wall_list, make_pairs,
-                          [&] { return WallsOneAtATime<Law>{law, p, wall_list, sys.walls, thread_reactions(), thread_deepest()}; },
+                          [&] {
+                            return WallsOneAtATime<Law>{law, p, wall_list, sys.walls, thread_reactions(), thread_deepest(), energy};
+                          },
                           clear);
       }
     };
     if constexpr (!Law::cohesive) {
       if (batched) {
-        with_walls([&] { return DryPairBatch<Law>(law, p, pairs, thread_deepest()); });
+        with_walls([&] { return DryPairBatch<Law>(law, p, pairs, thread_deepest(), energy); });
         return 0;
       }
     }
-    with_walls([&] { return PairsOneAtATime<Law>{law, p, pairs, thread_deepest()}; });
+    with_walls([&] { return PairsOneAtATime<Law>{law, p, pairs, thread_deepest(), energy}; });
     return 0;
   });
   sys.deepest_overlap = DeepestOverlap{};

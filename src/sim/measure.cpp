@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <omp.h>
@@ -130,6 +131,9 @@ Measurement measure(const System& sys, const NeighborSearch& nb) {
   e.dissipated_friction = -tang.value() - tangential_elastic.value();
   e.work_cohesion = coh.value();
   e.work_walls = walls.value();
+  if (!sys.energy_accounts) {  // not booked by the contacts: unknown, not zero
+    e.dissipated_damping = e.dissipated_friction = e.work_cohesion = std::numeric_limits<double>::quiet_NaN();
+  }
   m.max_speed = std::sqrt(vmax2);
   return m;
 }

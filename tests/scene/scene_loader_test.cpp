@@ -141,6 +141,14 @@ TEST(SceneLoader, PartitionBlockEdgeIsReadAndANegativeOneRefusedWithItsRange) {
   EXPECT_NE(e.find("allowed"), std::string::npos) << e;
 }
 
+TEST(SceneLoader, EnergyAccountsAreKeptUnlessTheSceneTurnsThemOffAndANonBooleanIsRefused) {
+  EXPECT_TRUE(load_scene_text(kMinimal, "default.yaml").system.energy_accounts);
+  const Scene off = load_scene_text(std::string(kMinimal) + "output: {energy_accounts: false}\n", "off.yaml");
+  EXPECT_FALSE(off.system.energy_accounts);
+  const auto e = error_of(std::string(kMinimal) + "output: {energy_accounts: sometimes}\n");
+  EXPECT_NE(e.find("output.energy_accounts"), std::string::npos) << e;
+}
+
 TEST(SceneLoader, DiametersUniformByMassGiveMostlySmallGrains) {
   const Scene s = load_scene_text(replaced(kMinimal, "diameter: {min: 2.9e-3, max: 3.1e-3}",
                                            "diameter: {min: 0.6e-3, max: 3.0e-3, by: mass}"),

@@ -86,5 +86,72 @@ TEST(Energy, DampedGasBalanceErrorIsFirstOrderInTimeStep) {
   RecordProperty("balance_error_dt_half", std::to_string(e2));
 }
 
+// A scene that keeps no energy accounts (output.energy_accounts: false) runs the same motion to the
+// bit: the accounts are bookkeeping the laws never read. Its contacts book nothing on the grains,
+// and the balance it cannot know reads NaN rather than a plausible-looking number. Dry (the batched
+// kernel) and cohesive (the one-at-a-time kernel), with friction and dashpots working.
+System damped_frictional_gas(const std::string& cohesion, bool energy_accounts) {
+  // 216 grains 0.2 mm apart, at up to 0.5 m/s per axis: each collides within a few thousand steps.
+  const double r = 1.5e-3, L = 0.02;
+  test::SystemBuilder b({test::glass()}, "hertz", "spring", cohesion);
+  b.all_pairs([](PairProperties& p) {
+    p.restitution = 0.4;
+    p.friction = 0.3;
+    p.cohesion_force = 1e-4;
+    p.cohesion_distance = 1e-4;
+  });
+  RandomStream rng(11);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 6; ++k)
+        b.grain(0, r, {(i + 0.6) * L / 6.4, (j + 0.6) * L / 6.4, (k + 0.6) * L / 6.4},
+                {rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)});
+  b.cube_walls(L, 0);
+  System sys = b.build();
+  sys.gravity = {0, 0, -9.81};
+  sys.dt = 5e-8;
+  sys.energy_accounts = energy_accounts;
+  return sys;
+}
+
+TEST(Energy, WithoutEnergyAccountsTheMotionIsBitIdenticalAndNoWorkIsBooked) {
+  for (const char* cohesion : {"none", "constant"}) {
+    Simulation on(damped_frictional_gas(cohesion, true), 2e-4), off(damped_frictional_gas(cohesion, false), 2e-4);
+    on.setup();
+    off.setup();
+    on.advance(8000);
+    off.advance(8000);
+    const auto& a = on.system().particles;
+    const auto& b = off.system().particles;
+    ASSERT_EQ(a.owned(), b.owned());
+    double damping_booked = 0.0, cohesion_booked = 0.0;
+    int booked_off = 0;  // grains with a work booked without accounts
+    for (std::size_t i = 0; i < a.owned(); ++i) {
+      ASSERT_EQ(a.id[i], b.id[i]);
+      const auto same = [](const Vec3& u, const Vec3& v) { return u.x == v.x && u.y == v.y && u.z == v.z; };
+      ASSERT_TRUE(same(a.position[i], b.position[i]) && same(a.velocity[i], b.velocity[i]) &&
+                  same(a.angular_velocity[i], b.angular_velocity[i]))
+          << cohesion << " grain " << i;
+      if (b.dissipated_damping[i] != 0.0 || b.work_tangential[i] != 0.0 || b.work_cohesion[i] != 0.0) ++booked_off;
+      damping_booked += a.dissipated_damping[i];
+      cohesion_booked += std::abs(a.work_cohesion[i]);
+    }
+    EXPECT_EQ(booked_off, 0) << cohesion;
+    EXPECT_GT(damping_booked, 0.0) << cohesion << ": the grains collided and their dashpots worked";
+    if (std::string(cohesion) != "none") {
+      EXPECT_GT(cohesion_booked, 0.0);
+    }
+    const auto mon = measure(on.system(), on.neighbors()).energy;
+    const auto moff = measure(off.system(), off.neighbors()).energy;
+    EXPECT_EQ(mon.kinetic(), moff.kinetic());
+    EXPECT_EQ(mon.work_walls, moff.work_walls);
+    EXPECT_TRUE(std::isfinite(mon.balance()));
+    EXPECT_TRUE(std::isnan(moff.dissipated_damping));
+    EXPECT_TRUE(std::isnan(moff.dissipated_friction));
+    EXPECT_TRUE(std::isnan(moff.work_cohesion));
+    EXPECT_TRUE(std::isnan(moff.balance()));
+  }
+}
+
 }  // namespace
 }  // namespace sable

@@ -35,9 +35,9 @@ struct GrainPairInputs {
 template <class Law>
 class DryPairBatch {
  public:
-  // deepest: this thread's deepest overlap.
-  DryPairBatch(const Law& law, ParticleStore& p, PairList& list, DeepestOverlap& deepest)
-      : law_(law), p_(p), list_(list), deepest_(deepest) {}
+  // deepest: this thread's deepest overlap; energy: whether the scene keeps energy accounts.
+  DryPairBatch(const Law& law, ParticleStore& p, PairList& list, DeepestOverlap& deepest, bool energy)
+      : law_(law), p_(p), list_(list), deepest_(deepest), energy_(energy) {}
   DryPairBatch(const DryPairBatch&) = delete;
   DryPairBatch& operator=(const DryPairBatch&) = delete;
   // The caller flushes before anyone reads the grains (the traversal's color_done).
@@ -83,7 +83,7 @@ class DryPairBatch {
     DeepestOverlap deepest = deepest_;      // a local: the grains' stores cannot change it
     for (int l = 0; l < r.n; ++l) {
       add_pair_to_grains(p_, deepest, gi_[l], gj_[l], true, r.overlap[l], {r.fx[l], r.fy[l], r.fz[l]}, {r.tx[l], r.ty[l], r.tz[l]},
-                         r.damping_power[l], r.tangential_power[l], half_dt);
+                         r.damping_power[l], r.tangential_power[l], half_dt, energy_);
       r.store_state(l, list_.state(entry_[l]));
     }
     deepest_ = deepest;
@@ -93,6 +93,7 @@ class DryPairBatch {
   ParticleStore& p_;
   PairList& list_;
   DeepestOverlap& deepest_;
+  bool energy_;
   Lanes lanes_;
   std::array<std::uint32_t, kContactLanes> gi_, gj_, entry_;
 };

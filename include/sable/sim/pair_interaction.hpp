@@ -84,12 +84,12 @@ inline double tangential_mobility(const ParticleStore& p, std::uint32_t i) {
 
 // Adds one grain pair's outcome to its grains, in the order every kernel keeps (same bits): the
 // contact count (and the overlap to the thread's deepest) when touching, the force f on i (−f on j), the torque −R t on
-// each with t = n × F_t, and the works over a step of the normal dashpot and of the tangential
-// force (their powers times dt/2), half to each grain.
+// each with t = n × F_t, and, if the scene keeps energy accounts, the works over a step of the
+// normal dashpot and of the tangential force (their powers times dt/2), half to each grain.
 [[gnu::always_inline]] inline void add_pair_to_grains(ParticleStore& p, DeepestOverlap& deepest, std::uint32_t i,
                                                       std::uint32_t j, bool touching, double overlap, const Vec3& f,
                                                       const Vec3& t, double damping_power, double tangential_power,
-                                                      double half_dt) {
+                                                      double half_dt, bool energy) {
   if (touching) {
     ++p.contact_count_next[i];
     ++p.contact_count_next[j];
@@ -100,6 +100,7 @@ inline double tangential_mobility(const ParticleStore& p, std::uint32_t i) {
   p.force[j] -= f;
   p.torque[i] -= p.radius[i] * t;
   p.torque[j] -= p.radius[j] * t;
+  if (!energy) return;
   const double damp = damping_power * half_dt;
   const double tang = tangential_power * half_dt;
   p.dissipated_damping[i] += damp;
@@ -112,17 +113,19 @@ inline double tangential_mobility(const ParticleStore& p, std::uint32_t i) {
 // order both wall kernels keep (same bits): the count and deepest overlap, the force f, the torque
 // −R t with t = n × F_t, the works over the step (their powers times dt: the wall does not move
 // with the grain, the whole work is the grain's), and −f with its moment about the wall's
-// reference point.
+// reference point. The works only if the scene keeps energy accounts.
 inline void add_wall_contact_to_grain(ParticleStore& p, DeepestOverlap& deepest, std::uint32_t i, const Wall& w,
                                       ExactSum3& wall_force, ExactSum3& wall_torque, double overlap, const Vec3& n,
                                       const Vec3& f, const Vec3& t, double damping_power, double tangential_power,
-                                      double dt) {
+                                      double dt, bool energy) {
   ++p.contact_count_next[i];
   deepest.offer(p, i, overlap);
   p.force[i] += f;
   p.torque[i] -= p.radius[i] * t;
-  p.dissipated_damping[i] += damping_power * dt;
-  p.work_tangential[i] += tangential_power * dt;
+  if (energy) {
+    p.dissipated_damping[i] += damping_power * dt;
+    p.work_tangential[i] += tangential_power * dt;
+  }
   const Vec3 contact_point = p.position[i] - p.radius[i] * n;
   wall_force.add(-f);
   wall_torque.add(cross(contact_point - w.reference_point(), -f));

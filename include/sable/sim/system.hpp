@@ -37,6 +37,10 @@ struct System {
   double time = 0.0;          // s
   std::int64_t step = 0;
   GuardLimits guard;          // what the per-step check allows (sim/step_guard.hpp)
+  // Whether the contacts book their works on the grains (dissipated_damping, work_tangential,
+  // work_cohesion) for the energy balance. Off, a scene that reports no balance skips a quarter of
+  // the per-contact stores to the grains (docs/performance.md, "Energy accounts on demand").
+  bool energy_accounts = true;
   DeepestOverlap deepest_overlap;  // of the owned grains' contacts at the last force evaluation
   // The ranks sharing this system (each holds its own particles and ghosts; walls everywhere).
   Comm comm = Comm::world();

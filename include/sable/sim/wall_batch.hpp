@@ -38,10 +38,10 @@ template <class Law>
 class WallBatch {
  public:
   // force, torque: this thread's sums of the grains' push on each wall (one per wall); deepest:
-  // this thread's deepest overlap.
+  // this thread's deepest overlap; energy: whether the scene keeps energy accounts.
   WallBatch(const Law& law, ParticleStore& p, PairList& list, const std::vector<Wall>& walls,
-            std::span<ExactSum3> force, std::span<ExactSum3> torque, DeepestOverlap& deepest)
-      : law_(law), p_(p), list_(list), walls_(walls), force_(force), torque_(torque), deepest_(deepest) {}
+            std::span<ExactSum3> force, std::span<ExactSum3> torque, DeepestOverlap& deepest, bool energy)
+      : law_(law), p_(p), list_(list), walls_(walls), force_(force), torque_(torque), deepest_(deepest), energy_(energy) {}
   WallBatch(const WallBatch&) = delete;
   WallBatch& operator=(const WallBatch&) = delete;
   // The caller flushes before anyone reads the grains or the sums.
@@ -94,7 +94,7 @@ class WallBatch {
       const std::uint32_t wi = wall_[l];
       add_wall_contact_to_grain(p_, deepest_, grain_[l], walls_[wi], force_[wi], torque_[wi], r.overlap[l],
                                 {r.in.nx[l], r.in.ny[l], r.in.nz[l]}, {r.fx[l], r.fy[l], r.fz[l]},
-                                {r.tx[l], r.ty[l], r.tz[l]}, r.damping_power[l], r.tangential_power[l], dt);
+                                {r.tx[l], r.ty[l], r.tz[l]}, r.damping_power[l], r.tangential_power[l], dt, energy_);
       r.store_state(l, list_.state(entry_[l]));
     }
   }
@@ -105,6 +105,7 @@ class WallBatch {
   const std::vector<Wall>& walls_;
   std::span<ExactSum3> force_, torque_;
   DeepestOverlap& deepest_;
+  bool energy_;
   Lanes lanes_;
   std::array<std::uint32_t, kContactLanes> grain_, wall_, entry_;
 };

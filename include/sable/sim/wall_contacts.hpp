@@ -28,7 +28,7 @@ struct WallReactions {
 // Grain i's wall contacts one at a time, in list order.
 template <class Law>
 void wall_contacts_of_grain(const Law& law, ParticleStore& p, PairList& list, const std::vector<Wall>& walls,
-                            std::uint32_t i, WallReactions& r, DeepestOverlap& deepest) {
+                            std::uint32_t i, WallReactions& r, DeepestOverlap& deepest, bool energy) {
   for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
     const std::uint32_t wi = list.partner[k];
     const Wall& w = walls[wi];
@@ -36,7 +36,7 @@ void wall_contacts_of_grain(const Law& law, ParticleStore& p, PairList& list, co
     if (!out.acting) continue;
     add_wall_contact_to_grain(p, deepest, i, w, r.force[wi], r.torque[wi], out.g.overlap(), out.g.normal, out.force_on_i(),
                               cross(out.g.normal, out.tangential), out.normal.damping * out.g.overlap_rate,
-                              dot(out.tangential, out.g.tangential_velocity), law.dt);
+                              dot(out.tangential, out.g.tangential_velocity), law.dt, energy);
   }
 }
 
