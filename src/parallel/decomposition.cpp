@@ -48,6 +48,9 @@ double Decomposition::imbalance(const std::vector<std::int64_t>& block_work) con
   return *std::max_element(work.begin(), work.end()) / (total / ranks_);
 }
 
+// METIS weight units per unit of block work (a grain or a contact); an empty block weighs one.
+constexpr double kWorkUnits = 64.0;
+
 std::vector<int> partition_blocks(const std::array<int, 3>& bd, const std::array<int, 3>& cd, int edge,
                                   const std::vector<std::int64_t>& block_work, int parts) {
   const std::size_t nb = static_cast<std::size_t>(bd[0]) * bd[1] * bd[2];
@@ -63,8 +66,11 @@ std::vector<int> partition_blocks(const std::array<int, 3>& bd, const std::array
     for (int y = 0; y < bd[1]; ++y)
       for (int x = 0; x < bd[0]; ++x) {
         const std::size_t b = static_cast<std::size_t>(x + bd[0] * (y + bd[1] * z));
-        // Work + 1: empty blocks still weigh something, so every rank gets a region.
-        vertex.push_back(static_cast<double>(block_work[b]) + 1.0);
+        // Empty blocks still weigh something, so that every rank gets a region, but little: at a
+        // unit each, the empty cells above a settled packing (70 % of the 3600 beads' grid at
+        // blocks of one cell) weighed a fifth of the total, and METIS balanced them against the
+        // grains (two ranks at 1.76× the mean work; docs/performance.md).
+        vertex.push_back(kWorkUnits * static_cast<double>(block_work[b]) + 1.0);
         const int c[3] = {x, y, z};
         for (int a = 0; a < 3; ++a)
           for (int s : {-1, 1}) {
@@ -80,7 +86,7 @@ std::vector<int> partition_blocks(const std::array<int, 3>& bd, const std::array
             const double face = static_cast<double>(extent(c[b1], b1) * extent(c[b2], b2));
             const double density = 0.5 * (static_cast<double>(block_work[b]) / cells_of(x, y, z) +
                                           static_cast<double>(block_work[nbr]) / cells_of(n[0], n[1], n[2]));
-            edge_cost.push_back(1.0 + face * density);
+            edge_cost.push_back(1.0 + kWorkUnits * face * density);
           }
         xadj.push_back(static_cast<idx_t>(adjncy.size()));
       }

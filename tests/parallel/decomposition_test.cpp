@@ -145,5 +145,22 @@ TEST(Decomposition, TwoRanksSplitASettledLayerNearlyAlongAPlane) {
   EXPECT_LT(static_cast<double>(ghost_cells(grid, d, layers)), 1.15 * plane);
 }
 
+TEST(Decomposition, TwoRanksShareAFreshlyLoadedLayerUnderEmptySpaceEvenly) {
+  // The 3600 beads' scene: 18 × 18 × 24 cells of 3.6 mm, grains in the lowest 8 layers, one unit
+  // of work per cell (the grains just loaded: no contacts counted yet), blocks of one cell. When
+  // an empty block weighed a unit too, the empty space was a fifth of what METIS balanced and one
+  // rank got 1.76 times the mean work (sable on two ranks ran the beads at 0.6 of its speed).
+  const CellGrid grid({-0.002, -0.002, -0.002}, {0.062, 0.062, 0.08}, 0.0034);
+  ASSERT_EQ(grid.dims()[0], 18);
+  Decomposition d(grid, 2);
+  const int layers = 8;
+  std::vector<std::int64_t> work(d.blocks(), 0);
+  for (int z = 0; z < layers; ++z)
+    for (int y = 0; y < grid.dims()[1]; ++y)
+      for (int x = 0; x < grid.dims()[0]; ++x) work[static_cast<std::size_t>(d.block_of_cell(grid.index(x, y, z)))] += 1;
+  d.partition(work, Comm::self());
+  EXPECT_LT(d.imbalance(work), 1.05);
+}
+
 }  // namespace
 }  // namespace sable

@@ -123,10 +123,17 @@ void expect_same_as_one_rank(const Outcome& one, const Outcome& many, const Comm
 
 TEST(RankDeterminism, WetGrainsMigratingAcrossRanksGiveTheBitsOfOneRank) {
   const Comm world = Comm::world();
-  const Outcome one = run(wet_box(Comm::self(), 1200, "linear", "capillary"), 8000);
-  // A tight threshold and coarse blocks: the grains settle to the floor and the blocks are
-  // repartitioned on the way.
-  const Outcome many = run(wet_box(world, 1200, "linear", "capillary"), 8000, ParallelSettings{1.03, 3});
+  // The gas drifting towards the wall x0 (and gravity tilted that way): the grains crowd one side,
+  // so that however the first partition splits the box (side by side, as it should for grains
+  // settling straight down), the work moves between the ranks. A tight threshold and coarse
+  // blocks: the blocks are repartitioned on the way.
+  auto tilted = [](System sys) {
+    sys.gravity = {-6.0, 0.0, -7.0};
+    for (auto& v : sys.particles.velocity) v.x -= 1.0;
+    return sys;
+  };
+  const Outcome one = run(tilted(wet_box(Comm::self(), 1200, "linear", "capillary")), 8000);
+  const Outcome many = run(tilted(wet_box(world, 1200, "linear", "capillary")), 8000, ParallelSettings{1.03, 3});
   expect_same_as_one_rank(one, many, world);
   EXPECT_GT(one.water.bridges, 50) << "bridges must exist for the test to mean anything";
   if (world.size() > 1) {
