@@ -21,12 +21,7 @@ System elastic_gas(const std::string& normal, std::uint64_t seed) {
   });
   RandomStream rng(seed);
   // 448 grains on a lattice (solid fraction 0.23), random velocities of up to 0.5 m/s per axis.
-  for (int i = 0; i < 8; ++i)
-    for (int j = 0; j < 8; ++j)
-      for (int k = 0; k < 7; ++k) {
-        const Vec3 x{(i + 0.6) * L / 8.4, (j + 0.6) * L / 8.4, (k + 0.6) * L / 7.4};
-        b.grain(0, r, x, {rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)});
-      }
+  b.lattice_gas(0, r, L, {8, 8, 7}, {8.4, 8.4, 7.4}, 0.5, rng);
   b.cube_walls(L, 1);
   System sys = b.build();
   return sys;
@@ -101,11 +96,7 @@ System damped_frictional_gas(const std::string& cohesion, bool energy_accounts) 
     p.cohesion_distance = 1e-4;
   });
   RandomStream rng(11);
-  for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j)
-      for (int k = 0; k < 6; ++k)
-        b.grain(0, r, {(i + 0.6) * L / 6.4, (j + 0.6) * L / 6.4, (k + 0.6) * L / 6.4},
-                {rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)});
+  b.lattice_gas(0, r, L, {6, 6, 6}, {6.4, 6.4, 6.4}, 0.5, rng);
   b.cube_walls(L, 0);
   System sys = b.build();
   sys.gravity = {0, 0, -9.81};

@@ -53,11 +53,7 @@ TEST(Water, ManyFormationsAndRupturesConserveTheTotalToRoundOff) {
   test::SystemBuilder b = wet_builder();
   const double r = 1.5e-3, L = 0.02;
   RandomStream rng(3);
-  for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j)
-      for (int k = 0; k < 6; ++k)
-        b.grain(0, r, {(i + 0.6) * L / 6.2, (j + 0.6) * L / 6.2, (k + 0.6) * L / 6.2},
-                {rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)});
+  b.lattice_gas(0, r, L, {6, 6, 6}, {6.2, 6.2, 6.2}, 0.3, rng);
   b.cube_walls(L, 1);
   System sys = b.build();
   for (std::size_t i = 0; i < sys.particles.size(); ++i) sys.particles.water[i] = 1e-10;

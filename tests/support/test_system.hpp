@@ -1,9 +1,11 @@
 // Small systems built in code for tests: materials, laws and grains without a scene file.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
+#include "sable/core/random.hpp"
 #include "sable/sim/simulation.hpp"
 #include "sable/sim/system.hpp"
 
@@ -41,6 +43,18 @@ struct SystemBuilder {
     w.shape = shape;
     w.material = mat;
     sys.walls.push_back(w);
+    return *this;
+  }
+  // A gas of n[0] × n[1] × n[2] grains of radius r on a lattice in [0, L]³: grain (i, j, k) at
+  // ((i + 0.6) L / spacing[0], ...), with velocities uniform in [−v, v] per axis drawn from rng
+  // in that order (x fastest of the three draws, k the innermost loop).
+  SystemBuilder& lattice_gas(int mat, double r, double L, const std::array<int, 3>& n,
+                             const std::array<double, 3>& spacing, double v, RandomStream& rng) {
+    for (int i = 0; i < n[0]; ++i)
+      for (int j = 0; j < n[1]; ++j)
+        for (int k = 0; k < n[2]; ++k)
+          grain(mat, r, {(i + 0.6) * L / spacing[0], (j + 0.6) * L / spacing[1], (k + 0.6) * L / spacing[2]},
+                {rng.uniform(-v, v), rng.uniform(-v, v), rng.uniform(-v, v)});
     return *this;
   }
   // The six faces of the cube [0, L]³, grains inside.
