@@ -81,15 +81,16 @@ struct WallsOneAtATime {
 // that keeps, for every grain, its pair contributions of a color before its wall contributions
 // (the pairs are flushed before a block's first wall contact is offered, and a wall batch holds
 // only grains whose blocks are done): the same bits for any batch boundary and thread count.
-template <class Pairs, class Walls>
+// Rows: the pair list, or the near list that stands in for it (neighbor/near_list.hpp).
+template <class Rows, class Pairs, class Walls>
 struct ContactWorker {
   const CellBinning& bins;
-  const PairList& pair_list;
+  const Rows& pair_rows;
   const PairList& wall_list;
   Pairs pairs;
   Walls walls;
   void block(const CellBinning::Block& b) {
-    for_each_pair_in_block(bins, pair_list, b, [this](std::uint32_t i, std::uint32_t j, std::uint32_t k) { pairs.offer(i, j, k); });
+    for_each_pair_in_block(bins, pair_rows, b, [this](std::uint32_t i, std::uint32_t j, std::uint32_t k) { pairs.offer(i, j, k); });
     bool flushed = false;
     for_each_wall_row_in_block(bins, wall_list, b, [this, &flushed](std::uint32_t i) {
       if (!flushed) pairs.flush();
@@ -105,12 +106,12 @@ struct ContactWorker {
 
 // Every block's pairs and wall contacts, color after color (neighbor/colored_traversal.hpp), each
 // thread with its own pair and wall parts; before(first, last) on each thread's share first.
-template <class MakePairs, class MakeWalls, class Before>
-void traverse_contacts(const NeighborSearch& nb, const PairList& pairs, const PairList& walls, MakePairs&& make_pairs,
+template <class Rows, class MakePairs, class MakeWalls, class Before>
+void traverse_contacts(const NeighborSearch& nb, const Rows& pair_rows, const PairList& walls, MakePairs&& make_pairs,
                        MakeWalls&& make_walls, Before&& before) {
   for_each_block_colored(nb.bins(), nb.plan(), [&] {
-    using Worker = ContactWorker<decltype(make_pairs()), decltype(make_walls())>;
-    return Worker{nb.bins(), pairs, walls, make_pairs(), make_walls()};
+    using Worker = ContactWorker<Rows, decltype(make_pairs()), decltype(make_walls())>;
+    return Worker{nb.bins(), pair_rows, walls, make_pairs(), make_walls()};
   }, before);
 }
 
@@ -153,14 +154,14 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
     // Called by each thread in the traversal's parallel region: the thread's own sums.
     auto thread_reactions = [&reactions]() -> WallReactions& { return reactions[static_cast<std::size_t>(omp_get_thread_num())]; };
     auto thread_deepest = [&deepest]() -> DeepestOverlap& { return deepest[static_cast<std::size_t>(omp_get_thread_num())].value; };
-    auto with_walls = [&](auto&& make_pairs) {
+    auto with_walls = [&](const auto& rows, auto&& make_pairs) {
       if (batched) {
-        traverse_contacts(nb, pairs, wall_list, make_pairs, [&] {
+        traverse_contacts(nb, rows, wall_list, make_pairs, [&] {
           WallReactions& r = thread_reactions();
           return WallBatch<Law>(law, p, wall_list, sys.walls, r.force, r.torque, thread_deepest(), energy);
         }, clear);
       } else {
-        traverse_contacts(nb, pairs, wall_list, make_pairs,
+        traverse_contacts(nb, rows, wall_list, make_pairs,
                           [&] {
                             return WallsOneAtATime<Law>{law, p, wall_list, sys.walls, thread_reactions(), thread_deepest(), energy};
                           },
@@ -169,11 +170,24 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
     };
     if constexpr (!Law::cohesive) {
       if (batched) {
-        with_walls([&] { return DryPairBatch<Law>(law, p, pairs, thread_deepest(), energy); });
+        // Only touching pairs act: the near list may stand in for the whole list. A pass over the
+        // whole list (which forgets the histories of the pairs apart) is followed by a new filter.
+        auto make_pairs = [&] { return DryPairBatch<Law>(law, p, pairs, thread_deepest(), energy); };
+        NearPairs& near = nb.near();
+        const bool with_near = near.usable();
+        if (with_near) {
+          with_walls(near.list(), make_pairs);
+        } else {
+          with_walls(pairs, make_pairs);
+          if (near.enabled()) near.filter(pairs, p);
+        }
+        near.evaluated(with_near);
         return 0;
       }
     }
-    with_walls([&] { return PairsOneAtATime<Law>{law, p, pairs, thread_deepest(), energy}; });
+    nb.near().invalidate();  // histories of pairs apart are the law's to keep
+    with_walls(pairs, [&] { return PairsOneAtATime<Law>{law, p, pairs, thread_deepest(), energy}; });
+    nb.near().evaluated(false);
     return 0;
   });
   sys.deepest_overlap = DeepestOverlap{};

@@ -36,10 +36,10 @@ void drift_walls(System& sys, double dt, double stage_time) {
 template <bool Pending>
 DriftPass kick_drift_grains(ParticleStore& p, double pending, double h, double dt, double travel2) {
   const long n = static_cast<long>(p.owned());
-  double drift2 = 0.0;
+  double drift2 = 0.0, speed2 = 0.0;
   std::int64_t first_fault = GrainScan::kNone;
   // One pass: the same operations as kick then drift, each velocity read once.
-#pragma omp parallel for schedule(static) reduction(max : drift2) reduction(min : first_fault) \
+#pragma omp parallel for schedule(static) reduction(max : drift2, speed2) reduction(min : first_fault) \
     if (n >= static_cast<long>(kParallelParticles))
   for (long i = 0; i < n; ++i) {
     const GrainKick kick(p, i);
@@ -49,12 +49,13 @@ DriftPass kick_drift_grains(ParticleStore& p, double pending, double h, double d
     p.velocity[i] = v;
     p.angular_velocity[i] = w;
     p.position[i] += dt * v;
+    speed2 = std::max(speed2, norm2(v));
     drift2 = std::max(drift2, norm2(p.position[i] - p.position_at_build[i]));
     GrainScan g;
     g.look(p, static_cast<std::size_t>(i), travel2);
     first_fault = std::min(first_fault, g.first_fault);
   }
-  return {drift2, GrainScan{first_fault}};
+  return {drift2, speed2, GrainScan{first_fault}};
 }
 
 }  // namespace

@@ -72,7 +72,8 @@ std::array<int, 3> traversal_block_edges(const CellGrid& grid, const SearchRange
   }
 }
 
-NeighborSearch::NeighborSearch(const System& sys, double skin) : skin_(skin) {
+NeighborSearch::NeighborSearch(const System& sys, double skin)
+    : near_(kNearMarginLeast * skin, kNearMarginMost * skin), skin_(skin) {
   reach_ = sys.laws.cohesion_range() + skin;
   const double r_max = sys.comm.max(largest_radius(sys.particles));
   const double r_min = -sys.comm.max(-smallest_radius(sys.particles));
@@ -163,6 +164,7 @@ void NeighborSearch::build_lists(System& sys, const HistoryArchives& history, bo
   const std::size_t all = p.size();
   bins_ = bin_sorted(grid_, p, all);
   pairs_ = build_pair_list(grid_, bins_, p, all, range_, pairs_.width, n);
+  near_.invalidate();
   plan_ = plan_traversal(bins_, static_cast<std::uint32_t>(all));
 
   // Wall candidates: every wall whose gap is below the skin.

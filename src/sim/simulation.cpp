@@ -4,7 +4,27 @@
 #include "sable/sim/integrator.hpp"
 #include "sable/sim/step_guard.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 namespace sable {
+
+namespace {
+
+// The most any grain, owned or ghost, can have moved in a drift at the largest owned speed
+// `speed2` (the ghosts carry their owners' drift velocities once updated): what the near list's
+// validity adds up (neighbor/near_list.hpp). Plus the rounding of x + dt v, a few ulps of the
+// largest coordinate in the domain.
+double step_travel(const System& sys, double speed2) {
+  const auto& p = sys.particles;
+  for (std::size_t g = p.owned(); g < p.size(); ++g) speed2 = std::max(speed2, norm2(p.velocity[g]));
+  double extent = 0.0;
+  for (int a = 0; a < 3; ++a) extent = std::max({extent, std::abs(sys.domain_lo[a]), std::abs(sys.domain_hi[a])});
+  return sys.dt * std::sqrt(speed2) + 8.0 * std::numeric_limits<double>::epsilon() * extent;
+}
+
+}  // namespace
 
 System keep_share(System sys, Distribution d) {
   sys.deepest_overlap = DeepestOverlap{};  // of forces this simulation has not evaluated yet
@@ -154,6 +174,7 @@ void Simulation::step_once(double pending) {
     auto t = timer_.time(Phase::exchange);
     halo_.update_ghosts(sys_.particles);
   }
+  nb_.near().moved(step_travel(sys_, drift.speed2));
   forces();
   {
     auto t = timer_.time(Phase::integrate);

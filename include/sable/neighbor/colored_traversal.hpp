@@ -16,6 +16,7 @@
 
 #include "sable/core/parallel.hpp"
 #include "sable/neighbor/cell_binning.hpp"
+#include "sable/neighbor/near_list.hpp"
 #include "sable/neighbor/verlet_list.hpp"
 
 namespace sable {
@@ -90,6 +91,17 @@ void for_each_pair_in_block(const CellBinning& bins, const PairList& list, const
     const int c = bins.cells[ci];
     for (std::uint32_t i = bins.begin(c); i < bins.end(c); ++i)
       for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) body(i, list.partner[k], k);
+  }
+}
+
+// The same for a near list (neighbor/near_list.hpp): its entries of the block's rows, each as
+// body(i, j, k) with k the Verlet list's entry, in the same order.
+template <class Body>
+void for_each_pair_in_block(const CellBinning& bins, const NearList& near, const CellBinning::Block& block, Body&& body) {
+  for (std::uint32_t ci = block.first; ci < block.last; ++ci) {
+    const int c = bins.cells[ci];
+    for (std::uint32_t i = bins.begin(c); i < bins.end(c); ++i)
+      for (std::uint32_t e = near.row_start[i]; e < near.row_start[i + 1]; ++e) body(i, near.partner[e], near.entry[e]);
   }
 }
 

@@ -11,6 +11,7 @@ namespace sable {
 // What the drift pass saw of the owned grains it moved.
 struct DriftPass {
   double drift2 = 0.0;  // largest |x − x_at_build|² (m²), for the neighbor search's rebuild check
+  double speed2 = 0.0;  // largest |v|² (m²/s²) of the drift, for the near list (neighbor/near_list.hpp)
   GrainScan scan;       // the guard's per-grain checks (sim/step_guard.hpp) on the moved grains
 };
 

@@ -14,6 +14,7 @@
 #include "sable/neighbor/cell_grid.hpp"
 #include "sable/neighbor/colored_traversal.hpp"
 #include "sable/neighbor/contact_history.hpp"
+#include "sable/neighbor/near_list.hpp"
 #include "sable/neighbor/search_range.hpp"
 #include "sable/neighbor/verlet_list.hpp"
 #include "sable/sim/system.hpp"
@@ -38,6 +39,12 @@ void for_each_active_pair(const System& sys, const PairList& list, F&& f) {
       f(i, j, std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j]), static_cast<const double*>(s.data()));
     }
 }
+
+// Bounds of the near list's margin as fractions of the skin (neighbor/near_list.hpp): at 0.05 the
+// peer cases run as fast as with a list of no near misses at all, and a pour of falling grains,
+// whose margin grows with their speed, as fast as without a near list (docs/performance.md).
+inline constexpr double kNearMarginLeast = 0.05;
+inline constexpr double kNearMarginMost = 0.5;
 
 class NeighborSearch {
  public:
@@ -71,6 +78,9 @@ class NeighborSearch {
   // Wall list: entry k of particle i names wall partner[k]; history is the tangential state.
   PairList& walls() { return walls_; }
   const PairList& walls() const { return walls_; }
+  // The touching candidates of the pair list (neighbor/near_list.hpp), kept by the force phase.
+  NearPairs& near() { return near_; }
+  const NearPairs& near() const { return near_; }
   double skin() const { return skin_; }
   double reach() const { return reach_; }
   const SearchRange& range() const { return range_; }
@@ -86,6 +96,7 @@ class NeighborSearch {
   TraversalPlan plan_;
   PairList pairs_;
   PairList walls_;
+  NearPairs near_;
   double skin_ = 0.0;
   double reach_ = 0.0;  // largest interaction gap + skin
   SearchRange range_;
