@@ -26,18 +26,14 @@ NearList filter_near(const PairList& list, const ParticleStore& p, double margin
     near.row_start[i + 1] = count;
   }
   std::partial_sum(near.row_start.begin(), near.row_start.end(), near.row_start.begin());
-  near.partner.resize(near.row_start[rows]);
   near.entry.resize(near.row_start[rows]);
 #pragma omp parallel for schedule(static) if (n >= static_cast<long>(kParallelParticles))
   for (long il = 0; il < n; ++il) {
     const auto i = static_cast<std::uint32_t>(il);
     std::uint32_t e = near.row_start[i];
     for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
-      const std::uint32_t j = list.partner[k];
-      if (!near_enough(i, j)) continue;
-      near.partner[e] = j;
-      near.entry[e] = k;
-      ++e;
+      if (!near_enough(i, list.partner[k])) continue;
+      near.entry[e++] = k;
     }
   }
   return near;

@@ -176,7 +176,7 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
         NearPairs& near = nb.near();
         const bool with_near = near.usable();
         if (with_near) {
-          with_walls(near.list(), make_pairs);
+          with_walls(NearRows{pairs, near.list()}, make_pairs);
         } else {
           with_walls(pairs, make_pairs);
           if (near.enabled()) near.filter(pairs, p);

@@ -34,8 +34,7 @@ TEST(NearList, KeepsTheEntriesWhoseGapIsBelowTheMarginInTheListsOrder) {
   const NearList near = filter_near(r.list, r.p, 5e-6);
   // Row 0: the overlapping pair, the one just touching, the one 4.9 µm apart; not 5.1 nor 40 µm.
   EXPECT_EQ(near.row_start, (std::vector<std::uint32_t>{0, 3, 3, 4, 4, 4, 4}));
-  EXPECT_EQ(near.partner, (std::vector<std::uint32_t>{1, 2, 3, 3}));
-  // Each near entry names its Verlet entry: where the pair's history is.
+  // Each near entry names its Verlet entry: the partner and the pair's history.
   EXPECT_EQ(near.entry, (std::vector<std::uint32_t>{0, 1, 2, 5}));
 }
 

@@ -33,7 +33,7 @@ Simulation make_gas(bool near_list) {
   return sim;
 }
 
-TEST(NearListMotion, AGasCollidesWithTheBitsOfTheWholeListWhileTheNearListExpiresAndIsFilteredAgain) {
+TEST(NearListDeterminism, AGasCollidesWithTheBitsOfTheWholeListWhileTheNearListExpiresAndIsFilteredAgain) {
   if (!kBatchContacts) GTEST_SKIP() << "the near list serves the batched dry kernel, not built here";
   constexpr int kSteps = 1500;
   const int threads = omp_get_max_threads();

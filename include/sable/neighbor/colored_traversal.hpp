@@ -97,11 +97,16 @@ void for_each_pair_in_block(const CellBinning& bins, const PairList& list, const
 // The same for a near list (neighbor/near_list.hpp): its entries of the block's rows, each as
 // body(i, j, k) with k the Verlet list's entry, in the same order.
 template <class Body>
-void for_each_pair_in_block(const CellBinning& bins, const NearList& near, const CellBinning::Block& block, Body&& body) {
+void for_each_pair_in_block(const CellBinning& bins, const NearRows& rows, const CellBinning::Block& block, Body&& body) {
+  const PairList& list = rows.pairs;
+  const NearList& near = rows.near;
   for (std::uint32_t ci = block.first; ci < block.last; ++ci) {
     const int c = bins.cells[ci];
     for (std::uint32_t i = bins.begin(c); i < bins.end(c); ++i)
-      for (std::uint32_t e = near.row_start[i]; e < near.row_start[i + 1]; ++e) body(i, near.partner[e], near.entry[e]);
+      for (std::uint32_t e = near.row_start[i]; e < near.row_start[i + 1]; ++e) {
+        const std::uint32_t k = near.entry[e];
+        body(i, list.partner[k], k);
+      }
   }
 }
 

@@ -24,8 +24,13 @@ namespace sable {
 
 struct NearList {
   std::vector<std::uint32_t> row_start;  // near entries of particle i: [row_start[i], row_start[i+1])
-  std::vector<std::uint32_t> partner;    // j
   std::vector<std::uint32_t> entry;      // the Verlet list's entry k of the pair (its history)
+};
+
+// A near list with the Verlet list whose entries it names, as the traversal reads them.
+struct NearRows {
+  const PairList& pairs;
+  const NearList& near;
 };
 
 // The entries of `list` whose gap is below `margin` (m), at the particles' current positions.
