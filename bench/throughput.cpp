@@ -163,6 +163,7 @@ double memory_bytes(Simulation& sim) {
   const auto& nb = sim.neighbors();
   for (const PairList* l : {&nb.pairs(), &nb.walls()}) b += bytes(l->row_start) + bytes(l->partner) + bytes(l->history);
   b += bytes(nb.bins().cell_begin) + bytes(nb.bins().cell_end);
+  b += bytes(nb.near().list().row_start) + bytes(nb.near().list().entry);
   return b;
 }
 
@@ -172,6 +173,8 @@ struct Result {
   double bytes_per_grain;
   std::string phases;  // share of the timed loop's time in each phase of the step
   double entries;      // pair-list entries per grain
+  double near_entries; // of them in the near list at the end (neighbor/near_list.hpp)
+  double near_share;   // of the timed steps, those whose forces used the near list
   double one_level;    // candidates per grain a grid sized by the largest grain would examine
   int write_span;      // cells a large grain reaches (1: one-size search)
   double rebuild_steps;  // one rebuild's time in steps of the timed loop
@@ -218,6 +221,7 @@ Result time_case(const std::string& normal, const std::vector<PlacedSphere>& gra
   sim.setup();
   for (int s = 0; s < steps / 10; ++s) sim.step();  // let the lists and caches warm up
   const PhaseTimer before = sim.timer();
+  const std::int64_t near_before = sim.neighbors().near().near_evaluations();
   const auto t0 = std::chrono::steady_clock::now();
   for (int s = 0; s < steps; ++s) sim.step();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -231,6 +235,10 @@ Result time_case(const std::string& normal, const std::vector<PlacedSphere>& gra
     std::snprintf(b, sizeof b, "%s%s %.1f%%", phases.empty() ? "" : ", ", std::string(kPhaseNames[k]).c_str(), 100 * share);
     phases += b;
   }
+  // What the stepping loop holds, before the rebuild below drops the near list.
+  const double held = memory_bytes(sim);
+  const auto near_entries = static_cast<double>(sim.neighbors().near().list().entry.size());
+  const auto near_steps = static_cast<double>(sim.neighbors().near().near_evaluations() - near_before);
   // One whole rebuild (sort, binning, both lists, history carried over), timed on its own: a timed
   // window of a few hundred steps at rest holds none.
   const auto r0 = std::chrono::steady_clock::now();
@@ -239,8 +247,9 @@ Result time_case(const std::string& normal, const std::vector<PlacedSphere>& gra
   const auto m = measure(sim.system(), sim.neighbors());
   const double n = static_cast<double>(sim.system().particles.size());
   const auto& range = sim.neighbors().range();
-  return {n * steps / secs, m.contacts.coordination(), memory_bytes(sim) / n, phases,
-          static_cast<double>(sim.neighbors().pairs().entries()) / n, one_level_candidates(sim.system(), range.reach),
+  return {n * steps / secs, m.contacts.coordination(), held / n, phases,
+          static_cast<double>(sim.neighbors().pairs().entries()) / n, near_entries / n, near_steps / steps,
+          one_level_candidates(sim.system(), range.reach),
           range.write_span(), rebuild_secs * secs_per_step_inverse(secs, steps)};
 }
 
@@ -308,10 +317,10 @@ int run(int argc, char** argv) {
       for (int th : threads) {
         const Result r = time_case(law, grains, spec, n_steps, th);
         if (th == threads.front()) base = r.pss;
-        std::printf("%-12s %-7s %8zu %7d %16.4g %10.2f %12.0f   speed-up %.2f   [%s]   list %.1f/grain, one-level "
+        std::printf("%-12s %-7s %8zu %7d %16.4g %10.2f %12.0f   speed-up %.2f   [%s]   list %.1f/grain (near %.1f, %.0f%% of the steps), one-level "
                     "grid %.0f candidates/grain, span %d, a rebuild = %.1f steps, peak RSS %.0f B/grain\n",
                     name.c_str(), law, grains.size(), th, r.pss, r.contacts, r.bytes_per_grain, r.pss / base,
-                    r.phases.c_str(), r.entries, r.one_level, r.write_span, r.rebuild_steps,
+                    r.phases.c_str(), r.entries, r.near_entries, 100 * r.near_share, r.one_level, r.write_span, r.rebuild_steps,
                     peak_rss_bytes() / static_cast<double>(grains.size()));
         std::fflush(stdout);
       }
