@@ -8,7 +8,9 @@ Y = 62 GPa, nu = 0.25, mu = 0.3, e = 0.5) in a 60 x 60 mm walled box, Hertz with
 The same packing goes to both codes (build/bench-cache/beads_settled.csv, made by
 sable_bench_throughput); each run is a separate process so that its peak memory is its own
 (/usr/bin/time). Throughput = particles x steps / loop time. Printed: throughput per code and core
-count (the best of --repeat interleaved runs: the machine is shared), the ratio sable/LAMMPS, peak
+count (the best of --repeat interleaved runs: the machine is shared; on one core, round r pins every
+code to core r mod the machine's cores, so that each code's best comes from the same cores), the
+ratio sable/LAMMPS, peak
 memory per particle, and the agreement of the two runs over the timed window (translational kinetic
 energy, the floor's force), which says the work is the same.
 
@@ -140,10 +142,13 @@ run {steps}
 """)
 
 
-def run_peer(program_and_input, work, cores, steps, sample):
-    """Runs a LAMMPS-family code (LAMMPS, LIGGGHTS) on `cores` ranks; sample(fields of a thermo line)
-    gives (kinetic energy, floor force x, floor force z) or None for other lines."""
+def run_peer(program_and_input, work, cores, steps, sample, core=None):
+    """Runs a LAMMPS-family code (LAMMPS, LIGGGHTS) on `cores` ranks (one rank: pinned to `core` if
+    given); sample(fields of a thermo line) gives (kinetic energy, floor force x, floor force z) or
+    None for other lines."""
     cmd = program_and_input + ["-log", "none"]
+    if core is not None:
+        cmd = ["taskset", "-c", str(core)] + cmd
     if cores > 1:
         cmd = ["mpirun", "--allow-run-as-root", "-np", str(cores), "--bind-to", "core"] + cmd
     env = dict(os.environ, OMP_NUM_THREADS="1", OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
@@ -159,10 +164,10 @@ def run_peer(program_and_input, work, cores, steps, sample):
     return atoms * steps / loop, rss, series
 
 
-def run_lammps(work, cores, steps):
+def run_lammps(work, cores, steps, core=None):
     # c_floor is the floor's force on the grains; sable reports the grains' force on the floor.
     return run_peer(["lmp", "-in", "in.beads"], work, cores, steps,
-                    lambda f: (float(f[1]), -float(f[2]), -float(f[4])) if len(f) == 5 else None)
+                    lambda f: (float(f[1]), -float(f[2]), -float(f[4])) if len(f) == 5 else None, core)
 
 
 # ---- LIGGGHTS ----------------------------------------------------------------------------------
@@ -202,9 +207,10 @@ run {steps}
 """)
 
 
-def run_liggghts(work, cores, steps):
+def run_liggghts(work, cores, steps, core=None):
     return run_peer(["liggghts", "-in", "in.beads.liggghts"], work, cores, steps,
-                    lambda f: (float(f[2]), float("nan"), float("nan")) if len(f) == 3 and f[1].isdigit() else None)
+                    lambda f: (float(f[2]), float("nan"), float("nan")) if len(f) == 3 and f[1].isdigit() else None,
+                    core)
 
 
 # ---- sable -------------------------------------------------------------------------------------
@@ -302,17 +308,23 @@ def compare_case(name, grains, lx, ly, steps, cores_list, build, out_root, repea
     for cores in cores_list:
         configs = [(cores, 1)] + ([(cores, cores)] if cores > 1 else [])
         # The machine is shared and noisy: the runs are interleaved and each code keeps its best.
+        # Its cores differ in speed from minute to minute (by up to 1.5x): on one core, round r pins
+        # every code to core r mod (cores of the machine), so that each code's best comes from the
+        # same cores (sable's one-thread runs used to sit on core 0, the peers wherever the kernel
+        # put them).
         best = {}
         lmp_series = lig_series = sable_series = None
-        for _ in range(repeat):
-            pss, rss, lmp_series = run_lammps(work, cores, steps)
+        for r in range(repeat):
+            core = r % (os.cpu_count() or 1) if cores == 1 else None
+            pss, rss, lmp_series = run_lammps(work, cores, steps, core)
             best["lammps"] = max(best.get("lammps", (0, 0)), (pss, rss))
             if "liggghts" in peers:
-                pss, rss, lig_series = run_liggghts(work, cores, steps)
+                pss, rss, lig_series = run_liggghts(work, cores, steps, core)
                 best["liggghts"] = max(best.get("liggghts", (0, 0)), (pss, rss))
             for c, ranks in configs:
+                places = f"{{{core}}}" if core is not None else "cores"
                 pss, rss, series = run_sable(sable, scene, os.path.join(work, f"sable-{ranks}x{c // ranks}"), c, ranks,
-                                             steps)
+                                             steps, places)
                 sable_series = sable_series or series
                 best[(c, ranks)] = max(best.get((c, ranks), (0, 0)), (pss, rss))
         lmp_pss, lmp_rss = best["lammps"]
