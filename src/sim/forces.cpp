@@ -107,11 +107,12 @@ struct ContactWorker {
 // Every block's pairs and wall contacts, color after color (neighbor/colored_traversal.hpp), each
 // thread with its own pair and wall parts; before(first, last) on each thread's share first.
 template <class Rows, class MakePairs, class MakeWalls, class Before>
-void traverse_contacts(const NeighborSearch& nb, const Rows& pair_rows, const PairList& walls, MakePairs&& make_pairs,
-                       MakeWalls&& make_walls, Before&& before) {
-  for_each_block_colored(nb.bins(), nb.plan(), [&] {
+std::vector<double> traverse_contacts(const CellBinning& bins, const TraversalPlan& plan, const Rows& pair_rows,
+                                      const PairList& walls, MakePairs&& make_pairs, MakeWalls&& make_walls,
+                                      Before&& before) {
+  return for_each_block_colored(bins, plan, [&] {
     using Worker = ContactWorker<Rows, decltype(make_pairs()), decltype(make_walls())>;
-    return Worker{nb.bins(), pair_rows, walls, make_pairs(), make_walls()};
+    return Worker{bins, pair_rows, walls, make_pairs(), make_walls()};
   }, before);
 }
 
@@ -134,7 +135,8 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
   PairList& pairs = nb.pairs();
   PairList& wall_list = nb.walls();
   // The traversal's shares, which also zero the grains, cover the particles of the last rebuild.
-  if (nb.plan().particles != p.size())
+  const TraversalPlan& plan = nb.plan(omp_get_max_threads());
+  if (plan.particles != p.size())
     throw std::logic_error("compute_contact_forces: the particles changed since the lists were built (rebuild first)");
   const Vec3 g = sys.gravity;
   const std::size_t nw = sys.walls.size();
@@ -147,6 +149,7 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
   std::vector<ThreadDeepest> deepest(threads);
   const bool batched = kernel == PairKernel::batched || (kernel == PairKernel::automatic && kBatchContacts);
   const bool energy = sys.energy_accounts;
+  std::vector<double> busy;  // each thread's seconds in the traversal
   with_interaction(sys.laws, sys.dt, [&](const auto& law) {
     using Law = std::decay_t<decltype(law)>;
     // Each thread zeroes the grains of its share inside the traversal's parallel region.
@@ -156,12 +159,12 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
     auto thread_deepest = [&deepest]() -> DeepestOverlap& { return deepest[static_cast<std::size_t>(omp_get_thread_num())].value; };
     auto with_walls = [&](const auto& rows, auto&& make_pairs) {
       if (batched) {
-        traverse_contacts(nb, rows, wall_list, make_pairs, [&] {
+        busy = traverse_contacts(nb.bins(), plan, rows, wall_list, make_pairs, [&] {
           WallReactions& r = thread_reactions();
           return WallBatch<Law>(law, p, wall_list, sys.walls, r.force, r.torque, thread_deepest(), energy);
         }, clear);
       } else {
-        traverse_contacts(nb, rows, wall_list, make_pairs,
+        busy = traverse_contacts(nb.bins(), plan, rows, wall_list, make_pairs,
                           [&] {
                             return WallsOneAtATime<Law>{law, p, wall_list, sys.walls, thread_reactions(), thread_deepest(), energy};
                           },
@@ -190,6 +193,7 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
     nb.near().evaluated(false);
     return 0;
   });
+  nb.add_busy(busy);  // plan (a reference into nb) is not used past this point
   sys.deepest_overlap = DeepestOverlap{};
   for (const ThreadDeepest& d : deepest) sys.deepest_overlap.merge(d.value);
   // Over threads and ranks, exactly (order-free): the load-controlled lid reads these. Forces

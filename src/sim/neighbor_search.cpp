@@ -1,5 +1,7 @@
 #include "sable/sim/neighbor_search.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -129,6 +131,28 @@ void NeighborSearch::rebuild(System& sys) {
   build_lists(sys, history);
 }
 
+void NeighborSearch::make_plan(int threads) {
+  // The last plan's speeds carry over to the new lists (the shares are fractions of the work).
+  const std::vector<double> fractions =
+      plan_.threads == threads && busy_traversals_ > 0 ? next_share_fractions(plan_, busy_) : std::vector<double>{};
+  plan_ = plan_traversal(bins_, pairs_, walls_, plan_.particles, threads, fractions);
+  busy_.assign(static_cast<std::size_t>(plan_.threads), 0.0);
+  busy_traversals_ = 0;
+}
+
+const TraversalPlan& NeighborSearch::plan(int threads) {
+  if (plan_.threads != threads) make_plan(threads);
+  return plan_;
+}
+
+void NeighborSearch::add_busy(std::span<const double> seconds) {
+  if (seconds.size() != busy_.size()) return;
+  for (std::size_t t = 0; t < seconds.size(); ++t) busy_[t] += seconds[t];
+  if (++busy_traversals_ < kBalanceEvaluations) return;
+  const auto [least, most] = std::minmax_element(busy_.begin(), busy_.end());
+  if (*most > (1.0 + kImbalanceTolerance) * *least) make_plan(plan_.threads);
+}
+
 void NeighborSearch::choose_blocks(const System& sys) {
   // The box of cells holding grains, over all ranks (the same blocks everywhere). Chosen at each
   // rebuild from the positions the lists are built at, so a restart, which rebuilds at those,
@@ -165,7 +189,6 @@ void NeighborSearch::build_lists(System& sys, const HistoryArchives& history, bo
   bins_ = bin_sorted(grid_, p, all);
   pairs_ = build_pair_list(grid_, bins_, p, all, range_, pairs_.width, n);
   near_.invalidate();
-  plan_ = plan_traversal(bins_, static_cast<std::uint32_t>(all));
 
   // Wall candidates: every wall whose gap is below the skin.
   walls_.row_start.assign(n + 1, 0);
@@ -178,6 +201,8 @@ void NeighborSearch::build_lists(System& sys, const HistoryArchives& history, bo
     walls_.row_start[i + 1] = static_cast<std::uint32_t>(walls_.partner.size());
   }
   walls_.history.assign(walls_.partner.size() * static_cast<std::size_t>(walls_.width), 0.0);
+  plan_.particles = static_cast<std::uint32_t>(all);
+  make_plan(omp_get_max_threads());
 
   if (old_pairs.size() > 0) {
     for (std::uint32_t i = 0; i < all; ++i) {

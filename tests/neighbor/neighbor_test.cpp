@@ -9,36 +9,13 @@
 #include "sable/core/random.hpp"
 #include "sable/neighbor/cell_binning.hpp"
 #include "sable/neighbor/verlet_list.hpp"
+#include "support/cloud.hpp"
 
 namespace sable {
 namespace {
 
-// A polydisperse random cloud (size ratio `ratio`), sorted into cell order on a grid set up as the
-// simulation sets it up (cells for the small grains, blocks twice the write span).
-struct Cloud {
-  ParticleStore p;
-  CellGrid grid;
-  SearchRange range;
-  CellBinning bins;
-};
-
-Cloud make_cloud(std::size_t n, double r_min, double ratio, double box, double reach, std::uint64_t seed) {
-  Cloud c;
-  RandomStream rng(seed);
-  for (std::size_t k = 0; k < n; ++k) {
-    const double r = r_min * (1.0 + (ratio - 1.0) * rng.uniform());
-    c.p.add(static_cast<std::int64_t>(k), 0, r, 1000.0, {rng.uniform(0, box), rng.uniform(0, box), rng.uniform(0, box)});
-  }
-  double lo = 1.0, hi = 0.0;
-  for (const double r : c.p.radius) lo = std::min(lo, r), hi = std::max(hi, r);
-  c.range = SearchRange::for_sizes(lo, hi, reach);
-  c.grid = CellGrid({0, 0, 0}, {box, box, box}, c.range.min_cell());
-  c.range.cell = c.grid.cell_size().x;
-  c.grid.set_block_edge(2 * c.range.write_span());
-  c.p.permute(cell_order(c.grid, c.p, n));
-  c.bins = bin_sorted(c.grid, c.p, n);
-  return c;
-}
+using test::Cloud;
+using test::make_cloud;
 
 std::set<std::pair<std::int64_t, std::int64_t>> pairs_by_id(const Cloud& c, const PairList& list) {
   std::set<std::pair<std::int64_t, std::int64_t>> s;

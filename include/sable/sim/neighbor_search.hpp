@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "sable/neighbor/cell_binning.hpp"
@@ -46,6 +47,12 @@ void for_each_active_pair(const System& sys, const PairList& list, F&& f) {
 inline constexpr double kNearMarginLeast = 0.05;
 inline constexpr double kNearMarginMost = 0.5;
 
+// When the threads' shares are made again between rebuilds (NeighborSearch::add_busy): every 32
+// traversals at most (making a plan costs about two passes over the list), if the busiest thread
+// took 2 % longer than the least busy one.
+inline constexpr int kBalanceEvaluations = 32;
+inline constexpr double kImbalanceTolerance = 0.02;
+
 class NeighborSearch {
  public:
   NeighborSearch() = default;
@@ -71,8 +78,15 @@ class NeighborSearch {
 
   const CellGrid& grid() const { return grid_; }
   const CellBinning& bins() const { return bins_; }
-  // How threads split the pair traversal; made with the lists.
+  // How threads split the pair traversal; made with the lists for omp_get_max_threads() threads,
+  // and made again when asked for another count.
   const TraversalPlan& plan() const { return plan_; }
+  const TraversalPlan& plan(int threads);
+  // Each thread's busy seconds in one traversal of the plan (for_each_block_colored's result).
+  // The next plan gives the threads shares in proportion to their speeds: at the next rebuild, or
+  // after kBalanceEvaluations traversals if the busiest thread took kImbalanceTolerance longer
+  // than the least busy one.
+  void add_busy(std::span<const double> seconds);
   PairList& pairs() { return pairs_; }
   const PairList& pairs() const { return pairs_; }
   // Wall list: entry k of particle i names wall partner[k]; history is the tangential state.
@@ -87,6 +101,7 @@ class NeighborSearch {
   std::int64_t rebuild_count() const { return rebuilds_; }
 
  private:
+  void make_plan(int threads);
   void choose_blocks(const System& sys);
   HistoryArchive archive_pairs(const System& sys) const;
   HistoryArchive archive_walls(const System& sys) const;
@@ -94,6 +109,8 @@ class NeighborSearch {
   CellGrid grid_;
   CellBinning bins_;
   TraversalPlan plan_;
+  std::vector<double> busy_;  // per thread: seconds in the traversals since plan_ was made
+  int busy_traversals_ = 0;
   PairList pairs_;
   PairList walls_;
   NearPairs near_;

@@ -1,0 +1,163 @@
+#include "sable/neighbor/colored_traversal.hpp"
+
+#include <algorithm>
+#include <thread>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
+namespace sable {
+
+namespace {
+
+// The particles a block writes: those of its rows, f(i), and their partners, f(j).
+template <class F>
+void for_each_written(const CellBinning& bins, const PairList& pairs, const CellBinning::Block& block, F&& f) {
+  for (std::uint32_t ci = block.first; ci < block.last; ++ci) {
+    const int c = bins.cells[ci];
+    for (std::uint32_t i = bins.begin(c); i < bins.end(c); ++i) {
+      f(i);
+      for (std::uint32_t k = pairs.row_start[i]; k < pairs.row_start[i + 1]; ++k) f(pairs.partner[k]);
+    }
+  }
+}
+
+std::uint32_t first_particle(const CellBinning& bins, const CellBinning::Block& block, std::uint32_t particles) {
+  std::uint32_t f = particles;
+  for (std::uint32_t ci = block.first; ci < block.last; ++ci) f = std::min(f, bins.begin(bins.cells[ci]));
+  return f;
+}
+
+// A grain's work: 1, and 1 for each of its pair and wall entries (what the kernels walk).
+struct Work {
+  const PairList& pairs;
+  std::uint32_t wall_rows;
+  const PairList& walls;
+  std::uint64_t operator()(std::uint32_t i) const {
+    std::uint64_t w = 1 + pairs.row_start[i + 1] - pairs.row_start[i];
+    if (i < wall_rows) w += walls.row_start[i + 1] - walls.row_start[i];
+    return w;
+  }
+};
+
+// Edges splitting [0, particles) into runs with the given fractions of the work, and their works.
+void split_work(const Work& work, std::uint32_t particles, std::span<const double> fractions, TraversalPlan& plan) {
+  const auto nt = static_cast<std::size_t>(plan.threads);
+  std::uint64_t total = 0;
+  for (std::uint32_t i = 0; i < particles; ++i) total += work(i);
+  // Where each edge falls, in work: the running sum of the fractions.
+  std::vector<double> target(nt + 1, 0.0);
+  double sum = 0.0;
+  for (std::size_t t = 0; t < nt; ++t) sum += fractions.size() == nt ? fractions[t] : 1.0;
+  double run = 0.0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    run += fractions.size() == nt ? fractions[t] : 1.0;
+    target[t + 1] = static_cast<double>(total) * run / sum;
+  }
+  plan.share_edge.assign(nt + 1, particles);
+  plan.share_edge[0] = 0;
+  std::uint64_t before = 0;  // work of [0, i)
+  std::size_t t = 1;
+  for (std::uint32_t i = 0; i < particles && t < nt; ++i) {
+    while (t < nt && static_cast<double>(before) >= target[t]) plan.share_edge[t++] = i;
+    before += work(i);
+  }
+  plan.share_work.assign(nt, 0);
+  for (std::size_t u = 0; u < nt; ++u)
+    for (std::uint32_t i = plan.share_edge[u]; i < plan.share_edge[u + 1]; ++i) plan.share_work[u] += work(i);
+}
+
+}  // namespace
+
+TraversalPlan plan_traversal(const CellBinning& bins, const PairList& pairs, const PairList& walls,
+                             std::uint32_t particles, int threads, std::span<const double> fractions) {
+  TraversalPlan plan;
+  plan.particles = particles;
+  plan.threads = std::max(threads, 1);
+  plan.split = plan.threads > 1 && bins.cells.size() >= kParallelCells;
+  if (!plan.split) return plan;
+  const auto nt = static_cast<std::size_t>(plan.threads);
+  const auto wall_rows = walls.row_start.empty() ? 0u : static_cast<std::uint32_t>(walls.row_start.size() - 1);
+  split_work(Work{pairs, wall_rows, walls}, particles, fractions, plan);
+  auto thread_of = [&plan](std::uint32_t i) {
+    return static_cast<std::uint32_t>(std::upper_bound(plan.share_edge.begin(), plan.share_edge.end(), i) -
+                                      plan.share_edge.begin() - 1);
+  };
+  // Which threads write each particle (the lowest and the highest): the one that zeroes it and
+  // those whose blocks reach it. Shares follow the storage order, that is space, so the threads
+  // near a particle have neighboring numbers and a range says as much as a set.
+  std::vector<std::uint32_t> lowest(particles), highest(particles);
+  for (std::uint32_t t = 0; t < nt; ++t)
+    for (std::uint32_t i = plan.share_edge[t]; i < plan.share_edge[t + 1]; ++i) lowest[i] = highest[i] = t;
+  std::array<std::vector<std::uint32_t>, kColors> runner;  // per color, per block: its thread
+  for (int color = 0; color < kColors; ++color) {
+    const auto& blocks = bins.blocks_of_color[static_cast<std::size_t>(color)];
+    auto& r = runner[static_cast<std::size_t>(color)];
+    r.resize(blocks.size());
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      const std::uint32_t t = thread_of(std::min(first_particle(bins, blocks[b], particles), particles - 1));
+      r[b] = t;
+      for_each_written(bins, pairs, blocks[b], [&](std::uint32_t i) {
+        lowest[i] = std::min(lowest[i], t);
+        highest[i] = std::max(highest[i], t);
+      });
+    }
+  }
+  plan.steps.assign(nt, {});
+  plan.color_start.assign(nt, {});
+  for (int color = 0; color < kColors; ++color) {
+    const auto c = static_cast<std::size_t>(color);
+    const auto& blocks = bins.blocks_of_color[c];
+    for (std::uint32_t t = 0; t < nt; ++t) plan.color_start[t][c] = static_cast<std::uint32_t>(plan.steps[t].size());
+    std::vector<std::vector<TraversalPlan::Step>> late(nt);  // each thread's boundary blocks
+    for (std::uint32_t b = 0; b < blocks.size(); ++b) {
+      const std::uint32_t t = runner[c][b];
+      std::uint32_t lo = t, hi = t;
+      for_each_written(bins, pairs, blocks[b], [&](std::uint32_t i) {
+        lo = std::min(lo, lowest[i]);
+        hi = std::max(hi, highest[i]);
+      });
+      const TraversalPlan::Step step{b, lo, lo == hi ? lo : hi + 1};
+      (lo == hi ? plan.steps[t] : late[t]).push_back(step);
+    }
+    for (std::uint32_t t = 0; t < nt; ++t) plan.steps[t].insert(plan.steps[t].end(), late[t].begin(), late[t].end());
+  }
+  for (std::uint32_t t = 0; t < nt; ++t) plan.color_start[t][kColors] = static_cast<std::uint32_t>(plan.steps[t].size());
+  return plan;
+}
+
+std::vector<double> next_share_fractions(const TraversalPlan& plan, std::span<const double> busy) {
+  const auto nt = static_cast<std::size_t>(plan.threads);
+  std::vector<double> fraction(nt, 1.0 / static_cast<double>(nt));
+  if (!plan.split || busy.size() != nt) return fraction;
+  std::uint64_t total = 0;
+  for (std::uint64_t w : plan.share_work) total += w;
+  std::vector<double> speed(nt);
+  double speeds = 0.0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (busy[t] <= 0.0 || plan.share_work[t] == 0) return fraction;  // nothing measured: equal shares
+    speed[t] = static_cast<double>(plan.share_work[t]) / busy[t];
+    speeds += speed[t];
+  }
+  for (std::size_t t = 0; t < nt; ++t)
+    fraction[t] = 0.5 * static_cast<double>(plan.share_work[t]) / static_cast<double>(total) + 0.5 * speed[t] / speeds;
+  return fraction;
+}
+
+void TraversalProgress::wait_until(int at_least) const {
+  // Spin briefly (the awaited thread is normally a block or two away), then give the core away:
+  // on an oversubscribed machine the awaited thread may need this one's core to get there.
+  constexpr int kSpins = 1 << 8;
+  for (int spins = 0; value_.load(std::memory_order_acquire) < at_least; ++spins) {
+    if (spins < kSpins) {
+#if defined(__x86_64__) || defined(__i386__)
+      _mm_pause();
+#endif
+    } else {
+      std::this_thread::yield();
+    }
+  }
+}
+
+}  // namespace sable
