@@ -11,16 +11,22 @@ namespace sable {
 
 namespace {
 
+// f(i) for the particles of a block's cells.
+template <class F>
+void for_each_grain(const CellBinning& bins, const CellBinning::Block& block, F&& f) {
+  for (std::uint32_t ci = block.first; ci < block.last; ++ci) {
+    const int c = bins.cells[ci];
+    for (std::uint32_t i = bins.begin(c); i < bins.end(c); ++i) f(i);
+  }
+}
+
 // The particles a block writes: those of its rows, f(i), and their partners, f(j).
 template <class F>
 void for_each_written(const CellBinning& bins, const PairList& pairs, const CellBinning::Block& block, F&& f) {
-  for (std::uint32_t ci = block.first; ci < block.last; ++ci) {
-    const int c = bins.cells[ci];
-    for (std::uint32_t i = bins.begin(c); i < bins.end(c); ++i) {
-      f(i);
-      for (std::uint32_t k = pairs.row_start[i]; k < pairs.row_start[i + 1]; ++k) f(pairs.partner[k]);
-    }
-  }
+  for_each_grain(bins, block, [&](std::uint32_t i) {
+    f(i);
+    for (std::uint32_t k = pairs.row_start[i]; k < pairs.row_start[i + 1]; ++k) f(pairs.partner[k]);
+  });
 }
 
 std::uint32_t first_particle(const CellBinning& bins, const CellBinning::Block& block, std::uint32_t particles) {
@@ -79,7 +85,8 @@ TraversalPlan plan_traversal(const CellBinning& bins, const PairList& pairs, con
   if (!plan.split) return plan;
   const auto nt = static_cast<std::size_t>(plan.threads);
   const auto wall_rows = walls.row_start.empty() ? 0u : static_cast<std::uint32_t>(walls.row_start.size() - 1);
-  split_work(Work{pairs, wall_rows, walls}, particles, fractions, plan);
+  const Work work{pairs, wall_rows, walls};
+  split_work(work, particles, fractions, plan);
   auto thread_of = [&plan](std::uint32_t i) {
     return static_cast<std::uint32_t>(std::upper_bound(plan.share_edge.begin(), plan.share_edge.end(), i) -
                                       plan.share_edge.begin() - 1);
@@ -118,7 +125,9 @@ TraversalPlan plan_traversal(const CellBinning& bins, const PairList& pairs, con
         lo = std::min(lo, lowest[i]);
         hi = std::max(hi, highest[i]);
       });
-      const TraversalPlan::Step step{b, lo, lo == hi ? lo : hi + 1};
+      std::uint64_t block_work = 0;
+      for_each_grain(bins, blocks[b], [&](std::uint32_t i) { block_work += work(i); });
+      const TraversalPlan::Step step{b, lo, lo == hi ? lo : hi + 1, static_cast<std::uint32_t>(block_work)};
       (lo == hi ? plan.steps[t] : late[t]).push_back(step);
     }
     for (std::uint32_t t = 0; t < nt; ++t) plan.steps[t].insert(plan.steps[t].end(), late[t].begin(), late[t].end());
@@ -127,17 +136,17 @@ TraversalPlan plan_traversal(const CellBinning& bins, const PairList& pairs, con
   return plan;
 }
 
-std::vector<double> next_share_fractions(const TraversalPlan& plan, std::span<const double> busy) {
+std::vector<double> next_share_fractions(const TraversalPlan& plan, std::span<const ThreadLoad> load) {
   const auto nt = static_cast<std::size_t>(plan.threads);
   std::vector<double> fraction(nt, 1.0 / static_cast<double>(nt));
-  if (!plan.split || busy.size() != nt) return fraction;
+  if (!plan.split || load.size() != nt || plan.share_work.size() != nt) return fraction;
   std::uint64_t total = 0;
   for (std::uint64_t w : plan.share_work) total += w;
   std::vector<double> speed(nt);
   double speeds = 0.0;
   for (std::size_t t = 0; t < nt; ++t) {
-    if (busy[t] <= 0.0 || plan.share_work[t] == 0) return fraction;  // nothing measured: equal shares
-    speed[t] = static_cast<double>(plan.share_work[t]) / busy[t];
+    if (load[t].seconds <= 0.0 || load[t].work == 0) return fraction;  // nothing measured: equal shares
+    speed[t] = static_cast<double>(load[t].work) / load[t].seconds;
     speeds += speed[t];
   }
   for (std::size_t t = 0; t < nt; ++t)
@@ -145,19 +154,49 @@ std::vector<double> next_share_fractions(const TraversalPlan& plan, std::span<co
   return fraction;
 }
 
-void TraversalProgress::wait_until(int at_least) const {
-  // Spin briefly (the awaited thread is normally a block or two away), then give the core away:
-  // on an oversubscribed machine the awaited thread may need this one's core to get there.
-  constexpr int kSpins = 1 << 8;
-  for (int spins = 0; value_.load(std::memory_order_acquire) < at_least; ++spins) {
-    if (spins < kSpins) {
-#if defined(__x86_64__) || defined(__i386__)
-      _mm_pause();
-#endif
-    } else {
-      std::this_thread::yield();
+bool BlockRun::take(bool low, std::uint32_t& position) {
+  std::uint64_t w = word_.load(std::memory_order_relaxed);
+  for (;;) {
+    const auto begin = static_cast<std::uint32_t>(w >> 32);
+    const auto end = static_cast<std::uint32_t>(w);
+    if (begin >= end) return false;
+    const std::uint64_t next = low ? pack(begin + 1, end) : pack(begin, end - 1);
+    if (word_.compare_exchange_weak(w, next, std::memory_order_relaxed)) {
+      position = low ? begin : end - 1;
+      return true;
     }
   }
+}
+
+TraversalBoard::TraversalBoard(const TraversalPlan& plan) : threads_(static_cast<std::size_t>(plan.threads)) {
+  for (std::size_t t = 0; t < threads_.size(); ++t)
+    for (int color = 0; color < kColors; ++color) {
+      const auto c = static_cast<std::size_t>(color);
+      const std::uint32_t begin = plan.color_start[t][c], end = plan.color_start[t][c + 1];
+      threads_[t].runs[c].assign(begin, end);
+      threads_[t].left[c].value.store(end - begin, std::memory_order_relaxed);
+    }
+}
+
+void TraversalBoard::pause(int& spins) {
+  // The awaited thread is normally a block or two away; past that, give the core away.
+  constexpr int kSpins = 1 << 8;
+  if (spins++ < kSpins) {
+#if defined(__x86_64__) || defined(__i386__)
+    _mm_pause();
+#endif
+  } else {
+    std::this_thread::yield();
+  }
+}
+
+void TraversalBoard::wait_until_reached(std::size_t t, int progress) const {
+  for (int spins = 0; !reached(t, progress);) pause(spins);
+}
+
+void TraversalBoard::wait_until_done(std::size_t t, int color) const {
+  const auto& left = threads_[t].left[static_cast<std::size_t>(color)].value;
+  for (int spins = 0; left.load(std::memory_order_acquire) != 0;) pause(spins);
 }
 
 }  // namespace sable

@@ -107,7 +107,7 @@ struct ContactWorker {
 // Every block's pairs and wall contacts, color after color (neighbor/colored_traversal.hpp), each
 // thread with its own pair and wall parts; before(first, last) on each thread's share first.
 template <class Rows, class MakePairs, class MakeWalls, class Before>
-std::vector<double> traverse_contacts(const CellBinning& bins, const TraversalPlan& plan, const Rows& pair_rows,
+std::vector<ThreadLoad> traverse_contacts(const CellBinning& bins, const TraversalPlan& plan, const Rows& pair_rows,
                                       const PairList& walls, MakePairs&& make_pairs, MakeWalls&& make_walls,
                                       Before&& before) {
   return for_each_block_colored(bins, plan, [&] {
@@ -149,7 +149,7 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
   std::vector<ThreadDeepest> deepest(threads);
   const bool batched = kernel == PairKernel::batched || (kernel == PairKernel::automatic && kBatchContacts);
   const bool energy = sys.energy_accounts;
-  std::vector<double> busy;  // each thread's seconds in the traversal
+  std::vector<ThreadLoad> load;  // what each thread did in the traversal
   with_interaction(sys.laws, sys.dt, [&](const auto& law) {
     using Law = std::decay_t<decltype(law)>;
     // Each thread zeroes the grains of its share inside the traversal's parallel region.
@@ -159,12 +159,12 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
     auto thread_deepest = [&deepest]() -> DeepestOverlap& { return deepest[static_cast<std::size_t>(omp_get_thread_num())].value; };
     auto with_walls = [&](const auto& rows, auto&& make_pairs) {
       if (batched) {
-        busy = traverse_contacts(nb.bins(), plan, rows, wall_list, make_pairs, [&] {
+        load = traverse_contacts(nb.bins(), plan, rows, wall_list, make_pairs, [&] {
           WallReactions& r = thread_reactions();
           return WallBatch<Law>(law, p, wall_list, sys.walls, r.force, r.torque, thread_deepest(), energy);
         }, clear);
       } else {
-        busy = traverse_contacts(nb.bins(), plan, rows, wall_list, make_pairs,
+        load = traverse_contacts(nb.bins(), plan, rows, wall_list, make_pairs,
                           [&] {
                             return WallsOneAtATime<Law>{law, p, wall_list, sys.walls, thread_reactions(), thread_deepest(), energy};
                           },
@@ -193,7 +193,7 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
     nb.near().evaluated(false);
     return 0;
   });
-  nb.add_busy(busy);  // plan (a reference into nb) is not used past this point
+  nb.add_load(load);
   sys.deepest_overlap = DeepestOverlap{};
   for (const ThreadDeepest& d : deepest) sys.deepest_overlap.merge(d.value);
   // Over threads and ranks, exactly (order-free): the load-controlled lid reads these. Forces

@@ -134,10 +134,9 @@ void NeighborSearch::rebuild(System& sys) {
 void NeighborSearch::make_plan(int threads) {
   // The last plan's speeds carry over to the new lists (the shares are fractions of the work).
   const std::vector<double> fractions =
-      plan_.threads == threads && busy_traversals_ > 0 ? next_share_fractions(plan_, busy_) : std::vector<double>{};
+      plan_.threads == threads ? next_share_fractions(plan_, load_) : std::vector<double>{};
   plan_ = plan_traversal(bins_, pairs_, walls_, plan_.particles, threads, fractions);
-  busy_.assign(static_cast<std::size_t>(plan_.threads), 0.0);
-  busy_traversals_ = 0;
+  load_.assign(static_cast<std::size_t>(plan_.threads), ThreadLoad{});
 }
 
 const TraversalPlan& NeighborSearch::plan(int threads) {
@@ -145,12 +144,12 @@ const TraversalPlan& NeighborSearch::plan(int threads) {
   return plan_;
 }
 
-void NeighborSearch::add_busy(std::span<const double> seconds) {
-  if (seconds.size() != busy_.size()) return;
-  for (std::size_t t = 0; t < seconds.size(); ++t) busy_[t] += seconds[t];
-  if (++busy_traversals_ < kBalanceEvaluations) return;
-  const auto [least, most] = std::minmax_element(busy_.begin(), busy_.end());
-  if (*most > (1.0 + kImbalanceTolerance) * *least) make_plan(plan_.threads);
+void NeighborSearch::add_load(std::span<const ThreadLoad> load) {
+  if (load.size() != load_.size()) return;
+  for (std::size_t t = 0; t < load.size(); ++t) {
+    load_[t].seconds += load[t].seconds;
+    load_[t].work += load[t].work;
+  }
 }
 
 void NeighborSearch::choose_blocks(const System& sys) {

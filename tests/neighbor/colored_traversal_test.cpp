@@ -125,51 +125,86 @@ TEST(NextShareFractions, AThreadTwiceAsFastMovesHalfwayToTwiceTheWork) {
   plan.threads = 2;
   plan.split = true;
   plan.share_work = {100, 100};
-  const std::vector<double> busy{1.0, 2.0};  // thread 0 did its 100 in half the time
-  const std::vector<double> f = next_share_fractions(plan, busy);
+  // Thread 0 did 120 units (some taken from thread 1) in the time thread 1 did 60: speeds 2 to 1.
+  const std::vector<ThreadLoad> load{{1.0, 120}, {1.0, 60}};
+  const std::vector<double> f = next_share_fractions(plan, load);
   ASSERT_EQ(f.size(), 2u);
-  // Speeds 100 and 50: 2/3 and 1/3, averaged with the last 1/2 and 1/2.
+  // 2/3 and 1/3, averaged with the last 1/2 and 1/2.
   EXPECT_DOUBLE_EQ(f[0], 0.5 * 0.5 + 0.5 * 2.0 / 3.0);
   EXPECT_DOUBLE_EQ(f[1], 0.5 * 0.5 + 0.5 * 1.0 / 3.0);
   // Nothing measured: equal shares.
-  EXPECT_EQ(next_share_fractions(plan, std::vector<double>{0.0, 1.0}), (std::vector<double>{0.5, 0.5}));
+  EXPECT_EQ(next_share_fractions(plan, std::vector<ThreadLoad>{{0.0, 0}, {1.0, 60}}), (std::vector<double>{0.5, 0.5}));
 }
 
-// What a traversal did to each particle: the blocks that wrote it, in the order they did.
+// What a traversal did to each particle: the blocks that wrote it, in the order they did. Thread
+// `slow` (if any) takes 100 µs more over each block, so that the others take blocks from it, and a
+// block taken from another thread takes 200 µs more, so that its owner would get to its next color
+// before the block is done if it did not wait for it.
 struct Recorder {
   const Scene& s;
   std::vector<std::vector<std::uint32_t>>& log;  // per particle: writer blocks' first cells
-  void block(const CellBinning::Block& b) { for_each_written(s, b, [&](std::uint32_t i) { log[i].push_back(b.first); }); }
+  const std::vector<int>& owner;                 // per block's first cell: the thread that owns it
+  int slow;
+  void block(const CellBinning::Block& b) {
+    const int me = omp_get_thread_num();
+    const double delay = slow < 0 ? 0.0 : me != owner[b.first] ? 200e-6 : me == slow ? 100e-6 : 0.0;
+    for (const double until = omp_get_wtime() + delay; omp_get_wtime() < until;) {
+    }
+    for_each_written(s, b, [&](std::uint32_t i) { log[i].push_back(b.first); });
+  }
   void color_done() {}
 };
 
-// Four threads on any machine (the plan asks for them): each particle's writers come in the order
-// one thread gives them, and before() covers each particle once. Run under TSan, a write by two
-// threads at once would be reported here.
-TEST(ColoredTraversal, EachParticleIsWrittenInTheOrderOfOneThread) {
+// Two to four threads on any machine (the plan asks for them), one of them slow or none: each
+// particle's writers come in the order one thread gives them, and before() covers each particle
+// once. Run under TSan, a write by two threads at once would be reported here.
+class TraversalWithSlowThread : public ::testing::TestWithParam<int> {};
+
+TEST_P(TraversalWithSlowThread, EachParticleIsWrittenInTheOrderOfOneThread) {
   const Scene s;
-  auto run = [&](int threads, std::vector<int>& zeroed) {
+  const int slow = GetParam();
+  auto run = [&](int threads, std::vector<int>& zeroed, std::vector<ThreadLoad>& load) {
     const TraversalPlan plan = plan_traversal(s.c.bins, s.pairs, s.walls, s.particles(), threads);
+    std::vector<int> owner(s.c.bins.cells.size(), 0);
+    for (std::size_t t = 0; t < plan.steps.size(); ++t)
+      for (int color = 0; color < kColors; ++color)
+        for (std::uint32_t k = plan.color_start[t][static_cast<std::size_t>(color)];
+             k < plan.color_start[t][static_cast<std::size_t>(color) + 1]; ++k)
+          owner[s.c.bins.blocks_of_color[static_cast<std::size_t>(color)][plan.steps[t][k].block].first] = static_cast<int>(t);
     std::vector<std::vector<std::uint32_t>> log(s.particles());
     zeroed.assign(s.particles(), 0);
-    const std::vector<double> busy = for_each_block_colored(
-        s.c.bins, plan, [&] { return Recorder{s, log}; },
+    load = for_each_block_colored(
+        s.c.bins, plan, [&] { return Recorder{s, log, owner, slow}; },
         [&](std::uint32_t first, std::uint32_t last) {
           for (std::uint32_t i = first; i < last; ++i) ++zeroed[i];
         });
-    EXPECT_EQ(busy.size(), threads > 1 ? static_cast<std::size_t>(threads) : 0u);
+    EXPECT_EQ(load.size(), threads > 1 ? static_cast<std::size_t>(threads) : 0u);
+    std::uint64_t work = 0;
+    for (const ThreadLoad& l : load) work += l.work;
+    if (threads > 1) {
+      EXPECT_EQ(work, std::accumulate(plan.share_work.begin(), plan.share_work.end(), std::uint64_t{0}))
+          << "every block's work once";
+      // Of two threads, the fast one, held at the boundary by the slow one's colors, takes part of
+      // the slow one's last color.
+      if (slow >= 0 && threads == 2) {
+        EXPECT_LT(load[static_cast<std::size_t>(slow)].work, plan.share_work[static_cast<std::size_t>(slow)]);
+      }
+    }
     return log;
   };
   std::vector<int> zeroed;
-  const auto one = run(1, zeroed);
+  std::vector<ThreadLoad> load;
+  const auto one = run(1, zeroed, load);
   for (int threads : {2, 3, 4}) {
-    const auto many = run(threads, zeroed);
+    const auto many = run(threads, zeroed, load);
     for (std::uint32_t i = 0; i < s.particles(); ++i) {
       ASSERT_EQ(many[i], one[i]) << "particle " << i << ", " << threads << " threads";
       ASSERT_EQ(zeroed[i], 1) << "particle " << i;
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(SlowThread, TraversalWithSlowThread, ::testing::Values(-1, 0, 1));
 
 }  // namespace
 }  // namespace sable

@@ -33,18 +33,21 @@ namespace sable {
 //
 // The threads never meet between colors. A block whose particles no other thread writes (an
 // interior block) runs when its thread gets to it; a block that shares a particle with another
-// thread's blocks (a boundary block) waits until those threads have zeroed their share and run
+// thread's blocks (a boundary block) waits until those threads have zeroed their share and finished
 // every color below its own. Two blocks that write one particle therefore run in color order,
 // whoever runs them, and each particle's contributions are added in the order (color, position in
 // its writer block's loop) for any number of threads: the bits of one thread. Each thread runs a
 // color's interior blocks before its boundary blocks, so that by the time it reaches the boundary
-// its neighbors have long finished the color below. Eight colors cost one meeting per evaluation
-// instead of nine, and a thread slow in one color catches up in the next instead of holding every
-// other thread at each color's end (docs/performance.md).
+// its neighbors have long finished the color below. A thread that has run all its blocks takes
+// blocks left in another's current color, from the far end of its run (work stealing): a thread
+// slowed for a step by its core or by the host does not hold the others at the end. The owner of a
+// color finishes it only once every taken block of it is done. Eight colors cost one meeting per
+// evaluation instead of nine (docs/performance.md).
 struct TraversalPlan {
   struct Step {
     std::uint32_t block;                 // in bins.blocks_of_color[color]
-    std::uint32_t wait_first, wait_end;  // the threads it waits for: [first, end) but its runner
+    std::uint32_t wait_first, wait_end;  // the threads it waits for: [first, end) but its owner
+    std::uint32_t work;                  // its grains' work
   };
   std::uint32_t particles = 0;  // particles binned
   int threads = 1;              // the thread count it was made for
@@ -63,20 +66,67 @@ struct TraversalPlan {
 TraversalPlan plan_traversal(const CellBinning& bins, const PairList& pairs, const PairList& walls,
                              std::uint32_t particles, int threads, std::span<const double> fractions = {});
 
-// The fractions of the work for the next plan, from the last one and the seconds each of its
-// threads was busy: each thread's speed (work per second) sets its fraction, averaged with the
-// last fraction so that one noisy interval moves the edges only halfway.
-std::vector<double> next_share_fractions(const TraversalPlan& plan, std::span<const double> busy);
+// What one thread did in a traversal: the seconds it spent on blocks and their work.
+struct ThreadLoad {
+  double seconds = 0.0;
+  std::uint64_t work = 0;
+};
 
-// How far each thread has got through an evaluation: 1 once it has run before() on its share,
-// c + 2 once it has run every block of colors ≤ c. One cache line each: every thread polls them.
-class alignas(64) TraversalProgress {
+// The fractions of the work for the next plan, from the last one and what each of its threads
+// did: each thread's speed (work per second) sets its fraction, averaged with the last fraction so
+// that one noisy interval moves the edges only halfway.
+std::vector<double> next_share_fractions(const TraversalPlan& plan, std::span<const ThreadLoad> load);
+
+// One thread's run [begin, end) of a color's steps, packed into one atomic word so that its owner,
+// taking from one end, and a thief, taking from the other, never take the same block.
+class alignas(64) BlockRun {
  public:
-  void publish(int value) { value_.store(value, std::memory_order_release); }
-  void wait_until(int at_least) const;
+  void assign(std::uint32_t begin, std::uint32_t end) { word_.store(pack(begin, end), std::memory_order_relaxed); }
+  // The lowest (low) or highest position left; false once none is.
+  bool take(bool low, std::uint32_t& position);
+  bool empty() const {
+    const std::uint64_t w = word_.load(std::memory_order_relaxed);
+    return static_cast<std::uint32_t>(w >> 32) >= static_cast<std::uint32_t>(w);
+  }
 
  private:
-  std::atomic<int> value_{0};
+  static std::uint64_t pack(std::uint32_t begin, std::uint32_t end) { return (std::uint64_t{begin} << 32) | end; }
+  std::atomic<std::uint64_t> word_{0};
+};
+
+// What the threads of one traversal tell each other. Per thread: how far it has got (1 once it has
+// zeroed its share, c + 2 once every block of its colors ≤ c is done, taken ones included), its
+// runs, and per color the blocks not yet done. Cache lines apart: every thread polls them.
+class TraversalBoard {
+ public:
+  explicit TraversalBoard(const TraversalPlan& plan);
+  BlockRun& run(std::size_t t, int color) { return threads_[t].runs[static_cast<std::size_t>(color)]; }
+  void publish(std::size_t t, int progress) { threads_[t].progress.value.store(progress, std::memory_order_release); }
+  bool reached(std::size_t t, int progress) const {
+    return threads_[t].progress.value.load(std::memory_order_acquire) >= progress;
+  }
+  // Spins briefly, then yields: on an oversubscribed machine the awaited thread may need this core.
+  void wait_until_reached(std::size_t t, int progress) const;
+  static void pause(int& spins);
+  // Blocks of thread t's color done, after their contributions were added (release).
+  void done(std::size_t t, int color, std::uint32_t blocks) {
+    threads_[t].left[static_cast<std::size_t>(color)].value.fetch_sub(blocks, std::memory_order_acq_rel);
+  }
+  void wait_until_done(std::size_t t, int color) const;
+
+ private:
+  struct alignas(64) Counter {
+    std::atomic<int> value{0};
+  };
+  struct alignas(64) Left {
+    std::atomic<std::uint32_t> value{0};
+  };
+  struct Thread {
+    Counter progress;
+    std::array<BlockRun, kColors> runs;
+    std::array<Left, kColors> left;
+  };
+  std::vector<Thread> threads_;
 };
 
 // The entries k = (i, j) of one block's rows, in storage order: body(i, j, k).
@@ -108,16 +158,16 @@ void for_each_pair_in_block(const CellBinning& bins, const NearRows& rows, const
 // Every block, color after color; the blocks of one color run in parallel (plan =
 // plan_traversal(..., omp_get_max_threads())). make_worker() is called once by each thread; its
 // worker gets worker.block(b) for each block the thread runs and worker.color_done() after the
-// thread's last block of each color, before it tells the others so: a kernel that gathers contacts
-// into batches across blocks flushes them there (blocks of one color never share a grain they
-// write). Before any block runs, each thread calls before(first, last) on its share of the
-// particles [first, last) (all of them when one thread runs): per-particle work that must precede
-// the pairs (zeroing the resultants) needs no parallel region of its own, and leaves the grains in
-// the cache of the thread that works on them next. Returns the seconds each thread was busy, from
-// its start to its last block (none when one thread ran them all): what the next plan balances.
+// thread's last block of each color and after each block it takes from another thread, before it
+// counts them done: a kernel that gathers contacts into batches across blocks flushes them there
+// (blocks of one color never share a grain they write). Before any block runs, each thread calls
+// before(first, last) on its share of the particles [first, last) (all of them when one thread
+// runs): per-particle work that must precede the pairs (zeroing the resultants) needs no parallel
+// region of its own, and leaves the grains in the cache of the thread that works on them next.
+// Returns what each thread did (none when one thread ran them all): what the next plan balances.
 template <class MakeWorker, class Before>
-std::vector<double> for_each_block_colored(const CellBinning& bins, const TraversalPlan& plan, MakeWorker&& make_worker,
-                                           Before&& before) {
+std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const TraversalPlan& plan,
+                                               MakeWorker&& make_worker, Before&& before) {
   auto in_order = [&] {
     before(std::uint32_t{0}, plan.particles);
     auto worker = make_worker();
@@ -130,8 +180,9 @@ std::vector<double> for_each_block_colored(const CellBinning& bins, const Traver
     in_order();
     return {};
   }
-  std::vector<TraversalProgress> progress(static_cast<std::size_t>(plan.threads));
-  std::vector<double> busy(static_cast<std::size_t>(plan.threads), 0.0);
+  const auto nt = static_cast<std::size_t>(plan.threads);
+  TraversalBoard board(plan);
+  std::vector<ThreadLoad> load(nt);
 #pragma omp parallel num_threads(plan.threads)
   {
     const int me = omp_get_thread_num();
@@ -142,28 +193,57 @@ std::vector<double> for_each_block_colored(const CellBinning& bins, const Traver
     } else {
       const double start_time = omp_get_wtime();
       const auto t = static_cast<std::size_t>(me);
-      auto& mine = progress[t];
+      ThreadLoad& mine = load[t];
       auto worker = make_worker();
+      // Step s of thread u's color: after the other threads it shares grains with are ready.
+      auto run_step = [&](std::size_t u, int color, std::uint32_t s) {
+        const TraversalPlan::Step& step = plan.steps[u][s];
+        for (std::uint32_t w = step.wait_first; w < step.wait_end; ++w)
+          if (w != u) board.wait_until_reached(w, color + 1);
+        worker.block(bins.blocks_of_color[static_cast<std::size_t>(color)][step.block]);
+        mine.work += step.work;
+      };
       before(plan.share_edge[t], plan.share_edge[t + 1]);
-      mine.publish(1);
-      const auto& steps = plan.steps[t];
-      const auto& start = plan.color_start[t];
+      board.publish(t, 1);
       for (int color = 0; color < kColors; ++color) {
-        const auto c = static_cast<std::size_t>(color);
-        const auto& blocks = bins.blocks_of_color[c];
-        for (std::uint32_t s = start[c]; s < start[c + 1]; ++s) {
-          const TraversalPlan::Step& step = steps[s];
-          for (std::uint32_t u = step.wait_first; u < step.wait_end; ++u)
-            if (u != t) progress[u].wait_until(color + 1);
-          worker.block(blocks[step.block]);
-        }
+        std::uint32_t s = 0, ran = 0;
+        while (board.run(t, color).take(true, s)) run_step(t, color, s), ++ran;
         worker.color_done();
-        mine.publish(color + 2);
+        board.done(t, color, ran);
+        board.wait_until_done(t, color);  // blocks taken by others
+        board.publish(t, color + 2);
       }
-      busy[t] = omp_get_wtime() - start_time;
+      mine.seconds = omp_get_wtime() - start_time;
+      // Then the blocks left in the others' current colors, the partner first (its far end
+      // borders this thread's region), until none is left anywhere.
+      int spins = 0;
+      for (bool left = true; left;) {
+        left = false;
+        bool took = false;
+        for (std::size_t v = 0; v < nt; ++v) {
+          const std::size_t victim = v == 0 ? (t ^ 1) : (v == (t ^ 1) ? t : v);
+          if (victim == t || victim >= nt) continue;
+          int color = 0;
+          while (color < kColors && board.run(victim, color).empty()) ++color;
+          if (color == kColors) continue;
+          left = true;
+          // The victim's own colors below must be done: its blocks of one color are interior to
+          // each other only.
+          std::uint32_t s = 0;
+          if (!board.reached(victim, color + 1) || !board.run(victim, color).take(false, s)) continue;
+          const double taken_at = omp_get_wtime();
+          run_step(victim, color, s);
+          worker.color_done();
+          board.done(victim, color, 1);
+          mine.seconds += omp_get_wtime() - taken_at;
+          took = true;
+          break;
+        }
+        if (left && !took) TraversalBoard::pause(spins);
+      }
     }
   }
-  return busy;
+  return load;
 }
 
 }  // namespace sable

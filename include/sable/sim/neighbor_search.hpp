@@ -47,12 +47,6 @@ void for_each_active_pair(const System& sys, const PairList& list, F&& f) {
 inline constexpr double kNearMarginLeast = 0.05;
 inline constexpr double kNearMarginMost = 0.5;
 
-// When the threads' shares are made again between rebuilds (NeighborSearch::add_busy): every 32
-// traversals at most (making a plan costs about two passes over the list), if the busiest thread
-// took 2 % longer than the least busy one.
-inline constexpr int kBalanceEvaluations = 32;
-inline constexpr double kImbalanceTolerance = 0.02;
-
 class NeighborSearch {
  public:
   NeighborSearch() = default;
@@ -82,11 +76,9 @@ class NeighborSearch {
   // and made again when asked for another count.
   const TraversalPlan& plan() const { return plan_; }
   const TraversalPlan& plan(int threads);
-  // Each thread's busy seconds in one traversal of the plan (for_each_block_colored's result).
-  // The next plan gives the threads shares in proportion to their speeds: at the next rebuild, or
-  // after kBalanceEvaluations traversals if the busiest thread took kImbalanceTolerance longer
-  // than the least busy one.
-  void add_busy(std::span<const double> seconds);
+  // What each thread did in one traversal of the plan (for_each_block_colored's result): the
+  // plan of the next rebuild gives the threads shares in proportion to their speeds.
+  void add_load(std::span<const ThreadLoad> load);
   PairList& pairs() { return pairs_; }
   const PairList& pairs() const { return pairs_; }
   // Wall list: entry k of particle i names wall partner[k]; history is the tangential state.
@@ -109,8 +101,7 @@ class NeighborSearch {
   CellGrid grid_;
   CellBinning bins_;
   TraversalPlan plan_;
-  std::vector<double> busy_;  // per thread: seconds in the traversals since plan_ was made
-  int busy_traversals_ = 0;
+  std::vector<ThreadLoad> load_;  // per thread: what it did in the traversals since plan_ was made
   PairList pairs_;
   PairList walls_;
   NearPairs near_;
