@@ -16,17 +16,24 @@ what any parallel scheme can reach here; the CSV lists it as configuration "copi
 
 Each configuration runs --repeat times, interleaved with the others, and its best run counts (the
 machine is shared: a single run can lose half its speed to a neighbour); a run is at least --steps
-steps and at least 1e7 particle-steps, so that a 3600-grain run is not over in a tenth of a second.
-The 1 x 1 reference runs pinned to each core in turn (core k mod cores on round k) and keeps its
-best, so that a core slowed for the hour by the host's other tenants does not become the yardstick.
+steps and at least --particle-steps (default 1e7), so that a 3600-grain run is not over in a tenth of a
+second; more (3e7) shrinks the scatter of the weak points, whose steps take a quarter of a millisecond.
+Every round runs the 1 x 1 reference pinned on each core (the best of all of them is the
+"efficiency" column's yardstick, so that a core slowed for the hour by the host's other tenants
+does not become it), then the other configurations. Column "paired": each round's run over cores x
+the mean of that round's one-core runs, as the median [least, most] over the rounds; it compares
+runs taken within a minute of each other, where the best-of column can pair a quiet reference with
+parallel runs in a neighbour's burst, or the reverse.
 
-Usage: /usr/bin/python3 bench/scaling.py [--configs 1x1,1x2,2x1,2x2,4x1] [--steps 400] [--repeat 3] [--copies 1]
+Usage: /usr/bin/python3 bench/scaling.py [--configs 1x1,1x2,2x1,2x2,4x1] [--steps 400] [--particle-steps 1e7]
+       [--repeat 3] [--copies 1]
        [--out build/scaling] [--plot docs/figures/scaling.png]
 """
 import argparse
 import concurrent.futures
 import csv
 import os
+import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -42,6 +49,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--configs", default="1x1,1x2,2x1,2x2,4x1", help="ranks x threads")
     ap.add_argument("--steps", type=int, default=400)
+    ap.add_argument("--particle-steps", type=float, default=1e7, help="least particles x steps of one run")
     ap.add_argument("--repeat", type=int, default=3, help="runs of each configuration, interleaved; the best counts")
     ap.add_argument("--strong-tiles", default="3x3")
     ap.add_argument("--copies", type=int, default=1, help="1: also measure two independent 1 x 1 runs side by side")
@@ -49,8 +57,17 @@ def main():
     ap.add_argument("--out", default=os.path.join(peers.ROOT, "build", "scaling"))
     ap.add_argument("--plot", default=os.path.join(peers.ROOT, "docs", "figures", "scaling.png"))
     args = ap.parse_args()
+    for flag, value, least in (("--steps", args.steps, 1), ("--particle-steps", args.particle_steps, 1),
+                               ("--repeat", args.repeat, 1)):
+        if not value >= least:
+            ap.error(f"{flag} {value}: must be at least {least}")
     cores_here = os.cpu_count() or 1
-    configs = [tuple(int(v) for v in c.split("x")) for c in args.configs.split(",")]
+    configs = []
+    for c in args.configs.split(","):
+        parts = c.split("x")
+        if len(parts) != 2 or not all(p.isdigit() and int(p) >= 1 for p in parts):
+            ap.error(f"--configs {args.configs}: '{c}' is not RANKSxTHREADS with both at least 1")
+        configs.append((int(parts[0]), int(parts[1])))
     sable = os.path.join(args.build, "sable")
     base = peers.packing(args.build)
     rows = []
@@ -59,7 +76,7 @@ def main():
         """The case's folder, step count and scene file."""
         work = os.path.join(args.out, f"{kind}-{len(grains)}")
         os.makedirs(work, exist_ok=True)
-        steps = max(args.steps, -(-10_000_000 // len(grains)))
+        steps = max(args.steps, -(-int(args.particle_steps) // len(grains)))
         return work, steps, peers.sable_scene(work, grains, steps, lx, ly)
 
     def run(kind, grains, lx, ly, ranks, threads, places="cores"):
@@ -79,29 +96,47 @@ def main():
 
     sx, sy = (int(v) for v in args.strong_tiles.split("x"))
     strong = peers.tiled(base, sx, sy)
-    print(f"{'kind':<6} {'ranks':>5} {'threads':>7} {'grains':>7} {'particle-steps/s':>17} {'efficiency':>10} note")
+    print(f"{'kind':<6} {'ranks':>5} {'threads':>7} {'grains':>7} {'particle-steps/s':>17} {'efficiency':>10} "
+          f"{'paired':>14} note")
     reference = {}
+    solo_cores = min(cores_here, 2)
     for kind in ("strong", "weak"):
         def case(cores):
             if kind == "strong":
                 return strong, sx * peers.SIDE, sy * peers.SIDE
             return peers.tiled(base, cores, 1), cores * peers.SIDE, peers.SIDE
         best = {}
+        paired = {}  # per round: the throughput over cores x that round's mean one-core throughput
 
         def keep(key, pss, rss):
             if key not in best or pss > best[key][0]:
                 best[key] = (pss, rss)
         with_copies = args.copies == 1 and cores_here >= 2 and (1, 1) in configs
         for k in range(args.repeat):
+            # The one-core reference runs pinned on each core, then the other configurations: the
+            # best over all rounds is the classic reference, and each round's mean of the cores is
+            # the yardstick of that round's parallel runs, taken minutes, not an hour, from them (on
+            # a shared host a core can be the slower for an hour, and a neighbour's burst lasts
+            # tens of seconds).
+            solo = []
+            if (1, 1) in configs:
+                grains, lx, ly = case(1)
+                for core in range(solo_cores):
+                    pss, rss = run(kind, grains, lx, ly, 1, 1, f"{{{core}}}" if cores_here >= 2 else "cores")
+                    keep((1, 1), pss, rss)
+                    solo.append(pss)
+            round_ref = sum(solo) / len(solo) if solo else float("nan")
             for ranks, threads in configs:
+                if (ranks, threads) == (1, 1):
+                    continue
                 grains, lx, ly = case(ranks * threads)
-                # The one-core reference runs on each core in turn and keeps its best: on a shared
-                # host one core can be the slower for an hour, and a reference taken on it alone
-                # would put two cores above 100 %.
-                places = f"{{{k % cores_here}}}" if (ranks, threads) == (1, 1) and cores_here >= 2 else "cores"
-                keep((ranks, threads), *run(kind, grains, lx, ly, ranks, threads, places))
+                pss, rss = run(kind, grains, lx, ly, ranks, threads)
+                keep((ranks, threads), pss, rss)
+                paired.setdefault((ranks, threads), []).append(pss / (ranks * threads * round_ref))
             if with_copies:
-                keep("copies", *copies(kind, *case(1)))
+                pss, rss = copies(kind, *case(1))
+                keep("copies", pss, rss)
+                paired.setdefault("copies", []).append(pss / (2 * round_ref))
         reference[kind] = best[(1, 1)][0] if (1, 1) in best else float("nan")
         for key in configs + (["copies"] if with_copies else []):
             ranks, threads = key if key != "copies" else ("copies", 1)
@@ -109,12 +144,17 @@ def main():
             grains, _, _ = case(cores if key != "copies" else 1)
             pss, rss = best[key]
             eff = pss / (cores * reference[kind])
+            per_round = sorted(paired.get(key, [1.0]))
+            median = statistics.median(per_round)
+            spread = f"{median:.2f} [{per_round[0]:.2f}, {per_round[-1]:.2f}]"
             note = "oversubscribed: correctness only" if cores > cores_here else ""
             if key == "copies":
                 note = "two independent 1x1 runs at once: the machine's ceiling"
-            print(f"{kind:<6} {ranks:>5} {threads:>7} {len(grains):>7} {pss:>17.4g} {eff:>10.2f} {note}")
+            print(f"{kind:<6} {ranks:>5} {threads:>7} {len(grains):>7} {pss:>17.4g} {eff:>10.2f} {spread:>14} {note}")
             rows.append({"kind": kind, "ranks": ranks, "threads": threads, "cores": cores, "grains": len(grains),
-                         "particle_steps_per_s": pss, "efficiency": eff, "peak_rss_bytes": rss,
+                         "particle_steps_per_s": pss, "efficiency": eff, "efficiency_paired_median": median,
+                         "efficiency_paired_min": per_round[0], "efficiency_paired_max": per_round[-1],
+                         "peak_rss_bytes": rss,
                          "oversubscribed": cores > cores_here})
     os.makedirs(args.out, exist_ok=True)
     path = os.path.join(args.out, "scaling.csv")
@@ -127,21 +167,32 @@ def main():
         pts = [r for r in rows if r["kind"] == kind]
         for r in pts:
             if r["ranks"] == "copies":
-                ax.axhline(r["efficiency"], ls=":", color="C2", lw=1.0)
-                ax.annotate("two 1x1 copies at once", (1.0, r["efficiency"]), textcoords="offset points",
+                ax.axhline(r["efficiency_paired_median"], ls=":", color="C2", lw=1.0)
+                ax.annotate("two 1x1 copies at once", (1.0, r["efficiency_paired_median"]), textcoords="offset points",
                             xytext=(0, -10), fontsize=7, color="C2")
                 continue
-            style = "o" if not r["oversubscribed"] else "x"
-            ax.plot(r["cores"], r["efficiency"], style, color="C0" if r["threads"] == 1 else "C1")
-            ax.annotate(f"{r['ranks']}x{r['threads']}", (r["cores"], r["efficiency"]), textcoords="offset points",
-                        xytext=(4, 3), fontsize=8)
+            color = "C0" if r["threads"] == 1 else "C1"
+            # Filled with its bar: the paired median and its rounds' range; hollow: best of all rounds.
+            x = r["cores"] + (0.06 if r["threads"] > 1 else -0.06) * (r["cores"] > 1)
+            if r["oversubscribed"]:
+                ax.plot(x, r["efficiency"], "x", color=color)
+            else:
+                med = r["efficiency_paired_median"]
+                ax.errorbar(x, med, yerr=[[med - r["efficiency_paired_min"]], [r["efficiency_paired_max"] - med]],
+                            fmt="o", color=color, ms=5, capsize=3)
+                ax.plot(x, r["efficiency"], "o", mfc="none", color=color, ms=8)
+            ax.annotate(f"{r['ranks']}x{r['threads']}", (x, r["efficiency"]), textcoords="offset points",
+                        xytext=(5, 3), fontsize=8)
         ax.axhline(0.95, ls="--", color="gray", lw=0.8)
         ax.set_xlabel("cores (ranks x threads)")
         ax.set_ylabel("parallel efficiency")
         ax.set_title(f"{kind} scaling ({'%d grains' % len(strong) if kind == 'strong' else '3600 grains per core'})")
-        ax.set_ylim(0, 1.2)
+        top = max([r["efficiency"] for r in pts] + [r["efficiency_paired_max"] for r in pts])
+        ax.set_ylim(0, max(1.2, top + 0.05))
         ax.grid(alpha=0.3)
-    fig.suptitle("sable on this machine (2 cores; x: oversubscribed, correctness only)", fontsize=9)
+    fig.suptitle("sable on this machine (2 cores). Filled: median of the rounds, each against its own one-core "
+                 "runs, bar: their range; hollow: best of all rounds; x: oversubscribed, correctness only",
+                 fontsize=7)
     fig.tight_layout()
     fig.savefig(args.plot, dpi=120)
     print(f"[scaling] {path}, {args.plot}")
