@@ -2,7 +2,8 @@
 """Strong and weak scaling of sable over ranks x threads, as CSV and a plot (docs/performance.md).
 
 Strong: a fixed sample (the beads packing tiled --strong-tiles, default 3x3 = 32 400 grains) on
-every configuration. Weak: one beads packing (3600 grains) per core, tiled side by side. Each
+every configuration. Weak: --weak-tiles beads packings per core (default 1x1: 3600 grains), tiled side
+by side along x. Each
 configuration runs `mpirun -np R sable run` with OMP_NUM_THREADS=T on the case of bench/peers.py
 (Hertz-Mindlin, floor shearing at 1 cm/s). Efficiency = throughput / (cores x the 1 x 1
 throughput); weak runs compare per-core throughput with the 1 x 1 run of one packing.
@@ -26,7 +27,7 @@ runs taken within a minute of each other, where the best-of column can pair a qu
 parallel runs in a neighbour's burst, or the reverse.
 
 Usage: /usr/bin/python3 bench/scaling.py [--configs 1x1,1x2,2x1,2x2,4x1] [--steps 400] [--particle-steps 1e7]
-       [--repeat 3] [--copies 1]
+       [--repeat 3] [--copies 1] [--strong-tiles 3x3] [--weak-tiles 1x1]
        [--out build/scaling] [--plot docs/figures/scaling.png]
 """
 import argparse
@@ -52,6 +53,7 @@ def main():
     ap.add_argument("--particle-steps", type=float, default=1e7, help="least particles x steps of one run")
     ap.add_argument("--repeat", type=int, default=3, help="runs of each configuration, interleaved; the best counts")
     ap.add_argument("--strong-tiles", default="3x3")
+    ap.add_argument("--weak-tiles", default="1x1", help="beads packings per core (2x1: 7200 grains a core)")
     ap.add_argument("--copies", type=int, default=1, help="1: also measure two independent 1 x 1 runs side by side")
     ap.add_argument("--build", default=os.path.join(peers.ROOT, "build", "release"))
     ap.add_argument("--out", default=os.path.join(peers.ROOT, "build", "scaling"))
@@ -61,13 +63,17 @@ def main():
                                ("--repeat", args.repeat, 1)):
         if not value >= least:
             ap.error(f"{flag} {value}: must be at least {least}")
-    cores_here = os.cpu_count() or 1
-    configs = []
-    for c in args.configs.split(","):
-        parts = c.split("x")
+
+    def two_counts(text, flag, form):
+        """'AxB' with A, B >= 1, or a usage error naming the flag."""
+        parts = text.split("x")
         if len(parts) != 2 or not all(p.isdigit() and int(p) >= 1 for p in parts):
-            ap.error(f"--configs {args.configs}: '{c}' is not RANKSxTHREADS with both at least 1")
-        configs.append((int(parts[0]), int(parts[1])))
+            ap.error(f"{flag}: '{text}' is not {form} with both at least 1")
+        return int(parts[0]), int(parts[1])
+    sx, sy = two_counts(args.strong_tiles, "--strong-tiles", "NXxNY")
+    wx, wy = two_counts(args.weak_tiles, "--weak-tiles", "NXxNY")
+    configs = [two_counts(c, "--configs", "RANKSxTHREADS") for c in args.configs.split(",")]
+    cores_here = os.cpu_count() or 1
     sable = os.path.join(args.build, "sable")
     base = peers.packing(args.build)
     rows = []
@@ -94,7 +100,6 @@ def main():
             done = [r.result() for r in runs]
         return sum(d[0] for d in done), max(d[1] for d in done)
 
-    sx, sy = (int(v) for v in args.strong_tiles.split("x"))
     strong = peers.tiled(base, sx, sy)
     print(f"{'kind':<6} {'ranks':>5} {'threads':>7} {'grains':>7} {'particle-steps/s':>17} {'efficiency':>10} "
           f"{'paired':>14} note")
@@ -104,7 +109,7 @@ def main():
         def case(cores):
             if kind == "strong":
                 return strong, sx * peers.SIDE, sy * peers.SIDE
-            return peers.tiled(base, cores, 1), cores * peers.SIDE, peers.SIDE
+            return peers.tiled(base, cores * wx, wy), cores * wx * peers.SIDE, wy * peers.SIDE
         best = {}
         paired = {}  # per round: the throughput over cores x that round's mean one-core throughput
 
@@ -186,7 +191,7 @@ def main():
         ax.axhline(0.95, ls="--", color="gray", lw=0.8)
         ax.set_xlabel("cores (ranks x threads)")
         ax.set_ylabel("parallel efficiency")
-        ax.set_title(f"{kind} scaling ({'%d grains' % len(strong) if kind == 'strong' else '3600 grains per core'})")
+        ax.set_title(f"{kind} scaling ({'%d grains' % len(strong) if kind == 'strong' else '%d grains per core' % (len(base) * wx * wy)})")
         top = max([r["efficiency"] for r in pts] + [r["efficiency_paired_max"] for r in pts])
         ax.set_ylim(0, max(1.2, top + 0.05))
         ax.grid(alpha=0.3)
