@@ -6,7 +6,7 @@ every configuration. Weak: --weak-tiles beads packings per core (default 1x1: 36
 by side along x. Each
 configuration runs `mpirun -np R sable run` with OMP_NUM_THREADS=T on the case of bench/peers.py
 (Hertz-Mindlin, floor shearing at 1 cm/s). Efficiency = throughput / (cores x the 1 x 1
-throughput); weak runs compare per-core throughput with the 1 x 1 run of one packing.
+throughput); weak runs compare per-core throughput with the 1 x 1 run of one core's --weak-tiles.
 Configurations beyond the machine's cores run oversubscribed: they check that the run works and
 gives the figures, their speed means nothing (marked in the CSV).
 
