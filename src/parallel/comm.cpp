@@ -1,6 +1,10 @@
 #include "sable/parallel/comm.hpp"
 
+#include <array>
+#include <bit>
+#include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 #include "sable/core/error.hpp"
 
@@ -27,6 +31,22 @@ bool Comm::any(bool local) const {
 unsigned Comm::any_bits(unsigned local) const {
   unsigned out = 0;
   MPI_Allreduce(&local, &out, 1, MPI_UNSIGNED, MPI_BOR, comm_);
+  return out;
+}
+
+Comm::BitsAndMax Comm::any_bits_and_max(unsigned bits, double value) const {
+  if (bits >> kVerdictBits != 0) throw std::logic_error("Comm::any_bits_and_max: flags beyond kVerdictBits");
+  const double v = std::isnan(value) ? std::abs(value) : (value > 0.0 ? value : 0.0);  // no −0 or −NaN
+  if (size() == 1) return {bits, v};
+  // One word per flag, whose maximum is the or, and the value's bits: for doubles ≥ 0 (and a
+  // NaN of positive sign, which then wins) the integers order as the values do.
+  std::array<std::int64_t, kVerdictBits + 1> words{};
+  for (int b = 0; b < kVerdictBits; ++b) words[static_cast<std::size_t>(b)] = (bits >> b) & 1u;
+  words[kVerdictBits] = std::bit_cast<std::int64_t>(v);
+  max(std::span<std::int64_t>(words));
+  BitsAndMax out;
+  for (int b = 0; b < kVerdictBits; ++b) out.bits |= words[static_cast<std::size_t>(b)] != 0 ? 1u << b : 0u;
+  out.max = std::bit_cast<double>(words[kVerdictBits]);
   return out;
 }
 

@@ -12,13 +12,13 @@ namespace sable {
 
 namespace {
 
-// The most any grain, owned or ghost, can have moved in a drift at the largest owned speed
-// `speed2` (the ghosts carry their owners' drift velocities once updated): what the near list's
-// validity adds up (neighbor/near_list.hpp). Plus the rounding of x + dt v, a few ulps of the
-// largest coordinate in the domain.
+// The most any grain, owned or ghost, can have moved in a drift at `speed2`, the largest squared
+// speed of the drift over all ranks' owned grains (a ghost is a grain some rank owns): what the
+// near list's validity adds up (neighbor/near_list.hpp). Plus the rounding of x + dt v, a few ulps
+// of the largest coordinate in the domain. Every rank gets the same value, so the ranks' near lists
+// are filtered at the same steps: a rank whose filter (a pass over its whole list) fell on a step
+// of its own would have kept the others waiting at the step's next meeting.
 double step_travel(const System& sys, double speed2) {
-  const auto& p = sys.particles;
-  for (std::size_t g = p.owned(); g < p.size(); ++g) speed2 = std::max(speed2, norm2(p.velocity[g]));
   double extent = 0.0;
   for (int a = 0; a < 3; ++a) extent = std::max({extent, std::abs(sys.domain_lo[a]), std::abs(sys.domain_hi[a])});
   return sys.dt * std::sqrt(speed2) + 8.0 * std::numeric_limits<double>::epsilon() * extent;
@@ -143,6 +143,7 @@ void Simulation::step_once(double pending) {
   }
   enum : unsigned { kRebuildDue = 1, kFault = 2, kStop = 4, kDeepOverlap = 8 };
   unsigned flags = 0;
+  double speed2 = 0.0;  // over all ranks
   {
     auto t = timer_.time(Phase::neighbor);
     if (nb_.rebuild_due(sys_, drift.drift2)) flags |= kRebuildDue;
@@ -154,7 +155,9 @@ void Simulation::step_once(double pending) {
     if (scan.fault) flags |= kFault;
     if (stop_flag_ && *stop_flag_ != 0) flags |= kStop;
     if (!overlap_warned_ && sys_.deepest_overlap.ratio > sys_.guard.overlap_warning) flags |= kDeepOverlap;
-    flags = sys_.comm.any_bits(flags);
+    const Comm::BitsAndMax verdict = sys_.comm.any_bits_and_max(flags, drift.speed2);
+    flags = verdict.bits;
+    speed2 = verdict.max;
     if (flags & kFault) raise_if_any(sys_.comm, scan.fault);
     if (flags & kDeepOverlap) {
       warnings_.push_back(deep_overlap_warning(sys_));
@@ -174,7 +177,7 @@ void Simulation::step_once(double pending) {
     auto t = timer_.time(Phase::exchange);
     halo_.update_ghosts(sys_.particles);
   }
-  nb_.near().moved(step_travel(sys_, drift.speed2));
+  nb_.near().moved(step_travel(sys_, speed2));
   forces();
   {
     auto t = timer_.time(Phase::integrate);

@@ -1,12 +1,14 @@
 // Exact sums over the ranks: the reduction adds every rank's fixed-point integers, carrying from
 // the low 64 bits into the high ones, and gives the bits a single process gets by adding the
 // same terms in any order; a non-finite term on any rank marks the sum non-finite everywhere.
-// Run by ctest under mpirun on 1–4 ranks.
+// The step's verdict (flags or-ed, the largest speed) is the same on every rank whichever rank
+// raised a flag or holds the largest value. Run by ctest under mpirun on 1–4 ranks.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "sable/parallel/comm.hpp"
@@ -43,6 +45,35 @@ TEST(CommExactSum, ANonFiniteTermOnOneRankMakesTheSumNonFiniteOnEvery) {
   world.sum(std::span<ExactSum>(mine));
   EXPECT_DOUBLE_EQ(mine[0].value(), static_cast<double>(world.size()));
   EXPECT_FALSE(std::isfinite(mine[1].value()));
+}
+
+TEST(CommVerdict, EveryRankGetsTheOrOfAllFlagsAndTheLargestValue) {
+  const Comm world = Comm::world();
+  const int r = world.rank(), n = world.size();
+  // Rank r raises flag r mod 8 and flag 7 on the last rank only; the values rise, then fall, with
+  // the largest (as bits: an exact copy) on the middle rank.
+  const unsigned mine = (1u << (r % Comm::kVerdictBits)) | (r == n - 1 ? 1u << 7 : 0u);
+  const double largest = 0.1234567890123456789;
+  const double value = r == n / 2 ? largest : largest * (0.5 + 0.01 * r);
+  const Comm::BitsAndMax v = world.any_bits_and_max(mine, value);
+  unsigned expected = 1u << 7;
+  for (int q = 0; q < n; ++q) expected |= 1u << (q % Comm::kVerdictBits);
+  EXPECT_EQ(v.bits, expected);
+  EXPECT_EQ(std::memcmp(&v.max, &largest, sizeof(double)), 0) << v.max;
+}
+
+TEST(CommVerdict, ZeroSpeedsGiveZeroAndANaNOnOneRankReachesEvery) {
+  const Comm world = Comm::world();
+  // −0 (a grain at rest whose product came out signed) counts as 0.
+  EXPECT_EQ(world.any_bits_and_max(0u, world.rank() == 0 ? -0.0 : 0.0).max, 0.0);
+  const double nan = -std::numeric_limits<double>::quiet_NaN();  // x86's default NaN is negative
+  const Comm::BitsAndMax v = world.any_bits_and_max(0u, world.rank() == world.size() - 1 ? nan : 3.0);
+  EXPECT_TRUE(std::isnan(v.max));
+  EXPECT_EQ(v.bits, 0u);
+}
+
+TEST(CommVerdict, FlagsBeyondTheVerdictsBitsAreRefused) {
+  EXPECT_THROW(Comm::world().any_bits_and_max(1u << Comm::kVerdictBits, 0.0), std::logic_error);
 }
 
 }  // namespace

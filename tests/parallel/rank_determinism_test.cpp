@@ -3,7 +3,8 @@
 // energy balance, after many steps through rebuilds, while grains migrate between ranks and
 // liquid bridges form and break across rank boundaries. Run under mpirun by ctest over
 // ranks × threads (tests/CMakeLists.txt); each run compares itself with a one-rank run of the
-// same system that every rank makes on its own (Comm::self()).
+// same system that every rank makes on its own (Comm::self()). Every rank also keeps the near
+// list's schedule of the one-rank run.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -34,6 +35,7 @@ struct Outcome {
   WaterBudget water;
   std::int64_t total = 0;
   HaloStats halo;
+  std::int64_t near_filters = 0, near_evaluations = 0;  // the near list's schedule on this rank
 };
 
 // Grains in a box with velocities that carry them across any partition, settling under gravity;
@@ -92,6 +94,8 @@ Outcome run(System sys, int steps, ParallelSettings par = {}) {
   o.water = water_budget(sy, sim.neighbors());
   o.total = sy.comm.sum(static_cast<std::int64_t>(p.owned()));
   o.halo = sim.halo().stats();
+  o.near_filters = sim.neighbors().near().filters();
+  o.near_evaluations = sim.neighbors().near().near_evaluations();
   return o;
 }
 
@@ -119,6 +123,10 @@ void expect_same_as_one_rank(const Outcome& one, const Outcome& many, const Comm
   EXPECT_TRUE(same(many.mean_normal_force, one.mean_normal_force));
   EXPECT_TRUE(same(many.water.total(), one.water.total()));
   EXPECT_EQ(many.water.bridges, one.water.bridges);
+  // Every rank filters its near list at the steps one rank does (the ranks share the fastest
+  // grain's speed): no rank's pass over its whole list keeps the others waiting.
+  EXPECT_EQ(many.near_filters, one.near_filters);
+  EXPECT_EQ(many.near_evaluations, one.near_evaluations);
 }
 
 TEST(RankDeterminism, WetGrainsMigratingAcrossRanksGiveTheBitsOfOneRank) {

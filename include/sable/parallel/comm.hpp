@@ -30,6 +30,15 @@ class Comm {
   bool any(bool local) const;
   // Bitwise or of flags over ranks (several yes/no questions in one reduction).
   unsigned any_bits(unsigned local) const;
+  // The or of flags (below 2^kVerdictBits) and the largest of values ≥ 0, in one reduction: the
+  // questions every rank must answer alike at each step, and the fastest grain's speed, which
+  // keeps the ranks' near lists (neighbor/near_list.hpp) on one schedule.
+  static constexpr int kVerdictBits = 8;
+  struct BitsAndMax {
+    unsigned bits = 0;
+    double max = 0.0;
+  };
+  BitsAndMax any_bits_and_max(unsigned bits, double value) const;
   double max(double local) const;
   std::int64_t sum(std::int64_t local) const;
   std::int64_t max(std::int64_t local) const;
