@@ -68,13 +68,23 @@ int stopped(const sable::StopSignals& signals, const std::string& checkpoint, lo
   return 128 + sig;
 }
 
-// Each named phase's share of a loop's time on rank 0.
-void print_phase_shares(const char* loop, double seconds, const sable::PhaseTimer& phases) {
+// Each named phase's share of a loop's time on rank 0 and, over several ranks, each phase's
+// least, mean and most seconds (a most well above the mean: the others waited at the next meeting,
+// which the exchange phase holds).
+void print_phase_shares(const char* loop, double seconds, const sable::PhaseTimer& phases, const sable::PhaseSpread& spread) {
   if (seconds <= 0.0) return;
+  auto name = [](int k) { return std::string(sable::kPhaseNames[static_cast<std::size_t>(k)]); };
   std::printf("%s on rank 0:", loop);
   for (int k = 0; k < static_cast<int>(sable::Phase::count); ++k)
-    std::printf("%s %s %.1f%%", k == 0 ? "" : ",", std::string(sable::kPhaseNames[static_cast<std::size_t>(k)]).c_str(),
-                100.0 * phases.seconds(static_cast<sable::Phase>(k)) / seconds);
+    std::printf("%s %s %.1f%%", k == 0 ? "" : ",", name(k).c_str(), 100.0 * phases.seconds(static_cast<sable::Phase>(k)) / seconds);
+  std::printf("\n");
+  if (spread.ranks < 2) return;
+  std::printf("%s over %d ranks, least/mean/most s:", loop, spread.ranks);
+  for (int k = 0; k < static_cast<int>(sable::Phase::count); ++k) {
+    const auto p = static_cast<sable::Phase>(k);
+    std::printf("%s %s %.3g/%.3g/%.3g", k == 0 ? "" : ",", name(k).c_str(), spread.least.seconds(p), spread.mean.seconds(p),
+                spread.most.seconds(p));
+  }
   std::printf("\n");
 }
 
@@ -84,7 +94,7 @@ void print_done(const sable::RunSummary& s, const char* more) {
   std::printf("done: %lld %ssteps in %.2f s (stepping loop %.2f s), %.3g particle-steps/s, %lld grains\n",
               static_cast<long long>(s.steps), more, s.wall_seconds, s.loop_seconds, s.particle_steps_per_second,
               static_cast<long long>(s.grains));
-  print_phase_shares("stepping loop", s.loop_seconds, s.phases);
+  print_phase_shares("stepping loop", s.loop_seconds, s.phases, s.phase_spread);
 }
 
 void print_warnings(const std::vector<std::string>& warnings) {
@@ -177,7 +187,7 @@ int main(int argc, char** argv) {
       std::printf("peak shear stress %.2f kPa, residual %.2f kPa, final height change %+.4f mm\n",
                   1e-3 * s.peak_shear_stress, 1e-3 * s.residual_shear_stress, 1e3 * s.final_height_change);
       std::printf("shear stepping loop: %.2f s\n", s.shear_loop_seconds);
-      print_phase_shares("shear stepping loop", s.shear_loop_seconds, s.shear_phases);
+      print_phase_shares("shear stepping loop", s.shear_loop_seconds, s.shear_phases, s.shear_phase_spread);
       std::printf("results: %s (series.csv, preparation.csv, snapshots/, scene.yaml)\n", s.out_dir.c_str());
       return 0;
     }

@@ -246,6 +246,7 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto grains = comm.sum(static_cast<std::int64_t>(sys.particles.owned()));
   summary.grains = grains;
+  summary.phase_spread = phase_spread(comm, summary.phases);
   summary.particle_steps_per_second =
       static_cast<double>(grains) * static_cast<double>(done) / (summary.loop_seconds > 0.0 ? summary.loop_seconds : summary.wall_seconds);
   sim.sync_ghosts();

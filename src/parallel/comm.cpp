@@ -79,6 +79,19 @@ void Comm::max(std::span<std::int64_t> values) const {
 }
 
 namespace {
+void reduce_doubles(MPI_Comm comm, std::span<double> values, MPI_Op op) {
+  int n = 1;
+  MPI_Comm_size(comm, &n);
+  if (values.empty() || n == 1) return;
+  MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, op, comm);
+}
+}  // namespace
+
+void Comm::sum(std::span<double> values) const { reduce_doubles(comm_, values, MPI_SUM); }
+void Comm::min(std::span<double> values) const { reduce_doubles(comm_, values, MPI_MIN); }
+void Comm::max(std::span<double> values) const { reduce_doubles(comm_, values, MPI_MAX); }
+
+namespace {
 
 // ExactSum's words (low and high halves of its 128-bit fixed-point integer, and its non-finite
 // flag) added as the integers they are, modulo 2^128 like ExactSum itself, flags or-ed: associative

@@ -527,6 +527,7 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   if (root) progress.finish();
   summary.shear_loop_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
   summary.shear_phases = sim.timer().since(phases_before);
+  summary.shear_phase_spread = phase_spread(s.comm, summary.shear_phases);
   if (opt.write_outputs) {
     sim.sync_ghosts();
     write_snapshot(snapshot_path(summary.out_dir, s.step), s, sim.neighbors(), ds.scene.text);

@@ -131,6 +131,10 @@ void clear_and_apply_gravity(System& sys) {
 }
 
 void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) {
+  sum_wall_resultants(sys, contact_forces_of_rank(sys, nb, kernel));
+}
+
+WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKernel kernel) {
   auto& p = sys.particles;
   PairList& pairs = nb.pairs();
   PairList& wall_list = nb.walls();
@@ -196,18 +200,28 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
   nb.add_load(load);
   sys.deepest_overlap = DeepestOverlap{};
   for (const ThreadDeepest& d : deepest) sys.deepest_overlap.merge(d.value);
-  // Over threads and ranks, exactly (order-free): the load-controlled lid reads these. Forces
-  // and torques in one reduction: it is one of the step's three meetings of the ranks.
-  std::vector<ExactSum3> resultant(2 * nw);
+  // Over threads, exactly (order-free), as the sum over ranks will be.
+  WallResultants out{std::vector<ExactSum3>(nw), std::vector<ExactSum3>(nw)};
   for (const WallReactions& r : reactions)
     for (std::size_t w = 0; w < nw; ++w) {
-      resultant[w].add(r.force[w]);
-      resultant[nw + w].add(r.torque[w]);
+      out.force[w].add(r.force[w]);
+      out.torque[w].add(r.torque[w]);
     }
-  sys.comm.sum(std::span<ExactSum3>(resultant));
+  return out;
+}
+
+void sum_wall_resultants(System& sys, WallResultants resultants) {
+  // The load-controlled lid reads these. Forces and torques in one reduction: it is one of the
+  // step's three meetings of the ranks.
+  const std::size_t nw = sys.walls.size();
+  if (resultants.force.size() != nw || resultants.torque.size() != nw)
+    throw std::logic_error("sum_wall_resultants: one force and one torque per wall expected");
+  std::vector<ExactSum3> both = std::move(resultants.force);
+  both.insert(both.end(), resultants.torque.begin(), resultants.torque.end());
+  sys.comm.sum(std::span<ExactSum3>(both));
   for (std::size_t w = 0; w < nw; ++w) {
-    sys.walls[w].force = resultant[w].value();
-    sys.walls[w].torque = resultant[nw + w].value();
+    sys.walls[w].force = both[w].value();
+    sys.walls[w].torque = both[nw + w].value();
   }
 }
 

@@ -48,10 +48,15 @@ Simulation::Simulation(System sys, double skin, Distribution d, ParallelSettings
       initial_history_{HistoryArchive(nb_.pairs().width), HistoryArchive(nb_.walls().width)} {}
 
 void Simulation::forces() {
-  auto t = timer_.time(Phase::contact_forces);
-  compute_contact_forces(sys_, nb_);  // zeroes the resultants, adds gravity, then pairs and walls
-  finish_contact_counts(sys_);
-  apply_water_change(sys_);
+  WallResultants walls;
+  {
+    auto t = timer_.time(Phase::contact_forces);
+    walls = contact_forces_of_rank(sys_, nb_);  // zeroes the resultants, adds gravity, then pairs and walls
+    finish_contact_counts(sys_);
+    apply_water_change(sys_);
+  }
+  auto t = timer_.time(Phase::exchange);
+  sum_wall_resultants(sys_, std::move(walls));
 }
 
 void Simulation::rebuild(HistoryArchives history, bool at_build_positions) {

@@ -17,4 +17,7 @@ mpi "$sable" run --restart "$dir/one/snapshots/step_0000007500.h5" --out "$dir/c
 cut -d, -f1-21 "$dir/one/series.csv" > "$dir/a" && cut -d, -f1-21 "$dir/many/series.csv" > "$dir/b"
 cmp "$dir/a" "$dir/b"
 test -f "$dir/many/snapshots.xdmf"
+# The run's report gives each phase's time over the ranks (least/mean/most); one rank's has no such line.
+grep -q "^stepping loop over $ranks ranks, least/mean/most s: integrate [0-9.e-]*/[0-9.e-]*/[0-9.e-]*, " "$dir/many.log"
+! grep -q "least/mean/most" "$dir/one.log"
 echo "mpi cli: $ranks ranks give the bits of one"

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sable/app/phase_spread.hpp"
 #include "sable/scene/scene.hpp"
 #include "sable/sim/measure.hpp"
 #include "sable/sim/simulation.hpp"
@@ -29,6 +30,7 @@ struct RunSummary {
   double loop_seconds = 0.0;  // the stepping loops alone (steps and their in-run output)
   double particle_steps_per_second = 0.0;  // grains × steps / loop_seconds
   PhaseTimer phases;  // the time of each phase in the stepping loops, on this rank
+  PhaseSpread phase_spread;  // the same over the ranks
   Measurement final_state;
   std::vector<std::string> warnings;
   // A run stopped on request: the snapshot to continue from (sable run --restart).

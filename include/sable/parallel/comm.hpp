@@ -45,6 +45,11 @@ class Comm {
   // Element-wise sums and maxima of integer vectors (all ranks pass the same length).
   void sum(std::span<std::int64_t> values) const;
   void max(std::span<std::int64_t> values) const;
+  // Element-wise over ranks for reports (timings): a sum of doubles rounds as the reduction tree
+  // goes, so nothing that feeds back into the dynamics uses these.
+  void sum(std::span<double> values) const;
+  void min(std::span<double> values) const;
+  void max(std::span<double> values) const;
   // Exact sums over ranks: every rank ends with the same bits (one MPI_Allreduce whose operation
   // adds the fixed-point integers: the volume does not grow with the number of ranks).
   void sum(std::span<ExactSum> values) const;

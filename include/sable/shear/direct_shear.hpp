@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "sable/app/phase_spread.hpp"
 #include "sable/scene/particle_generation.hpp"
 #include "sable/scene/scene.hpp"
 #include "sable/shear/split_box.hpp"
@@ -135,6 +136,7 @@ struct DirectShearSummary {
   // The shear's stepping loop (with its series rows) and the time of each phase in it, on this rank.
   double shear_loop_seconds = 0.0;
   PhaseTimer shear_phases;
+  PhaseSpread shear_phase_spread;  // the same over the ranks
 };
 
 // The search for the preparation friction that gives a target solid fraction. The solid fraction

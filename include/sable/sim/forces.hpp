@@ -4,6 +4,9 @@
 // results are bit-identical for any thread and rank count.
 #pragma once
 
+#include <vector>
+
+#include "sable/core/exact_sum.hpp"
 #include "sable/sim/neighbor_search.hpp"
 #include "sable/sim/system.hpp"
 
@@ -32,6 +35,15 @@ inline constexpr bool kBatchContacts = false;
 // one-at-a-time evaluation of the dry pairs and of every wall contact (walls are never cohesive,
 // so every scene can batch them); both give the same bits.
 void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel = PairKernel::automatic);
+// compute_contact_forces in its two parts, which the stepping loop times apart (the second is a
+// meeting of the ranks, where a rank that finished its contacts early waits for the others):
+// this rank's contacts, with the walls' resultants summed over its threads,
+struct WallResultants {
+  std::vector<ExactSum3> force, torque;  // per wall, N and N m
+};
+WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKernel kernel = PairKernel::automatic);
+// and those resultants summed over the ranks (exactly: the same bits on every rank) into the walls.
+void sum_wall_resultants(System& sys, WallResultants resultants);
 // The contact counts made by this force evaluation become the ones the next reads.
 void finish_contact_counts(System& sys);
 // Adds the water the bridges took and returned in this evaluation to the owned grains.

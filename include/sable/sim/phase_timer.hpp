@@ -28,6 +28,7 @@ class PhaseTimer {
   };
   Scope time(Phase p) { return Scope(*this, p); }
   double seconds(Phase p) const { return seconds_[static_cast<int>(p)]; }
+  void set_seconds(Phase p, double s) { seconds_[static_cast<int>(p)] = s; }
   // The time spent in each phase since `earlier`, a copy of this timer taken before.
   PhaseTimer since(const PhaseTimer& earlier) const {
     PhaseTimer d;
