@@ -250,11 +250,12 @@ particles:
     return path
 
 
-def run_sable(sable, scene, out, cores, ranks, steps, places="cores"):
-    """places: OpenMP's OMP_PLACES ("{1}" pins a one-thread run to core 1, bench/scaling.py's copies)."""
+def run_sable(sable, scene, out, cores, ranks, steps, places="cores", extra=()):
+    """places: OpenMP's OMP_PLACES ("{1}" pins a one-thread run to core 1, bench/scaling.py's copies);
+    extra: more flags of `sable run` (bench/step_noise.py's --step-times)."""
     if os.path.exists(out):
         shutil.rmtree(out)
-    cmd = [sable, "run", scene, "--no-progress", "--out", out]
+    cmd = [sable, "run", scene, "--no-progress", "--out", out, *extra]
     env = dict(os.environ, OMP_NUM_THREADS=str(cores // ranks), OMP_PROC_BIND="close", OMP_PLACES=places,
                OMP_WAIT_POLICY="active", OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     if ranks > 1:

@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
 
   std::string scene_file, out_dir, restart;
   std::vector<std::string> sets;
-  bool allow_unstable = false, no_progress = false;
+  bool allow_unstable = false, no_progress = false, step_times = false;
   auto* run = app.add_subcommand("run", "run a scene file");
   run->add_option("scene", scene_file, "scene file (YAML); with --restart optional (the snapshot holds its scene)");
   run->add_option("--restart", restart, "continue the run a snapshot (results/<run>/snapshots/step_*.h5) was taken of");
@@ -120,6 +120,8 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "results folder (must be new or empty; default results/<name>[-N])");
   run->add_flag("--allow-unstable-dt", allow_unstable, "run even if the time step exceeds the stable limit");
   run->add_flag("--no-progress", no_progress, "plain log lines instead of a progress bar");
+  run->add_flag("--step-times", step_times,
+                "write each step's seconds in each phase, one file per rank: <out>/step_times.rank<R>.csv (load balance, host noise)");
 
   auto* check = app.add_subcommand("check", "report the time-step criteria of a scene without running it");
   check->add_option("scene", scene_file, "scene file (YAML)")->required();
@@ -155,6 +157,7 @@ int main(int argc, char** argv) {
       opt.allow_unstable_dt = allow_unstable;
       opt.progress_bar = !no_progress && isatty(STDERR_FILENO);
       opt.stop = signals.flag();
+      opt.step_times = step_times;
       const auto s = sable::resume_run(restart, scene_file, opt);
       print_warnings(s.warnings);
       if (s.stopped) return stopped(signals, s.checkpoint, s.final_step);
@@ -172,6 +175,7 @@ int main(int argc, char** argv) {
       opt.out_dir = out_dir;
       opt.progress_bar = !no_progress && isatty(STDERR_FILENO);
       if (allow_unstable) throw sable::InputError("--allow-unstable-dt is not available for direct_shear scenes");
+      if (step_times) throw sable::InputError("--step-times is not available for direct_shear scenes");
       opt.stop = signals.flag();
       const auto s = sable::run_direct_shear(ds, opt);
       if (s.stopped) {
@@ -198,6 +202,7 @@ int main(int argc, char** argv) {
     opt.allow_unstable_dt = allow_unstable;
     opt.progress_bar = !no_progress && isatty(STDERR_FILENO);
     opt.stop = signals.flag();
+    opt.step_times = step_times;
     const auto s = sable::run_scene(std::move(scene), opt);
     print_warnings(s.warnings);
     if (s.stopped) return stopped(signals, s.checkpoint, s.final_step);

@@ -102,6 +102,27 @@ void snapshot(const std::string& dir, const Scene& scene, Simulation& sim, const
   if (sys.comm.root()) write_xdmf(dir, log.files, log.times, log.grains);
 }
 
+// One row per step of this run, its phase seconds; one file per rank.
+void write_step_times(const std::string& dir, const Comm& comm, const std::vector<PhaseTimer>& steps) {
+  std::string text = "# sable run --step-times: each step's seconds in each phase on rank " + std::to_string(comm.rank()) +
+                     " of " + std::to_string(comm.size()) + "\nstep";
+  for (const auto name : kPhaseNames) {
+    text += ',';
+    text += name;
+  }
+  text += "\n";
+  char cell[32];
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    text += std::to_string(k + 1);
+    for (std::size_t q = 0; q < kPhaseNames.size(); ++q) {
+      std::snprintf(cell, sizeof cell, ",%.9g", steps[k].seconds(static_cast<Phase>(q)));
+      text += cell;
+    }
+    text += "\n";
+  }
+  write_file_atomically(dir + "/step_times.rank" + std::to_string(comm.rank()) + ".csv", text);
+}
+
 // From the start (resuming false) or from a restored state whose stage settings are applied.
 RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, const RunPosition& start, bool resuming) {
   System& sys = sim.system();
@@ -129,6 +150,7 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
   Progress progress(opt.progress_bar && root);
   SnapshotLog log;
   sim.watch_stop(opt.stop);
+  sim.keep_step_times(opt.step_times);
   std::size_t warned = sim.warnings().size();
   bool packing_warned = false;
   auto warn = [&](const std::string& w) {
@@ -251,6 +273,7 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
       static_cast<double>(grains) * static_cast<double>(done) / (summary.loop_seconds > 0.0 ? summary.loop_seconds : summary.wall_seconds);
   sim.sync_ghosts();
   summary.final_state = measure(sys, sim.neighbors());
+  if (opt.step_times && opt.write_outputs) write_step_times(summary.out_dir, comm, sim.step_times());
   return summary;
 }
 

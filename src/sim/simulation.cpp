@@ -124,17 +124,22 @@ std::int64_t Simulation::advance(std::int64_t count) {
   std::int64_t done = 0;
   while (done < count) {
     const bool last = done + 1 == count;
+    const PhaseTimer before = timer_;
     step_once(pending);
     ++done;
-    pending = 0.0;
     const double h = 0.5 * sys_.dt;
-    auto t = timer_.time(Phase::integrate);
-    if (last || stop_requested_) {
-      kick(sys_, h);
-      break;
+    const bool end = last || stop_requested_;
+    {
+      auto t = timer_.time(Phase::integrate);
+      if (end) {
+        kick(sys_, h);
+      } else {
+        kick_walls(sys_, h);
+      }
     }
-    kick_walls(sys_, h);
-    pending = h;
+    pending = end ? 0.0 : h;
+    if (keep_step_times_) step_times_.push_back(timer_.since(before));
+    if (end) break;
   }
   return done;
 }

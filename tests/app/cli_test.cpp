@@ -130,6 +130,54 @@ TEST(Cli, RunReportsTheSteppingLoopTimeAndEachPhaseShareOfIt) {
   fs::remove_all(d);
 }
 
+// --step-times: a row per step of the stepping loop, each phase's seconds, and the rows adding up
+// to the loop's phases as the run reports them (within their rounding, the report's 0.1 %).
+TEST(Cli, StepTimesGiveEachStepsPhaseSecondsAddingUpToTheLoop) {
+  const fs::path d = scratch("step_times");
+  const auto o = sable("run " + kDemo + " --set stages.0.duration=2e-3 --no-progress --step-times --out " + d.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  long long steps = 0;
+  double loop = 0.0;
+  ASSERT_EQ(std::sscanf(o.output.c_str() + o.output.find("done: "), "done: %lld steps in %*f s (stepping loop %lf s)", &steps, &loop), 2)
+      << o.output;
+  std::ifstream in(d / "step_times.rank0.csv");
+  std::string comment, header;
+  std::getline(in, comment);
+  std::getline(in, header);
+  EXPECT_EQ(comment.rfind("# sable run --step-times", 0), 0u) << comment;
+  EXPECT_EQ(header, "step,integrate,guard,neighbor,exchange,contact_forces,measure,output");
+  long long rows = 0;
+  double contact = 0.0, all = 0.0;
+  for (std::string line; std::getline(in, line);) {
+    ++rows;
+    std::istringstream cells(line);
+    std::string cell;
+    std::getline(cells, cell, ',');
+    EXPECT_EQ(std::stoll(cell), rows);
+    for (int k = 0; std::getline(cells, cell, ','); ++k) {
+      const double s = std::stod(cell);
+      EXPECT_GE(s, 0.0);
+      all += s;
+      if (k == 4) contact += s;
+    }
+  }
+  EXPECT_EQ(rows, steps);
+  EXPECT_GT(contact, 0.0);
+  EXPECT_LE(all, loop + 0.01);  // the loop also holds the series rows, between the steps
+  const auto share = o.output.find(" contact_forces ", o.output.find("stepping loop on rank 0:"));
+  ASSERT_NE(share, std::string::npos) << o.output;
+  EXPECT_NEAR(100.0 * contact / loop, std::atof(o.output.c_str() + share + 16), 0.2 + 0.01 / loop * 100.0);
+  fs::remove_all(d);
+}
+
+TEST(Cli, StepTimesAreRefusedForADirectShearSceneBeforeAnythingRuns) {
+  const fs::path d = scratch("shear_step_times");
+  const auto o = sable("run " + std::string(SABLE_SOURCE_DIR) + "/scenes/casagrande.yaml --step-times --no-progress --out " + d.string());
+  EXPECT_NE(o.code, 0);
+  EXPECT_NE(o.output.find("--step-times is not available for direct_shear scenes"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(d));
+}
+
 }  // namespace
 
 namespace {

@@ -18,6 +18,8 @@ struct RunOptions {
   bool allow_unstable_dt = false;
   bool progress_bar = false;     // a live bar (on a terminal); else plain log lines
   bool write_outputs = true;     // false: run in memory only (tests, benchmarks)
+  // Each step's phase seconds, one file per rank: <out>/step_times.rank<R>.csv (Simulation::keep_step_times).
+  bool step_times = false;
   // Set (by a signal handler, app/stop_signals.hpp) to ask the run to stop after the current
   // step with a checkpoint; its value is the signal's number.
   const volatile std::sig_atomic_t* stop = nullptr;

@@ -63,6 +63,10 @@ class Simulation {
   const Halo& halo() const { return halo_; }
   PhaseTimer& timer() { return timer_; }
   const PhaseTimer& timer() const { return timer_; }
+  // Each step's phase times from now on (on), kept on this rank: the load balance between ranks
+  // and the host's noise step by step (sable run --step-times, bench/step_noise.py).
+  void keep_step_times(bool on) { keep_step_times_ = on; }
+  const std::vector<PhaseTimer>& step_times() const { return step_times_; }
 
   // Brings the ghosts up to date with their owners' state at the end of the step (velocities
   // after the last kick, contact counts, water). Call before probing contacts (measurements,
@@ -94,6 +98,8 @@ class Simulation {
   bool stop_requested_ = false;
   std::vector<std::string> warnings_;
   bool overlap_warned_ = false;
+  bool keep_step_times_ = false;
+  std::vector<PhaseTimer> step_times_;
 };
 
 // Keeps this rank's share of a replicated particle set (every size()-th particle from rank()).

@@ -1,0 +1,162 @@
+#!/usr/bin/env python3
+"""Step by step: what the weak 2 x 1 (MPI) run pays, against one core, and for what.
+
+The weak case of bench/scaling.py (the beads packing, --weak-tiles per core) runs, in each of
+--repeat rounds: 1 x 1 pinned to each core in turn; two such copies at once, one per core
+("copies": nothing shared but the hardware); and 2 x 1 (two ranks, one thread each). Every run
+writes each step's seconds in each phase (`sable run --step-times`). Per run:
+
+  work      a step's seconds in every phase but exchange (the rank's own computing): median, mean,
+            90th percentile; tail = mean / median, what the host's bursts add to the average step;
+  exch      a step's seconds in the exchange phase: the ghost update and the two reductions, with
+            the waiting for the other rank that they hold.
+
+and for each 2 x 1 run its efficiency (throughput over 2 x the round's mean 1 x 1, as
+bench/scaling.py's paired column) as the product of three factors, from the mean work per step:
+
+  share     solo work / copies' work: what running both cores at once costs (caches, memory, the
+            host's other tenants), which no parallel scheme avoids;
+  ghosts    copies' work / the 2 x 1 ranks' work: the decomposition's own extra work (ghosts, their
+            packing, a larger working set per core);
+  meet      the ranks' work / the step's wall time: the exchange and the waiting at the meetings.
+            lockstep = the slower rank's work over the mean, minus 1, step by step: ranks that meet
+            every step move at the slower one's pace, so a burst on one core stalls both (corr: the
+            correlation of the two ranks' per-step work; bursts that hit one core at a time give ~0).
+
+The figures go to docs/performance.md ("Where the weak 2 x 1 run loses"); every run's row to
+--out/step_noise.csv.
+"""
+import argparse
+import concurrent.futures
+import csv
+import os
+import statistics
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import peers  # noqa: E402  (the case, its packing and its scene)
+
+
+def read_steps(path):
+    """The rows of a step_times.rank<R>.csv: per step, (work, exchange) seconds."""
+    work, exchange = [], []
+    with open(path) as f:
+        rows = csv.DictReader(line for line in f if not line.startswith("#"))
+        for row in rows:
+            seconds = {k: float(v) for k, v in row.items() if k != "step"}
+            exchange.append(seconds["exchange"])
+            work.append(sum(seconds.values()) - seconds["exchange"])
+    return work, exchange
+
+
+def percentile(values, q):
+    s = sorted(values)
+    return s[min(len(s) - 1, int(q * len(s)))]
+
+
+def correlation(a, b):
+    ma, mb = statistics.fmean(a), statistics.fmean(b)
+    sa = sum((x - ma) ** 2 for x in a) ** 0.5
+    sb = sum((y - mb) ** 2 for y in b) ** 0.5
+    return sum((x - ma) * (y - mb) for x, y in zip(a, b)) / (sa * sb) if sa > 0 and sb > 0 else float("nan")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--repeat", type=int, default=3, help="rounds of (1 x 1 on each core, 2 x 1)")
+    ap.add_argument("--particle-steps", type=float, default=3e7, help="least particles x steps of one run")
+    ap.add_argument("--weak-tiles", default="1x1", help="beads packings per core (2x1: 7200 grains a core)")
+    ap.add_argument("--skip", type=int, default=100, help="first steps left out (the lists' first builds)")
+    ap.add_argument("--build", default=os.path.join(peers.ROOT, "build", "release"))
+    ap.add_argument("--out", default=os.path.join(peers.ROOT, "build", "step_noise"))
+    args = ap.parse_args()
+    if args.repeat < 1:
+        ap.error(f"--repeat {args.repeat}: must be at least 1")
+    if not args.particle_steps >= 1:
+        ap.error(f"--particle-steps {args.particle_steps}: must be at least 1")
+    if args.skip < 0:
+        ap.error(f"--skip {args.skip}: must be at least 0")
+    parts = args.weak_tiles.split("x")
+    if len(parts) != 2 or not all(p.isdigit() and int(p) >= 1 for p in parts):
+        ap.error(f"--weak-tiles: '{args.weak_tiles}' is not NXxNY with both at least 1")
+    wx, wy = int(parts[0]), int(parts[1])
+    if (os.cpu_count() or 1) < 2:
+        sys.exit("step_noise: needs two cores")
+    sable = os.path.join(args.build, "sable")
+    base = peers.packing(args.build)
+    os.makedirs(args.out, exist_ok=True)
+
+    def scene(cores):
+        grains = peers.tiled(base, cores * wx, wy)
+        work = os.path.join(args.out, f"weak-{len(grains)}")
+        os.makedirs(work, exist_ok=True)
+        steps = max(400, -(-int(args.particle_steps) // len(grains)))
+        return work, steps, peers.sable_scene(work, grains, steps, cores * wx * peers.SIDE, wy * peers.SIDE)
+
+    def run(cores, places, name):
+        work, steps, path = scene(cores)
+        out = os.path.join(work, name)
+        pss, _, _ = peers.run_sable(sable, path, out, cores, cores, steps, places, extra=("--step-times",))
+        ranks = [read_steps(os.path.join(out, f"step_times.rank{r}.csv")) for r in range(cores)]
+        return pss, [(w[args.skip:], e[args.skip:]) for w, e in ranks]
+
+    def stats(name, k, pss, w, e):
+        r = {"round": k, "run": name, "particle_steps_per_second": pss, "work_median_us": 1e6 * statistics.median(w),
+             "work_mean_us": 1e6 * statistics.fmean(w), "work_p90_us": 1e6 * percentile(w, 0.9),
+             "exchange_mean_us": 1e6 * statistics.fmean(e)}
+        r["tail"] = r["work_mean_us"] / r["work_median_us"]
+        return r
+
+    print(f"{'round':>5} {'run':<10} {'work med':>8} {'mean':>7} {'p90':>7} {'tail':>5} {'exch':>6}  |  "
+          f"{'eff':>5} = {'share':>5} x {'ghosts':>6} x {'meet':>5}   {'lockstep':>8} {'corr':>5}")
+    rows = []
+    for k in range(args.repeat):
+        round_rows = []
+        for core in range(2):
+            pss, ranks = run(1, f"{{{core}}}", f"solo{core}-{k}")
+            round_rows.append(stats(f"1x1 core{core}", k, pss, *ranks[0]))
+        with concurrent.futures.ThreadPoolExecutor(2) as pool:
+            both = [pool.submit(run, 1, f"{{{c}}}", f"copy{c}-{k}") for c in range(2)]
+            copies = [b.result() for b in both]
+        copy_w = [x for _, ranks in copies for x in ranks[0][0]]
+        copy_e = [x for _, ranks in copies for x in ranks[0][1]]
+        round_rows.append(stats("copies", k, sum(p for p, _ in copies), copy_w, copy_e))
+        pss, ranks = run(2, "cores", f"mpi2x1-{k}")
+        (wa, ea), (wb, eb) = ranks
+        n = min(len(wa), len(wb))
+        r = stats("2x1", k, pss, wa[:n] + wb[:n], ea[:n] + eb[:n])
+        mean_work = statistics.fmean(0.5 * (wa[s] + wb[s]) for s in range(n))
+        slower = statistics.fmean(max(wa[s], wb[s]) for s in range(n))
+        step = statistics.fmean(0.5 * (wa[s] + ea[s] + wb[s] + eb[s]) for s in range(n))  # a step's wall time
+        solo_work = statistics.fmean(1e-6 * x["work_mean_us"] for x in round_rows[:2])
+        solo_pss = statistics.fmean(x["particle_steps_per_second"] for x in round_rows[:2])
+        r.update({"efficiency": pss / (2.0 * solo_pss),
+                  "share": solo_work / (1e-6 * round_rows[2]["work_mean_us"]),
+                  "ghosts": (1e-6 * round_rows[2]["work_mean_us"]) / mean_work,
+                  "meet": mean_work / step,
+                  "lockstep": slower / mean_work - 1.0,
+                  "correlation": correlation(wa[:n], wb[:n])})
+        round_rows.append(r)
+        for x in round_rows:
+            tail = (f"  |  {x['efficiency']:5.2f} = {x['share']:5.2f} x {x['ghosts']:6.2f} x {x['meet']:5.2f}   "
+                    f"{x['lockstep']:8.3f} {x['correlation']:5.2f}") if x["run"] == "2x1" else ""
+            print(f"{k:>5} {x['run']:<10} {x['work_median_us']:8.1f} {x['work_mean_us']:7.1f} {x['work_p90_us']:7.1f} "
+                  f"{x['tail']:5.2f} {x['exchange_mean_us']:6.1f}{tail}", flush=True)
+        rows += round_rows
+    mpi = [x for x in rows if x["run"] == "2x1"]
+    if len(mpi) > 1:
+        print("median over rounds: " + ", ".join(
+            f"{key} {statistics.median(x[key] for x in mpi):.3f}" for key in ("efficiency", "share", "ghosts", "meet", "lockstep")))
+    path = os.path.join(args.out, "step_noise.csv")
+    keys = ["round", "run", "particle_steps_per_second", "work_median_us", "work_mean_us", "work_p90_us", "tail",
+            "exchange_mean_us", "efficiency", "share", "ghosts", "meet", "lockstep", "correlation"]
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: r.get(k, "") for k in keys})
+    print(f"[step_noise] {path}")
+
+
+if __name__ == "__main__":
+    main()
