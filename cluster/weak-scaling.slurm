@@ -15,7 +15,9 @@ NODES=$((1 << SLURM_ARRAY_TASK_ID))
 GRAINS=$((${GRAINS_PER_NODE:-200000} * NODES))
 export OMP_NUM_THREADS=$SLURM_CPUS_PER_TASK OMP_PROC_BIND=close OMP_PLACES=cores
 OUT=results/weak-${NODES}n-$SLURM_JOB_ID
+# --step-times: each rank's per-step phase seconds in $OUT/step_times.rank<R>.csv, to see whether
+# the ranks wait for one another step by step (docs/performance.md, session 19).
 line=$(srun --nodes=$NODES --ntasks=$((2 * NODES)) --cpu-bind=cores "$SABLE" run "$SCENE" --out "$OUT" --no-progress \
-         --set particles.0.generate.count=$GRAINS | grep '^done:')
+         --step-times --set particles.0.generate.count=$GRAINS | grep '^done:')
 read -r steps seconds rate grains < <(echo "$line" | sed -E 's/done: ([0-9]+) steps in [0-9.e+]+ s \(stepping loop ([0-9.e+]+) s\), ([0-9.e+]+) particle-steps\/s, ([0-9]+) grains/\1 \2 \3 \4/')
 echo "$NODES,$((2 * NODES)),$OMP_NUM_THREADS,$grains,$steps,$seconds,$rate" >> scaling-weak.csv
