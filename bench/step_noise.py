@@ -8,6 +8,8 @@ writes each step's seconds in each phase (`sable run --step-times`). Per run:
 
   work      a step's seconds in every phase but exchange (the rank's own computing): median, mean,
             90th percentile; tail = mean / median, what the host's bursts add to the average step;
+  stalls    steps of over 4 x the median per 1000 steps: the core taken away (another process, the
+            hypervisor), after which the caches refill over the next steps;
   exch      a step's seconds in the exchange phase: the ghost update and the two reductions, with
             the waiting for the other rank that they hold.
 
@@ -105,9 +107,15 @@ def main():
              "work_mean_us": 1e6 * statistics.fmean(w), "work_p90_us": 1e6 * percentile(w, 0.9),
              "exchange_mean_us": 1e6 * statistics.fmean(e)}
         r["tail"] = r["work_mean_us"] / r["work_median_us"]
+        # Stalls: steps of over 4 x the median, a core taken away for a while (another process, the
+        # hypervisor); per 1000 steps, and the share of the run's work they hold.
+        med = statistics.median(w)
+        stalled = [x for x in w if x > 4.0 * med]
+        r["stalls_per_1000"] = 1000.0 * len(stalled) / len(w)
+        r["stall_share"] = sum(stalled) / sum(w)
         return r
 
-    print(f"{'round':>5} {'run':<10} {'work med':>8} {'mean':>7} {'p90':>7} {'tail':>5} {'exch':>6}  |  "
+    print(f"{'round':>5} {'run':<10} {'work med':>8} {'mean':>7} {'p90':>7} {'tail':>5} {'stalls':>6} {'exch':>6}  |  "
           f"{'eff':>5} = {'share':>5} x {'ghosts':>6} x {'meet':>5}   {'lockstep':>8} {'corr':>5}")
     rows = []
     for k in range(args.repeat):
@@ -141,7 +149,7 @@ def main():
             tail = (f"  |  {x['efficiency']:5.2f} = {x['share']:5.2f} x {x['ghosts']:6.2f} x {x['meet']:5.2f}   "
                     f"{x['lockstep']:8.3f} {x['correlation']:5.2f}") if x["run"] == "2x1" else ""
             print(f"{k:>5} {x['run']:<10} {x['work_median_us']:8.1f} {x['work_mean_us']:7.1f} {x['work_p90_us']:7.1f} "
-                  f"{x['tail']:5.2f} {x['exchange_mean_us']:6.1f}{tail}", flush=True)
+                  f"{x['tail']:5.2f} {x['stalls_per_1000']:6.1f} {x['exchange_mean_us']:6.1f}{tail}", flush=True)
         rows += round_rows
     mpi = [x for x in rows if x["run"] == "2x1"]
     if len(mpi) > 1:
@@ -149,7 +157,8 @@ def main():
             f"{key} {statistics.median(x[key] for x in mpi):.3f}" for key in ("efficiency", "share", "ghosts", "meet", "lockstep")))
     path = os.path.join(args.out, "step_noise.csv")
     keys = ["round", "run", "particle_steps_per_second", "work_median_us", "work_mean_us", "work_p90_us", "tail",
-            "exchange_mean_us", "efficiency", "share", "ghosts", "meet", "lockstep", "correlation"]
+            "stalls_per_1000", "stall_share", "exchange_mean_us", "efficiency", "share", "ghosts", "meet", "lockstep",
+            "correlation"]
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
