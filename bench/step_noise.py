@@ -86,13 +86,20 @@ def main():
         sys.exit("step_noise: needs two cores")
     sable = os.path.join(args.build, "sable")
     base = peers.packing(args.build)
+
+    def steps_of(grains):
+        return max(400, -(-int(args.particle_steps) // grains))
+    for cores in (1, 2):  # before anything runs
+        grains = cores * wx * wy * len(base)
+        if args.skip > steps_of(grains) - 100:
+            ap.error(f"--skip {args.skip}: leaves fewer than 100 of the {steps_of(grains)} steps of the {grains}-grain run")
     os.makedirs(args.out, exist_ok=True)
 
     def scene(cores):
         grains = peers.tiled(base, cores * wx, wy)
         work = os.path.join(args.out, f"weak-{len(grains)}")
         os.makedirs(work, exist_ok=True)
-        steps = max(400, -(-int(args.particle_steps) // len(grains)))
+        steps = steps_of(len(grains))
         return work, steps, peers.sable_scene(work, grains, steps, cores * wx * peers.SIDE, wy * peers.SIDE)
 
     def run(cores, places, name):
