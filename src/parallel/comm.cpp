@@ -28,12 +28,6 @@ bool Comm::any(bool local) const {
   return out != 0;
 }
 
-unsigned Comm::any_bits(unsigned local) const {
-  unsigned out = 0;
-  MPI_Allreduce(&local, &out, 1, MPI_UNSIGNED, MPI_BOR, comm_);
-  return out;
-}
-
 Comm::BitsAndMax Comm::any_bits_and_max(unsigned bits, double value) const {
   if (bits >> kVerdictBits != 0) throw std::logic_error("Comm::any_bits_and_max: flags beyond kVerdictBits");
   const double v = std::isnan(value) ? std::abs(value) : (value > 0.0 ? value : 0.0);  // no −0 or −NaN

@@ -28,8 +28,6 @@ class Comm {
   MPI_Comm raw() const { return comm_; }
 
   bool any(bool local) const;
-  // Bitwise or of flags over ranks (several yes/no questions in one reduction).
-  unsigned any_bits(unsigned local) const;
   // The or of flags (below 2^kVerdictBits) and the largest of values ≥ 0, in one reduction: the
   // questions every rank must answer alike at each step, and the fastest grain's speed, which
   // keeps the ranks' near lists (neighbor/near_list.hpp) on one schedule.
