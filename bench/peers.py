@@ -44,6 +44,15 @@ DT, SKIN, SHEAR, SIDE = 1e-6, 3e-4, 0.01, 0.06  # SIDE: the beads' box; "large" 
 EVERY = 200  # steps between samples of the physics comparison
 
 
+def two_counts(ap, text, flag, form):
+    """'AxB' with A, B >= 1, or the argument parser's usage error naming the flag (bench/scaling.py,
+    bench/step_noise.py)."""
+    parts = text.split("x")
+    if len(parts) != 2 or not all(p.isdigit() and int(p) >= 1 for p in parts):
+        ap.error(f"{flag}: '{text}' is not {form} with both at least 1")
+    return int(parts[0]), int(parts[1])
+
+
 def sh(cmd, **kw):
     return subprocess.run(cmd, check=True, text=True, capture_output=True, **kw)
 

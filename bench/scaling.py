@@ -64,15 +64,9 @@ def main():
         if not value >= least:
             ap.error(f"{flag} {value}: must be at least {least}")
 
-    def two_counts(text, flag, form):
-        """'AxB' with A, B >= 1, or a usage error naming the flag."""
-        parts = text.split("x")
-        if len(parts) != 2 or not all(p.isdigit() and int(p) >= 1 for p in parts):
-            ap.error(f"{flag}: '{text}' is not {form} with both at least 1")
-        return int(parts[0]), int(parts[1])
-    sx, sy = two_counts(args.strong_tiles, "--strong-tiles", "NXxNY")
-    wx, wy = two_counts(args.weak_tiles, "--weak-tiles", "NXxNY")
-    configs = [two_counts(c, "--configs", "RANKSxTHREADS") for c in args.configs.split(",")]
+    sx, sy = peers.two_counts(ap, args.strong_tiles, "--strong-tiles", "NXxNY")
+    wx, wy = peers.two_counts(ap, args.weak_tiles, "--weak-tiles", "NXxNY")
+    configs = [peers.two_counts(ap, c, "--configs", "RANKSxTHREADS") for c in args.configs.split(",")]
     cores_here = os.cpu_count() or 1
     sable = os.path.join(args.build, "sable")
     base = peers.packing(args.build)

@@ -78,10 +78,7 @@ def main():
         ap.error(f"--particle-steps {args.particle_steps}: must be at least 1")
     if args.skip < 0:
         ap.error(f"--skip {args.skip}: must be at least 0")
-    parts = args.weak_tiles.split("x")
-    if len(parts) != 2 or not all(p.isdigit() and int(p) >= 1 for p in parts):
-        ap.error(f"--weak-tiles: '{args.weak_tiles}' is not NXxNY with both at least 1")
-    wx, wy = int(parts[0]), int(parts[1])
+    wx, wy = peers.two_counts(ap, args.weak_tiles, "--weak-tiles", "NXxNY")
     if (os.cpu_count() or 1) < 2:
         sys.exit("step_noise: needs two cores")
     sable = os.path.join(args.build, "sable")
