@@ -269,6 +269,7 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
   const auto grains = comm.sum(static_cast<std::int64_t>(sys.particles.owned()));
   summary.grains = grains;
   summary.phase_spread = phase_spread(comm, summary.phases);
+  summary.halo = sim.halo().stats();
   summary.particle_steps_per_second =
       static_cast<double>(grains) * static_cast<double>(done) / (summary.loop_seconds > 0.0 ? summary.loop_seconds : summary.wall_seconds);
   sim.sync_ghosts();

@@ -136,6 +136,33 @@ TraversalPlan plan_traversal(const CellBinning& bins, const PairList& pairs, con
   return plan;
 }
 
+GhostWaits plan_ghost_waits(const CellBinning& bins, const PairList& pairs, std::uint32_t particles,
+                            std::uint32_t first_ghost) {
+  GhostWaits waits;
+  // Per grain: the lowest color of a late block that writes it (kColors: none). Colors in
+  // ascending order, so a block's late writers of lower colors are all known when it is decided.
+  std::vector<std::uint8_t> late_from(particles, static_cast<std::uint8_t>(kColors));
+  for (int color = 0; color < kColors; ++color) {
+    const auto c = static_cast<std::size_t>(color);
+    const auto& blocks = bins.blocks_of_color[c];
+    waits.late[c].assign(blocks.size(), 0);
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      bool late = false;
+      for_each_written(bins, pairs, blocks[b], [&](std::uint32_t i) { late = late || i >= first_ghost || late_from[i] < color; });
+      if (!late) {
+        ++waits.early_blocks;
+        continue;
+      }
+      waits.late[c][b] = 1;
+      ++waits.late_blocks;
+      for_each_written(bins, pairs, blocks[b], [&](std::uint32_t i) {
+        late_from[i] = std::min(late_from[i], static_cast<std::uint8_t>(color));
+      });
+    }
+  }
+  return waits;
+}
+
 std::vector<double> next_share_fractions(const TraversalPlan& plan, std::span<const ThreadLoad> load) {
   const auto nt = static_cast<std::size_t>(plan.threads);
   std::vector<double> fraction(nt, 1.0 / static_cast<double>(nt));

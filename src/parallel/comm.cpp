@@ -1,5 +1,6 @@
 #include "sable/parallel/comm.hpp"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
@@ -84,6 +85,12 @@ void reduce_doubles(MPI_Comm comm, std::span<double> values, MPI_Op op) {
 void Comm::sum(std::span<double> values) const { reduce_doubles(comm_, values, MPI_SUM); }
 void Comm::min(std::span<double> values) const { reduce_doubles(comm_, values, MPI_MIN); }
 void Comm::max(std::span<double> values) const { reduce_doubles(comm_, values, MPI_MAX); }
+
+std::vector<double> Comm::all_gather(double local) const {
+  std::vector<double> out(static_cast<std::size_t>(size()), local);
+  if (out.size() > 1) MPI_Allgather(&local, 1, MPI_DOUBLE, out.data(), 1, MPI_DOUBLE, comm_);
+  return out;
+}
 
 namespace {
 
@@ -171,31 +178,73 @@ std::vector<std::vector<std::byte>> Comm::exchange(const std::vector<std::vector
 }
 
 void Comm::exchange(const std::vector<std::vector<std::byte>>& send, std::vector<std::vector<std::byte>>& recv) const {
+  start_exchange(send, recv).wait();
+}
+
+PendingExchange Comm::start_exchange(const std::vector<std::vector<std::byte>>& send,
+                                     std::vector<std::vector<std::byte>>& recv) const {
   const int n = size();
   if (static_cast<int>(send.size()) != n || static_cast<int>(recv.size()) != n)
     throw RunError("Comm::exchange: one buffer per rank expected");
   if (n == 1) {
     recv[0] = send[0];
-    return;
+    return {};
   }
   // Point to point: only ranks with something to say talk.
-  std::vector<MPI_Request> req;
-  req.reserve(2 * static_cast<std::size_t>(n));
+  std::vector<MPI_Request> receives, sends;
+  // A message of a few eager pieces goes as those pieces (one tag: they arrive in order).
+  auto pieces = [](std::size_t bytes, auto&& post) {
+    const std::size_t piece = bytes <= kEagerPiecesUpTo ? kEagerPieceBytes : bytes;
+    for (std::size_t at = 0; at < bytes; at += piece) post(at, std::min(piece, bytes - at));
+  };
   for (int r = 0; r < n; ++r) {
     auto& buf = recv[static_cast<std::size_t>(r)];
-    if (!buf.empty()) {
-      req.emplace_back();
-      MPI_Irecv(buf.data(), static_cast<int>(buf.size()), MPI_BYTE, r, 7, comm_, &req.back());
-    }
+    pieces(buf.size(), [&](std::size_t at, std::size_t len) {
+      receives.emplace_back();
+      MPI_Irecv(buf.data() + at, static_cast<int>(len), MPI_BYTE, r, 7, comm_, &receives.back());
+    });
   }
   for (int r = 0; r < n; ++r) {
     const auto& buf = send[static_cast<std::size_t>(r)];
-    if (!buf.empty()) {
-      req.emplace_back();
-      MPI_Isend(buf.data(), static_cast<int>(buf.size()), MPI_BYTE, r, 7, comm_, &req.back());
-    }
+    pieces(buf.size(), [&](std::size_t at, std::size_t len) {
+      sends.emplace_back();
+      MPI_Isend(buf.data() + at, static_cast<int>(len), MPI_BYTE, r, 7, comm_, &sends.back());
+    });
   }
-  MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
+  return PendingExchange(std::move(receives), std::move(sends));
+}
+
+PendingExchange::PendingExchange(PendingExchange&& o) noexcept
+    : receives_(std::exchange(o.receives_, {})), sends_(std::exchange(o.sends_, {})) {}
+
+PendingExchange& PendingExchange::operator=(PendingExchange&& o) noexcept {
+  if (this != &o) {
+    wait();
+    receives_ = std::exchange(o.receives_, {});
+    sends_ = std::exchange(o.sends_, {});
+  }
+  return *this;
+}
+
+bool PendingExchange::arrived() {
+  if (receives_.empty()) return true;
+  int done = 0;
+  MPI_Testall(static_cast<int>(receives_.size()), receives_.data(), &done, MPI_STATUSES_IGNORE);
+  if (done != 0) receives_.clear();
+  return done != 0;
+}
+
+void PendingExchange::wait_arrived() {
+  if (receives_.empty()) return;
+  MPI_Waitall(static_cast<int>(receives_.size()), receives_.data(), MPI_STATUSES_IGNORE);
+  receives_.clear();
+}
+
+void PendingExchange::wait() {
+  wait_arrived();
+  if (sends_.empty()) return;
+  MPI_Waitall(static_cast<int>(sends_.size()), sends_.data(), MPI_STATUSES_IGNORE);
+  sends_.clear();
 }
 
 void Comm::broadcast(std::vector<int>& values, int root) const {

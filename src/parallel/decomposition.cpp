@@ -15,7 +15,21 @@ Decomposition::Decomposition(const CellGrid& grid, int ranks, int block_edge) : 
   edge_ = block_edge > 0 ? block_edge : partition_block_edge(static_cast<std::int64_t>(grid.cells()), ranks_);
   for (int a = 0; a < 3; ++a) bdims_[a] = (cdims_[a] + edge_ - 1) / edge_;
   owner_.assign(static_cast<std::size_t>(bdims_[0]) * bdims_[1] * bdims_[2], 0);
+  shares_ = normalized_shares({}, ranks_);
   partitioned_ = ranks_ == 1;
+}
+
+std::vector<double> normalized_shares(std::span<const double> shares, int parts) {
+  const auto n = static_cast<std::size_t>(std::max(1, parts));
+  if (shares.size() != n) return std::vector<double>(n, 1.0 / static_cast<double>(n));
+  double total = 0.0;
+  for (const double s : shares) {
+    if (!(s > 0.0) || !std::isfinite(s)) throw RunError("normalized_shares: every share must be positive and finite");
+    total += s;
+  }
+  std::vector<double> out(shares.begin(), shares.end());
+  for (double& s : out) s /= total;
+  return out;
 }
 
 int partition_block_edge(std::int64_t cells, int ranks) {
@@ -28,10 +42,12 @@ int Decomposition::block_of_cell(int cell) const {
   return x / edge_ + bdims_[0] * (y / edge_ + bdims_[1] * (z / edge_));
 }
 
-void Decomposition::partition(const std::vector<std::int64_t>& block_work, const Comm& comm) {
+void Decomposition::partition(const std::vector<std::int64_t>& block_work, const Comm& comm,
+                              std::span<const double> shares) {
   if (ranks_ == 1) return;
+  shares_ = normalized_shares(shares, ranks_);
   std::vector<int> map;
-  if (comm.root()) map = partition_blocks(bdims_, cdims_, edge_, block_work, ranks_);
+  if (comm.root()) map = partition_blocks(bdims_, cdims_, edge_, block_work, ranks_, shares_);
   comm.broadcast(map, 0);
   owner_ = std::move(map);
   partitioned_ = true;
@@ -45,14 +61,20 @@ double Decomposition::imbalance(const std::vector<std::int64_t>& block_work) con
     total += static_cast<double>(block_work[b]);
   }
   if (total <= 0.0) return 1.0;
-  return *std::max_element(work.begin(), work.end()) / (total / ranks_);
+  double worst = 0.0;
+  for (std::size_t r = 0; r < work.size(); ++r) {
+    const double share = shares_.size() == work.size() ? shares_[r] : 1.0 / static_cast<double>(ranks_);
+    worst = std::max(worst, work[r] / (share * total));
+  }
+  return worst;
 }
 
 // METIS weight units per unit of block work (a grain or a contact); an empty block weighs one.
 constexpr double kWorkUnits = 64.0;
 
 std::vector<int> partition_blocks(const std::array<int, 3>& bd, const std::array<int, 3>& cd, int edge,
-                                  const std::vector<std::int64_t>& block_work, int parts) {
+                                  const std::vector<std::int64_t>& block_work, int parts,
+                                  std::span<const double> shares) {
   const std::size_t nb = static_cast<std::size_t>(bd[0]) * bd[1] * bd[2];
   if (block_work.size() != nb) throw RunError("partition_blocks: one work value per block expected");
   if (parts <= 1 || nb <= 1) return std::vector<int>(nb, 0);
@@ -107,8 +129,17 @@ std::vector<int> partition_blocks(const std::array<int, 3>& bd, const std::array
   options[METIS_OPTION_SEED] = 20261212;
   options[METIS_OPTION_CONTIG] = 0;
   std::vector<idx_t> part(nb, 0);
+  // Target weights in METIS' real_t (float in Debian's build), summing to 1 as it checks.
+  std::vector<real_t> targets;
+  if (!shares.empty()) {
+    const std::vector<double> f = normalized_shares(shares, parts);
+    targets.assign(f.begin(), f.end());
+    real_t sum = 0;
+    for (std::size_t r = 0; r + 1 < targets.size(); ++r) sum += targets[r];
+    targets.back() = static_cast<real_t>(1) - sum;
+  }
   const int rc = METIS_PartGraphKway(&nv, &ncon, xadj.data(), adjncy.data(), vwgt.data(), nullptr, adjwgt.data(), &np,
-                                     nullptr, nullptr, options, &objval, part.data());
+                                     targets.empty() ? nullptr : targets.data(), nullptr, options, &objval, part.data());
   if (rc != METIS_OK) throw RunError("METIS_PartGraphKway failed with code " + std::to_string(rc));
   return std::vector<int>(part.begin(), part.end());
 }

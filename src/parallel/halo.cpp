@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "sable/neighbor/cell_binning.hpp"
@@ -35,7 +36,11 @@ void get_entries(ByteReader& in, HistoryArchive& a) {
 Halo::Halo(const Comm& comm, const CellGrid& grid, const SearchRange& range, double rebalance_threshold, int block_edge)
     : comm_(comm), grid_(grid), range_(range), decomp_(grid, comm.size(), block_edge), threshold_(rebalance_threshold) {}
 
-void Halo::drop_ghosts(ParticleStore& p) const { p.resize(p.owned()); }
+void Halo::drop_ghosts(ParticleStore& p) {
+  if (update_started_) throw std::logic_error("Halo::drop_ghosts: a ghost update is in flight");
+  update_.wait();
+  p.resize(p.owned());
+}
 
 std::vector<std::int64_t> Halo::block_work(const System& sys) const {
   // Work of a grain: itself plus its contacts (each contact counted at both grains, as the force
@@ -48,6 +53,11 @@ std::vector<std::int64_t> Halo::block_work(const System& sys) const {
   return work;
 }
 
+void Halo::repartition_with_shares(std::vector<double> shares) {
+  if (!active()) return;
+  asked_shares_ = normalized_shares(shares, comm_.size());
+}
+
 void Halo::migrate(System& sys, HistoryArchives& history) {
   if (!active()) return;
   auto& p = sys.particles;
@@ -56,9 +66,13 @@ void Halo::migrate(System& sys, HistoryArchives& history) {
   stats_.imbalance = decomp_.partitioned() ? decomp_.imbalance(work) : 0.0;
   // Repartition above the threshold, unless the last partition was no better than this (METIS
   // cannot always reach the threshold, and repartitioning at every rebuild would thrash).
-  if (!decomp_.partitioned() || (stats_.imbalance > threshold_ && stats_.imbalance > 1.05 * balanced_to_)) {
-    decomp_.partition(work, comm_);
+  const bool asked = !asked_shares_.empty();
+  if (!decomp_.partitioned() || asked || (stats_.imbalance > threshold_ && stats_.imbalance > 1.05 * balanced_to_)) {
+    const std::vector<double> shares = asked ? std::move(asked_shares_) : decomp_.shares();
+    asked_shares_.clear();
+    decomp_.partition(work, comm_, shares);
     ++stats_.repartitions;
+    if (asked) ++stats_.speed_repartitions;
     stats_.imbalance = decomp_.imbalance(work);
     balanced_to_ = stats_.imbalance;
   }
@@ -188,7 +202,14 @@ void Halo::build_ghosts(System& sys) {
 }
 
 void Halo::update_ghosts(ParticleStore& p) {
+  start_ghost_update(p);
+  finish_ghost_update(p);
+}
+
+void Halo::start_ghost_update(const ParticleStore& p) {
   if (!active()) return;
+  if (update_started_) throw std::logic_error("Halo::start_ghost_update: the last update is not finished");
+  update_.wait();  // the last update's sends, whose buffers are packed again
   const auto nr = static_cast<std::size_t>(comm_.size());
   update_send_.resize(nr);
   update_recv_.resize(nr);
@@ -197,7 +218,17 @@ void Halo::update_ghosts(ParticleStore& p) {
     pack_fields(p, send_[r], Carry::ghost_update, update_send_[r]);
     update_recv_[r].resize(recv_[r].size() * per);
   }
-  comm_.exchange(update_send_, update_recv_);
+  update_ = comm_.start_exchange(update_send_, update_recv_);
+  update_started_ = true;
+}
+
+bool Halo::ghosts_arrived() { return !update_started_ || update_.arrived(); }
+
+void Halo::finish_ghost_update(ParticleStore& p) {
+  if (!update_started_) return;
+  update_.wait_arrived();
+  update_started_ = false;
+  const auto nr = static_cast<std::size_t>(comm_.size());
   for (std::size_t r = 0; r < nr; ++r) unpack_fields(p, recv_[r], Carry::ghost_update, update_recv_[r]);
 }
 

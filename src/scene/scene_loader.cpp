@@ -482,11 +482,15 @@ Scene read_scene(const std::string& text, const std::string& file, const std::ve
   }
 
   if (auto par = root.find("parallel")) {
-    par->allow_keys({"rebalance_threshold", "block_edge"});
+    par->allow_keys({"rebalance_threshold", "block_edge", "speed_balance_every", "speed_balance_threshold"});
     // Repartitioning costs a migration of many grains: not for small gains (docs/scene-reference.md).
     scene.parallel.rebalance_threshold =
         par->number("rebalance_threshold", scene.parallel.rebalance_threshold, Range{1.0, std::numeric_limits<double>::infinity(), false, false});
     scene.parallel.block_edge = static_cast<int>(par->integer("block_edge", scene.parallel.block_edge, 0, 1'000'000));
+    // Repartitioning by the ranks' measured speeds (sim/speed_balance.hpp).
+    auto& sb = scene.parallel.speed_balance;
+    sb.every = par->integer("speed_balance_every", sb.every, 0, 1'000'000'000);
+    sb.threshold = par->number("speed_balance_threshold", sb.threshold, Range{1.0, std::numeric_limits<double>::infinity(), false, false});
   }
   if (auto g = root.find("guard")) {
     g->allow_keys({"max_travel", "overlap_warning"});

@@ -105,15 +105,24 @@ struct ContactWorker {
 };
 
 // Every block's pairs and wall contacts, color after color (neighbor/colored_traversal.hpp), each
-// thread with its own pair and wall parts; before(first, last) on each thread's share first.
+// thread with its own pair and wall parts; before(first, last) on each thread's share first. With
+// the ghosts in flight, one thread runs the blocks that need none of them while they travel.
 template <class Rows, class MakePairs, class MakeWalls, class Before>
-std::vector<ThreadLoad> traverse_contacts(const CellBinning& bins, const TraversalPlan& plan, const Rows& pair_rows,
-                                      const PairList& walls, MakePairs&& make_pairs, MakeWalls&& make_walls,
-                                      Before&& before) {
-  return for_each_block_colored(bins, plan, [&] {
+std::vector<ThreadLoad> traverse_contacts(const NeighborSearch& nb, const TraversalPlan& plan, const Rows& pair_rows,
+                                          const PairList& walls, MakePairs&& make_pairs, MakeWalls&& make_walls,
+                                          Before&& before, const GhostsInFlight* in_flight) {
+  const CellBinning& bins = nb.bins();
+  auto make_worker = [&] {
     using Worker = ContactWorker<Rows, decltype(make_pairs()), decltype(make_walls())>;
     return Worker{bins, pair_rows, walls, make_pairs(), make_walls()};
-  }, before);
+  };
+  if (in_flight != nullptr && !plan.split) {
+    for_each_block_around_ghosts(bins, nb.ghost_waits(), plan.particles, make_worker, before, in_flight->arrived,
+                                 in_flight->finish);
+    return {};
+  }
+  if (in_flight != nullptr) in_flight->finish();
+  return for_each_block_colored(bins, plan, make_worker, before);
 }
 
 }  // namespace
@@ -134,7 +143,7 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
   sum_wall_resultants(sys, contact_forces_of_rank(sys, nb, kernel));
 }
 
-WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKernel kernel) {
+WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKernel kernel, const GhostsInFlight* in_flight) {
   auto& p = sys.particles;
   PairList& pairs = nb.pairs();
   PairList& wall_list = nb.walls();
@@ -163,16 +172,17 @@ WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKerne
     auto thread_deepest = [&deepest]() -> DeepestOverlap& { return deepest[static_cast<std::size_t>(omp_get_thread_num())].value; };
     auto with_walls = [&](const auto& rows, auto&& make_pairs) {
       if (batched) {
-        load = traverse_contacts(nb.bins(), plan, rows, wall_list, make_pairs, [&] {
+        load = traverse_contacts(nb, plan, rows, wall_list, make_pairs, [&] {
           WallReactions& r = thread_reactions();
           return WallBatch<Law>(law, p, wall_list, sys.walls, r.force, r.torque, thread_deepest(), energy);
-        }, clear);
+        }, clear, in_flight);
       } else {
-        load = traverse_contacts(nb.bins(), plan, rows, wall_list, make_pairs,
-                          [&] {
-                            return WallsOneAtATime<Law>{law, p, wall_list, sys.walls, thread_reactions(), thread_deepest(), energy};
-                          },
-                          clear);
+        load = traverse_contacts(nb, plan, rows, wall_list, make_pairs,
+                                 [&] {
+                                   return WallsOneAtATime<Law>{law, p, wall_list, sys.walls, thread_reactions(),
+                                                               thread_deepest(), energy};
+                                 },
+                                 clear, in_flight);
       }
     };
     if constexpr (!Law::cohesive) {

@@ -202,6 +202,7 @@ void NeighborSearch::build_lists(System& sys, const HistoryArchives& history, bo
   walls_.history.assign(walls_.partner.size() * static_cast<std::size_t>(walls_.width), 0.0);
   plan_.particles = static_cast<std::uint32_t>(all);
   make_plan(omp_get_max_threads());
+  ghost_waits_ = plan_ghost_waits(bins_, pairs_, static_cast<std::uint32_t>(all), static_cast<std::uint32_t>(n));
 
   if (old_pairs.size() > 0) {
     for (std::uint32_t i = 0; i < all; ++i) {

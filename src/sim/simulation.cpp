@@ -5,6 +5,7 @@
 #include "sable/sim/step_guard.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -45,16 +46,34 @@ Simulation::Simulation(System sys, double skin, Distribution d, ParallelSettings
     : sys_(keep_share(std::move(sys), d)),
       nb_(sys_, skin),
       halo_(sys_.comm, nb_.grid(), nb_.range(), par.rebalance_threshold, par.block_edge),
+      speed_balance_(par.speed_balance),
       initial_history_{HistoryArchive(nb_.pairs().width), HistoryArchive(nb_.walls().width)} {}
 
-void Simulation::forces() {
+void Simulation::forces(bool ghosts_in_flight) {
   WallResultants walls;
+  double in_flight_seconds = 0.0;  // the ghosts' update, inside the contacts' scope: exchange
   {
     auto t = timer_.time(Phase::contact_forces);
-    walls = contact_forces_of_rank(sys_, nb_);  // zeroes the resultants, adds gravity, then pairs and walls
+    if (ghosts_in_flight) {
+      auto timed = [&in_flight_seconds](auto&& f) {
+        const auto start = std::chrono::steady_clock::now();
+        f();
+        in_flight_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      };
+      const GhostsInFlight in_flight{[this, &timed] {
+                                       bool in = false;
+                                       timed([&] { in = halo_.ghosts_arrived(); });
+                                       return in;
+                                     },
+                                     [this, &timed] { timed([this] { halo_.finish_ghost_update(sys_.particles); }); }};
+      walls = contact_forces_of_rank(sys_, nb_, PairKernel::automatic, &in_flight);
+    } else {
+      walls = contact_forces_of_rank(sys_, nb_);  // zeroes the resultants, adds gravity, then pairs and walls
+    }
     finish_contact_counts(sys_);
     apply_water_change(sys_);
   }
+  timer_.shift(Phase::contact_forces, Phase::exchange, in_flight_seconds);
   auto t = timer_.time(Phase::exchange);
   sum_wall_resultants(sys_, std::move(walls));
 }
@@ -81,6 +100,47 @@ void Simulation::rebuild(HistoryArchives history, bool at_build_positions) {
   nb_.build_lists(sys_, history, at_build_positions);
 }
 
+void Simulation::repartition_in_place(std::vector<double> shares) {
+  if (!halo_.active()) return;
+  halo_.repartition_with_shares(std::move(shares));
+  HistoryArchives history;
+  {
+    auto t = timer_.time(Phase::neighbor);
+    history = nb_.archive(sys_);
+  }
+  resume(std::move(history));
+}
+
+void Simulation::balance_by_speed() {
+  // A rank's pace: the median of its steps' busy seconds (its own computing, without the waits).
+  // Not the mean: a core shared in time slices with another process runs some steps at full
+  // speed and stops for milliseconds in others, and ranks that meet every step all stop with it
+  // whatever their shares; only a core that computes slower at every step (another tenant on its
+  // caches and memory) gains from less work. Both were measured (docs/performance.md, session 20).
+  std::vector<double> pace, work;
+  const auto steps = static_cast<double>(busy_steps_.size());
+  {
+    auto t = timer_.time(Phase::exchange);
+    double median = 0.0;
+    if (!busy_steps_.empty()) {
+      const auto mid = busy_steps_.begin() + static_cast<std::ptrdiff_t>(busy_steps_.size() / 2);
+      std::nth_element(busy_steps_.begin(), mid, busy_steps_.end());
+      median = *mid;
+    }
+    const auto& p = sys_.particles;
+    double mine = 0.0;  // as the partition counts it (Halo::block_work): a grain and its contacts
+    for (std::size_t i = 0; i < p.owned(); ++i) mine += 1.0 + p.contact_count[i];
+    pace = sys_.comm.all_gather(median);
+    work = sys_.comm.all_gather(mine);
+  }
+  busy_steps_.clear();
+  const SpeedVerdict v = judge_speeds(pace, work, sys_.comm.max(steps), speed_balance_.threshold, repartition_cost_);
+  if (!v.repartition) return;
+  const auto start = std::chrono::steady_clock::now();
+  repartition_in_place(v.shares);
+  repartition_cost_ = sys_.comm.max(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+}
+
 void Simulation::resume(HistoryArchives history) {
   // Grains and walls go where they were at the last rebuild for the binning and the lists, then
   // back to where they are; position_at_build travels with each grain through the migration.
@@ -104,6 +164,7 @@ void Simulation::setup() {
   rebuild(std::move(h));
   forces();
   ghosts_synced_ = false;
+  busy_steps_.clear();
 }
 
 void Simulation::sync_ghosts() {
@@ -138,7 +199,10 @@ std::int64_t Simulation::advance(std::int64_t count) {
       }
     }
     pending = end ? 0.0 : h;
-    if (keep_step_times_) step_times_.push_back(timer_.since(before));
+    const PhaseTimer spent = timer_.since(before);
+    if (keep_step_times_) step_times_.push_back(spent);
+    if (speed_balance_.every > 0 && halo_.active())
+      busy_steps_.push_back(spent.seconds(Phase::contact_forces) + spent.seconds(Phase::integrate));
     if (end) break;
   }
   return done;
@@ -146,6 +210,8 @@ std::int64_t Simulation::advance(std::int64_t count) {
 
 void Simulation::step_once(double pending) {
   const double dt = sys_.dt;
+  const std::int64_t every = speed_balance_.every;
+  if (halo_.active() && every > 0 && sys_.step > 0 && sys_.step % every == 0) balance_by_speed();
   DriftPass drift;
   {
     auto t = timer_.time(Phase::integrate);
@@ -181,14 +247,16 @@ void Simulation::step_once(double pending) {
     auto t = timer_.time(Phase::neighbor);
     history = nb_.archive(sys_);
   }
+  // The ghosts' update travels while the forces of the blocks that need no ghost are computed.
+  const bool in_flight = !due && halo_.active();
   if (due) {
     rebuild(std::move(history));
-  } else {
+  } else if (in_flight) {
     auto t = timer_.time(Phase::exchange);
-    halo_.update_ghosts(sys_.particles);
+    halo_.start_ghost_update(sys_.particles);
   }
   nb_.near().moved(step_travel(sys_, speed2));
-  forces();
+  forces(in_flight);
   {
     auto t = timer_.time(Phase::integrate);
     wall_work_after_forces(sys_, dt);

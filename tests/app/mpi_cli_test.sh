@@ -13,6 +13,12 @@ mpi "$sable" run "$scene" --out "$dir/many" --no-progress > "$dir/many.log" 2>&1
 mpi "$sable" run --restart "$dir/one/snapshots/step_0000007500.h5" --out "$dir/cont" --no-progress > "$dir/cont.log" 2>&1
 "$sable" compare "$dir/one/snapshots/step_0000012000.h5" "$dir/many/snapshots/step_0000012000.h5"
 "$sable" compare "$dir/one/snapshots/step_0000012000.h5" "$dir/cont/snapshots/step_0000012000.h5"
+# Balancing by the ranks' speeds at any imbalance, every 300 steps: it repartitions at steps that
+# depend on the host, and still gives the bits of one rank.
+{ cat "$scene"; echo "parallel: {speed_balance_every: 300, speed_balance_threshold: 1}"; } > "$dir/speed.yaml"
+mpi "$sable" run "$dir/speed.yaml" --out "$dir/speed" --no-progress > "$dir/speed.log" 2>&1
+"$sable" compare "$dir/one/snapshots/step_0000012000.h5" "$dir/speed/snapshots/step_0000012000.h5"
+grep -q "([1-9][0-9]* by the ranks' speeds)" "$dir/speed.log"
 # The series (all but the last two columns, the rank balance figures) are the same too.
 cut -d, -f1-21 "$dir/one/series.csv" > "$dir/a" && cut -d, -f1-21 "$dir/many/series.csv" > "$dir/b"
 cmp "$dir/a" "$dir/b"
@@ -20,4 +26,7 @@ test -f "$dir/many/snapshots.xdmf"
 # The run's report gives each phase's time over the ranks (least/mean/most); one rank's has no such line.
 grep -q "^stepping loop over $ranks ranks, least/mean/most s: integrate [0-9.e-]*/[0-9.e-]*/[0-9.e-]*, " "$dir/many.log"
 ! grep -q "least/mean/most" "$dir/one.log"
+# And the partition's counts: repartitions (by work and by the ranks' speeds), imbalance, ghosts.
+grep -q "^ranks: $ranks, repartitions [0-9]* ([0-9]* by the ranks' speeds), work imbalance [0-9.]*, ghosts [0-9.]* a grain" "$dir/many.log"
+! grep -q "^ranks:" "$dir/one.log"
 echo "mpi cli: $ranks ranks give the bits of one"

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <numeric>
@@ -205,6 +206,71 @@ TEST_P(TraversalWithSlowThread, EachParticleIsWrittenInTheOrderOfOneThread) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SlowThread, TraversalWithSlowThread, ::testing::Values(-1, 0, 1));
+
+// A rank computing while its ghosts travel (the particles from first_ghost on stand for them): the
+// blocks run before the ghosts are in touch none of them, and each particle's writers still come
+// in color order, as a traversal with the ghosts in from the start gives them.
+struct WriterLog {
+  const Scene& s;
+  std::vector<std::vector<std::uint32_t>>& log;  // per particle: writer blocks' first cells
+  const bool& ghosts_in;
+  std::uint32_t first_ghost;
+  std::uint32_t& ghost_reads_too_early;
+  void block(const CellBinning::Block& b) {
+    for_each_written(s, b, [&](std::uint32_t i) {
+      if (i >= first_ghost && !ghosts_in) ++ghost_reads_too_early;
+      log[i].push_back(b.first);
+    });
+  }
+  void color_done() {}
+};
+
+TEST(GhostWaits, BlocksRunBeforeTheGhostsArriveTouchNoGhostAndKeepEachParticlesColorOrder) {
+  const Scene s;
+  std::vector<std::vector<std::uint32_t>> in_order(s.particles());
+  bool all_in = true;
+  std::uint32_t early_reads = 0;
+  const TraversalPlan one = plan_traversal(s.c.bins, s.pairs, s.walls, s.particles(), 1);
+  for_each_block_colored(s.c.bins, one, [&] { return WriterLog{s, in_order, all_in, s.particles(), early_reads}; },
+                         [](std::uint32_t, std::uint32_t) {});
+  // Ghosts at the far end of the storage order (as a rank's are, after its own grains), or none.
+  for (const double owned_fraction : {0.7, 0.95, 1.0}) {
+    SCOPED_TRACE(owned_fraction);
+    const auto first_ghost = static_cast<std::uint32_t>(owned_fraction * s.particles());
+    const GhostWaits waits = plan_ghost_waits(s.c.bins, s.pairs, s.particles(), first_ghost);
+    std::size_t blocks = 0;
+    for (const auto& b : s.c.bins.blocks_of_color) blocks += b.size();
+    EXPECT_EQ(waits.early_blocks + waits.late_blocks, blocks);
+    if (owned_fraction < 1.0) {
+      EXPECT_GT(waits.late_blocks, 0u);
+    } else {
+      EXPECT_EQ(waits.late_blocks, 0u);
+    }
+    EXPECT_GT(waits.early_blocks, blocks / 4) << "most of a rank's blocks need no ghost";
+    // The messages take three polls to come in.
+    std::vector<std::vector<std::uint32_t>> log(s.particles());
+    bool in = false;
+    int polls = 0, finishes = 0, befores = 0;
+    std::uint32_t too_early = 0;
+    for_each_block_around_ghosts(
+        s.c.bins, waits, s.particles(), [&] { return WriterLog{s, log, in, first_ghost, too_early}; },
+        [&](std::uint32_t first, std::uint32_t last) {
+          ++befores;
+          EXPECT_EQ(first, 0u);
+          EXPECT_EQ(last, s.particles());
+        },
+        [&] { return ++polls >= 3; },
+        [&] {
+          ++finishes;
+          in = true;
+        });
+    EXPECT_EQ(too_early, 0u) << "a block read a ghost before the ghosts were in";
+    EXPECT_EQ(befores, 1);
+    EXPECT_EQ(finishes, 1);
+    EXPECT_EQ(polls, std::min<int>(3, static_cast<int>(waits.early_blocks))) << "no poll once the ghosts are in";
+    for (std::uint32_t i = 0; i < s.particles(); ++i) ASSERT_EQ(log[i], in_order[i]) << "particle " << i;
+  }
+}
 
 }  // namespace
 }  // namespace sable

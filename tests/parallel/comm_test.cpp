@@ -7,7 +7,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <cstddef>
 #include <limits>
+#include <utility>
 #include <stdexcept>
 #include <vector>
 
@@ -74,6 +76,71 @@ TEST(CommVerdict, ZeroSpeedsGiveZeroAndANaNOnOneRankReachesEvery) {
 
 TEST(CommVerdict, FlagsBeyondTheVerdictsBitsAreRefused) {
   EXPECT_THROW(Comm::world().any_bits_and_max(1u << Comm::kVerdictBits, 0.0), std::logic_error);
+}
+
+TEST(CommAllGather, EveryRankGetsEveryRanksValueInRankOrder) {
+  const Comm world = Comm::world();
+  const std::vector<double> all = world.all_gather(0.5 + world.rank());
+  ASSERT_EQ(all.size(), static_cast<std::size_t>(world.size()));
+  for (int r = 0; r < world.size(); ++r) EXPECT_EQ(all[static_cast<std::size_t>(r)], 0.5 + r);
+}
+
+// Rank s sends rank r a message of 5000 + 97 (s + 2 r) bytes (above Open MPI's 4 kB eager limit
+// for most pairs: the rendezvous, which needs both sides' progress), or none when s + r is 3.
+std::vector<std::byte> message(int from, int to) {
+  if (from != to && from + to == 3) return {};
+  std::vector<std::byte> m(static_cast<std::size_t>(5000 + 97 * (from + 2 * to)));
+  for (std::size_t k = 0; k < m.size(); ++k) m[k] = static_cast<std::byte>((k * 31 + 7 * static_cast<std::size_t>(from) + static_cast<std::size_t>(to)) & 0xff);
+  return m;
+}
+
+TEST(CommExchangeInFlight, DeliversWhatTheBlockingExchangeDoesWhileTheRankComputes) {
+  const Comm world = Comm::world();
+  const int n = world.size(), me = world.rank();
+  std::vector<std::vector<std::byte>> send(static_cast<std::size_t>(n)), recv(static_cast<std::size_t>(n)),
+      blocking(static_cast<std::size_t>(n));
+  for (int r = 0; r < n; ++r) {
+    send[static_cast<std::size_t>(r)] = message(me, r);
+    recv[static_cast<std::size_t>(r)].resize(message(r, me).size());
+    blocking[static_cast<std::size_t>(r)].resize(message(r, me).size());
+  }
+  world.exchange(send, blocking);
+  {
+    PendingExchange pending = world.start_exchange(send, recv);
+    // Computing between the polls, as the force loop does between blocks.
+    double x = 1.0;
+    int polls = 0;
+    while (!pending.arrived()) {
+      for (int k = 0; k < 1000; ++k) x = x * 1.0000001 + 1e-9;
+      ASSERT_LT(++polls, 100'000'000) << "the messages never arrived";
+    }
+    EXPECT_TRUE(pending.arrived()) << "arrived stays true";
+    EXPECT_GT(x, 0.0);
+  }  // the sends end with it
+  for (int r = 0; r < n; ++r) {
+    EXPECT_EQ(recv[static_cast<std::size_t>(r)], message(r, me)) << "from rank " << r;
+    EXPECT_EQ(blocking[static_cast<std::size_t>(r)], message(r, me)) << "from rank " << r;
+  }
+}
+
+TEST(CommExchangeInFlight, AMovedExchangeIsWaitedForOnceAndAnEmptyOneHasArrived) {
+  const Comm world = Comm::world();
+  const int n = world.size(), me = world.rank();
+  std::vector<std::vector<std::byte>> send(static_cast<std::size_t>(n)), recv(static_cast<std::size_t>(n));
+  for (int r = 0; r < n; ++r) {
+    send[static_cast<std::size_t>(r)] = message(me, r);
+    recv[static_cast<std::size_t>(r)].resize(message(r, me).size());
+  }
+  PendingExchange outer;
+  EXPECT_TRUE(outer.arrived());
+  {
+    PendingExchange inner = world.start_exchange(send, recv);
+    outer = std::move(inner);
+  }  // inner, moved from, waits for nothing
+  outer.wait_arrived();
+  for (int r = 0; r < n; ++r) EXPECT_EQ(recv[static_cast<std::size_t>(r)], message(r, me)) << "from rank " << r;
+  outer.wait();
+  EXPECT_TRUE(outer.arrived());
 }
 
 }  // namespace

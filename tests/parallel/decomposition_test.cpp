@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
+#include "sable/core/error.hpp"
 #include "sable/parallel/decomposition.hpp"
 
 namespace sable {
@@ -80,11 +82,49 @@ TEST(Decomposition, BlocksCoverTheGridAndCellsMapToTheirBlock) {
   EXPECT_EQ(d.block_of_cell(grid.index(dims[0] - 1, dims[1] - 1, dims[2] - 1)), static_cast<int>(d.blocks()) - 1);
 }
 
+TEST(Partition, TargetSharesGiveEachPartItsFractionOfTheWork) {
+  // As for ranks of different speeds (sim/speed_balance.hpp): one part a quarter, one three quarters.
+  const std::array<int, 3> blocks{8, 8, 8}, cells{16, 16, 16};
+  const std::vector<std::int64_t> work(512, 10);
+  for (const std::vector<double>& shares : {std::vector<double>{1.0, 3.0}, std::vector<double>{0.5, 0.2, 0.3}}) {
+    const int parts = static_cast<int>(shares.size());
+    const auto map = partition_blocks(blocks, cells, 2, work, parts, shares);
+    const auto w = work_per_part(map, work, parts);
+    const double total = std::accumulate(w.begin(), w.end(), 0.0);
+    const double share_total = std::accumulate(shares.begin(), shares.end(), 0.0);
+    for (int r = 0; r < parts; ++r) {
+      const double wanted = shares[static_cast<std::size_t>(r)] / share_total;
+      EXPECT_NEAR(w[static_cast<std::size_t>(r)] / total, wanted, 0.05 * wanted) << "part " << r;
+    }
+  }
+}
+
+TEST(Partition, SharesThatAreNotPositiveAreRefused) {
+  EXPECT_THROW(normalized_shares(std::vector<double>{1.0, 0.0}, 2), RunError);
+  EXPECT_THROW(normalized_shares(std::vector<double>{1.0, std::nan("")}, 2), RunError);
+  EXPECT_EQ(normalized_shares(std::vector<double>{1.0}, 2), (std::vector<double>{0.5, 0.5})) << "one a part, or equal";
+  EXPECT_EQ(normalized_shares(std::vector<double>{1.0, 3.0}, 2), (std::vector<double>{0.25, 0.75}));
+}
+
 TEST(Decomposition, ImbalanceIsLargestOverMeanWork) {
   const CellGrid grid({0, 0, 0}, {0.04, 0.01, 0.01}, 0.01);  // 4 × 1 × 1 cells
   Decomposition d(grid, 2, 1);
   d.partition({1, 1, 1, 1}, Comm::self());  // one rank: no METIS, everything on rank 0
   EXPECT_DOUBLE_EQ(d.imbalance({3, 1, 0, 0}), 2.0 * 4.0 / 4.0);
+}
+
+TEST(Decomposition, ImbalanceIsAgainstEachRanksShare) {
+  const CellGrid grid({0, 0, 0}, {0.04, 0.01, 0.01}, 0.01);  // 4 × 1 × 1 cells, one a block
+  Decomposition d(grid, 2, 1);
+  d.partition({1, 1, 1, 3}, Comm::self(), std::vector<double>{0.5, 0.5});
+  const double even = d.imbalance({1, 1, 1, 3});
+  d.partition({1, 1, 1, 3}, Comm::self(), std::vector<double>{1.0, 3.0});
+  ASSERT_EQ(d.shares(), (std::vector<double>{0.25, 0.75}));
+  // Whatever map METIS made: the largest of each rank's work over its share of the total.
+  std::vector<double> w(2, 0.0);
+  for (std::size_t b = 0; b < 4; ++b) w[static_cast<std::size_t>(d.owners()[b])] += (b == 3 ? 3.0 : 1.0);
+  EXPECT_DOUBLE_EQ(d.imbalance({1, 1, 1, 3}), std::max(w[0] / (0.25 * 6.0), w[1] / (0.75 * 6.0)));
+  EXPECT_GE(even, 1.0);
 }
 
 TEST(Decomposition, BlocksAreAtLeastThirtyTwoPerRankAndEightThousandInAll) {

@@ -68,10 +68,49 @@ System wet_box(const Comm& comm, std::size_t grains, const std::string& normal, 
   return sys;
 }
 
-Outcome run(System sys, int steps, ParallelSettings par = {}) {
+// Dry grains of a 1:10 grading by mass thrown about in a box, settling.
+System graded_box(const Comm& c) {
+  const double L = 0.02;
+  test::SystemBuilder b({test::glass()}, "linear", "spring", "none");
+  b.all_pairs([](PairProperties& p) { p.friction = 0.3; });
+  const SizeDistribution sizes{0.4e-3, 4e-3, SizeDistribution::Weighting::mass};
+  const auto spheres = generate_spheres(BoxRegion{{0, 0, 0}, {L, L, 0.4 * L}}, sizes, 1500, 3, 1000, "test");
+  for (std::size_t k = 0; k < spheres.size(); ++k) {
+    const double s = (k % 2 == 0) ? 1.0 : -1.0;
+    b.grain(0, spheres[k].radius, spheres[k].position, {0.3 * s, 0.2 * s, -0.1});
+  }
+  b.cube_walls(L, 0);
+  System sys = b.build();
+  sys.gravity = {0, 0, -9.81};
+  sys.dt = 0.3 * time_step_report(sys).stable_limit;
+  sys.comm = c;
+  return sys;
+}
+
+// The settings of these runs: no repartition by the ranks' measured speeds, which would come at
+// steps that depend on the host (the near list's schedule, compared below, with them).
+ParallelSettings work_balance(double threshold = 1.2, int block_edge = 0) {
+  ParallelSettings par;
+  par.rebalance_threshold = threshold;
+  par.block_edge = block_edge;
+  par.speed_balance.every = 0;
+  return par;
+}
+
+// Before the steps listed, a repartition in place with these shares (Simulation::repartition_in_place).
+struct Repartition {
+  int before_step;
+  std::vector<double> shares;
+};
+
+Outcome run(System sys, int steps, ParallelSettings par = work_balance(), const std::vector<Repartition>& repartitions = {}) {
   Simulation sim(std::move(sys), 4e-5, Distribution::replicated, par);
   sim.setup();
-  for (int s = 0; s < steps; ++s) sim.step();
+  for (int s = 0; s < steps; ++s) {
+    for (const Repartition& r : repartitions)
+      if (r.before_step == s) sim.repartition_in_place(r.shares);
+    sim.step();
+  }
   sim.sync_ghosts();
   Outcome o;
   const auto& sy = sim.system();
@@ -102,7 +141,9 @@ Outcome run(System sys, int steps, ParallelSettings par = {}) {
 bool same(const Vec3& a, const Vec3& b) { return std::memcmp(&a, &b, sizeof(Vec3)) == 0; }
 bool same(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
 
-void expect_same_as_one_rank(const Outcome& one, const Outcome& many, const Comm& world) {
+// same_schedule: the near list filtered at the steps of the one-rank run (false when the many-rank
+// run rebuilt its lists in place, which filters again after).
+void expect_same_as_one_rank(const Outcome& one, const Outcome& many, const Comm& world, bool same_schedule = true) {
   std::int64_t mismatches = 0;
   for (const auto& [id, g] : many.grains) {
     const auto it = one.grains.find(id);
@@ -125,6 +166,7 @@ void expect_same_as_one_rank(const Outcome& one, const Outcome& many, const Comm
   EXPECT_EQ(many.water.bridges, one.water.bridges);
   // Every rank filters its near list at the steps one rank does (the ranks share the fastest
   // grain's speed): no rank's pass over its whole list keeps the others waiting.
+  if (!same_schedule) return;
   EXPECT_EQ(many.near_filters, one.near_filters);
   EXPECT_EQ(many.near_evaluations, one.near_evaluations);
 }
@@ -141,7 +183,7 @@ TEST(RankDeterminism, WetGrainsMigratingAcrossRanksGiveTheBitsOfOneRank) {
     return sys;
   };
   const Outcome one = run(tilted(wet_box(Comm::self(), 1200, "linear", "capillary")), 8000);
-  const Outcome many = run(tilted(wet_box(world, 1200, "linear", "capillary")), 8000, ParallelSettings{1.03, 3});
+  const Outcome many = run(tilted(wet_box(world, 1200, "linear", "capillary")), 8000, work_balance(1.03, 3));
   expect_same_as_one_rank(one, many, world);
   EXPECT_GT(one.water.bridges, 50) << "bridges must exist for the test to mean anything";
   if (world.size() > 1) {
@@ -160,30 +202,40 @@ TEST(RankDeterminism, HertzWithLinearCohesionGivesTheBitsOfOneRank) {
   expect_same_as_one_rank(one, many, world);
 }
 
+// Repartitions by the ranks' speeds come at any step (when the host slows a core): one in place,
+// with lopsided shares, then another with the shares the other way round, in the middle of a dry
+// run (the near list and the batched kernel) and of a wet one (bridges and their water). The lists
+// are rebuilt where the grains were at the last rebuild: the bits of one rank.
+TEST(RankDeterminism, RepartitioningInPlaceMidRunGivesTheBitsOfOneRank) {
+  const Comm world = Comm::world();
+  std::vector<double> up, down;
+  for (int r = 0; r < world.size(); ++r) up.push_back(1.0 + r), down.push_back(static_cast<double>(world.size() - r));
+  for (const bool wet : {false, true}) {
+    SCOPED_TRACE(wet ? "wet" : "dry");
+    auto box = [wet](const Comm& c) { return wet ? wet_box(c, 800, "linear", "capillary") : graded_box(c); };
+    const int steps = 3000;
+    const std::vector<Repartition> moves{{steps / 3, up}, {2 * steps / 3 + 1, down}};
+    const Outcome one = run(box(Comm::self()), steps);
+    const Outcome many = run(box(world), steps, work_balance(), moves);
+    expect_same_as_one_rank(one, many, world, false);
+    EXPECT_GT(one.history.size(), 100u) << "contacts must form for the test to mean anything";
+    if (wet) {
+      EXPECT_GT(one.water.bridges, 20) << "and bridges";
+    }
+    if (world.size() > 1) {
+      EXPECT_EQ(many.halo.speed_repartitions, 2);
+      EXPECT_GT(many.halo.migrated, 0) << "the repartitions must move grains";
+    }
+  }
+}
+
 // A 1:10 grading by mass (mostly small grains, a few large ones searching five cells to each side,
 // neighbor/search_range.hpp) thrown across the partition and settling: the deeper ghost layer of
 // the large grains and their pair rows by id give the bits of one rank.
 TEST(RankDeterminism, AOneToTenGradingGivesTheBitsOfOneRank) {
   const Comm world = Comm::world();
-  auto box = [](const Comm& c) {
-    const double L = 0.02;
-    test::SystemBuilder b({test::glass()}, "linear", "spring", "none");
-    b.all_pairs([](PairProperties& p) { p.friction = 0.3; });
-    const SizeDistribution sizes{0.4e-3, 4e-3, SizeDistribution::Weighting::mass};
-    const auto spheres = generate_spheres(BoxRegion{{0, 0, 0}, {L, L, 0.4 * L}}, sizes, 1500, 3, 1000, "test");
-    for (std::size_t k = 0; k < spheres.size(); ++k) {
-      const double s = (k % 2 == 0) ? 1.0 : -1.0;
-      b.grain(0, spheres[k].radius, spheres[k].position, {0.3 * s, 0.2 * s, -0.1});
-    }
-    b.cube_walls(L, 0);
-    System sys = b.build();
-    sys.gravity = {0, 0, -9.81};
-    sys.dt = 0.3 * time_step_report(sys).stable_limit;
-    sys.comm = c;
-    return sys;
-  };
-  const Outcome one = run(box(Comm::self()), 6000);
-  const Outcome many = run(box(world), 6000);
+  const Outcome one = run(graded_box(Comm::self()), 6000);
+  const Outcome many = run(graded_box(world), 6000);
   expect_same_as_one_rank(one, many, world);
   EXPECT_GT(one.history.size(), 200u) << "contacts must form for the test to mean anything";
 }

@@ -141,6 +141,21 @@ TEST(SceneLoader, PartitionBlockEdgeIsReadAndANegativeOneRefusedWithItsRange) {
   EXPECT_NE(e.find("allowed"), std::string::npos) << e;
 }
 
+TEST(SceneLoader, SpeedBalanceIsOffUnlessAskedForAndOutOfRangeValuesAreRefusedWithTheirKey) {
+  const Scene none = load_scene_text(kMinimal, "default.yaml");
+  EXPECT_EQ(none.parallel.speed_balance.every, 0);
+  EXPECT_DOUBLE_EQ(none.parallel.speed_balance.threshold, 1.05);
+  const Scene s = load_scene_text(std::string(kMinimal) + "parallel: {speed_balance_every: 250, speed_balance_threshold: 1.1}\n", "par.yaml");
+  EXPECT_EQ(s.parallel.speed_balance.every, 250);
+  EXPECT_DOUBLE_EQ(s.parallel.speed_balance.threshold, 1.1);
+  for (const char* bad : {"speed_balance_every: -1", "speed_balance_threshold: 0.9"}) {
+    const auto e = error_of(std::string(kMinimal) + "parallel: {" + bad + "}\n");
+    const std::string key = std::string(bad).substr(0, std::string(bad).find(':'));
+    EXPECT_NE(e.find(key), std::string::npos) << e;
+    EXPECT_NE(e.find("allowed"), std::string::npos) << e;
+  }
+}
+
 TEST(SceneLoader, EnergyAccountsAreKeptUnlessTheSceneTurnsThemOffAndANonBooleanIsRefused) {
   EXPECT_TRUE(load_scene_text(kMinimal, "default.yaml").system.energy_accounts);
   const Scene off = load_scene_text(std::string(kMinimal) + "output: {energy_accounts: false}\n", "off.yaml");

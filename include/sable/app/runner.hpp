@@ -33,6 +33,7 @@ struct RunSummary {
   double particle_steps_per_second = 0.0;  // grains × steps / loop_seconds
   PhaseTimer phases;  // the time of each phase in the stepping loops, on this rank
   PhaseSpread phase_spread;  // the same over the ranks
+  HaloStats halo;            // the partition's counts at the end (several ranks)
   Measurement final_state;
   std::vector<std::string> warnings;
   // A run stopped on request: the snapshot to continue from (sable run --restart).

@@ -77,6 +77,20 @@ struct ThreadLoad {
 // that one noisy interval moves the edges only halfway.
 std::vector<double> next_share_fractions(const TraversalPlan& plan, std::span<const ThreadLoad> load);
 
+// The blocks that wait for the ghosts when a rank computes while their update travels
+// (Halo::start_ghost_update): every block that reads or writes a ghost (the particles
+// [first_ghost, particles)), and every block that shares a grain with one of those and has a
+// higher color. Each grain's early blocks then all have lower colors than its late ones, so
+// running the early blocks color after color, then the late ones color after color, adds every
+// grain's contributions in the order (color, position in its writer block's loop): the bits of the
+// traversal in color order, whatever the ghosts' arrival.
+struct GhostWaits {
+  std::array<std::vector<std::uint8_t>, kColors> late;  // per color, per block: 1 if it waits
+  std::uint32_t early_blocks = 0, late_blocks = 0;
+};
+GhostWaits plan_ghost_waits(const CellBinning& bins, const PairList& pairs, std::uint32_t particles,
+                            std::uint32_t first_ghost);
+
 // One thread's run [begin, end) of a color's steps, packed into one atomic word so that its owner,
 // taking from one end, and a thief, taking from the other, never take the same block.
 class alignas(64) BlockRun {
@@ -152,6 +166,32 @@ void for_each_pair_in_block(const CellBinning& bins, const NearRows& rows, const
         const std::uint32_t k = near.entry[e];
         body(i, list.partner[k], k);
       }
+  }
+}
+
+// for_each_block_colored on one thread while the ghosts' update travels: before(0, particles),
+// then color after color the blocks that need no ghost, asking arrived() after each until it says
+// yes (MPI moves messages only inside its calls); then finish(), which writes the ghosts in; then
+// color after color the late blocks. The same bits as color after color (GhostWaits).
+template <class MakeWorker, class Before, class Arrived, class Finish>
+void for_each_block_around_ghosts(const CellBinning& bins, const GhostWaits& waits, std::uint32_t particles,
+                                  MakeWorker&& make_worker, Before&& before, Arrived&& arrived, Finish&& finish) {
+  before(std::uint32_t{0}, particles);
+  auto worker = make_worker();
+  bool in = false;
+  for (int late = 0; late < 2; ++late) {
+    if (late == 1) finish();
+    for (int color = 0; color < kColors; ++color) {
+      const auto c = static_cast<std::size_t>(color);
+      const auto& blocks = bins.blocks_of_color[c];
+      const auto& mask = waits.late[c];
+      for (std::size_t b = 0; b < blocks.size(); ++b) {
+        if (mask[b] != late) continue;
+        worker.block(blocks[b]);
+        if (late == 0 && !in) in = arrived();
+      }
+      worker.color_done();
+    }
   }
 }
 

@@ -10,11 +10,38 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sable/core/exact_sum.hpp"
 
 namespace sable {
+
+// A point-to-point exchange in flight (Comm::start_exchange). Its messages read and fill the
+// caller's buffers, which must outlive it; it waits for them when it ends, so that MPI never
+// writes into a freed buffer. MPI moves a message only inside its calls (Open MPI's shared-memory
+// transport sends one above 4 kB by rendezvous, a handshake each side must answer): arrived()
+// lets it progress while the caller computes.
+class PendingExchange {
+ public:
+  PendingExchange() = default;
+  PendingExchange(std::vector<MPI_Request> receives, std::vector<MPI_Request> sends)
+      : receives_(std::move(receives)), sends_(std::move(sends)) {}
+  PendingExchange(PendingExchange&& o) noexcept;
+  PendingExchange& operator=(PendingExchange&& o) noexcept;
+  PendingExchange(const PendingExchange&) = delete;
+  PendingExchange& operator=(const PendingExchange&) = delete;
+  ~PendingExchange() { wait(); }
+
+  // Progresses the messages; true once every message to this rank is in (and stays true).
+  bool arrived();
+  void wait_arrived();
+  // Every message in and every message out: the send buffers may be written again.
+  void wait();
+
+ private:
+  std::vector<MPI_Request> receives_, sends_;
+};
 
 class Comm {
  public:
@@ -48,6 +75,8 @@ class Comm {
   void sum(std::span<double> values) const;
   void min(std::span<double> values) const;
   void max(std::span<double> values) const;
+  // Every rank's value, in rank order, on every rank.
+  std::vector<double> all_gather(double local) const;
   // Exact sums over ranks: every rank ends with the same bits (one MPI_Allreduce whose operation
   // adds the fixed-point integers: the volume does not grow with the number of ranks).
   void sum(std::span<ExactSum> values) const;
@@ -58,6 +87,20 @@ class Comm {
   // The same when the receiver knows how many bytes each rank sends (no count exchange): recv[r]
   // arrives sized to what rank r sends, and its storage is reused (the every-step ghost update).
   void exchange(const std::vector<std::vector<std::byte>>& send, std::vector<std::vector<std::byte>>& recv) const;
+  // Messages up to kEagerPiecesUpTo bytes travel in pieces of kEagerPieceBytes. Open MPI's
+  // shared-memory transport sends a message above its eager limit (4 kB with the header) by
+  // rendezvous: the receiver copies it out of the sender's memory with a system call
+  // (process_vm_readv) inside one of its MPI calls, and the sender waits for its answer. For the
+  // ~20 kB ghost update of the 2-core weak case that copy took 3–4 µs a poll, paid in full by the
+  // rank that polls (docs/performance.md, session 20). Eager pieces are copied into shared memory
+  // as they are sent and out of it as they are received; MPICH's eager limit is higher, and a
+  // network's messages of this size are eager too. Larger messages (a cluster's ghost layers) go
+  // whole: there the bandwidth counts, which the rendezvous gets.
+  static constexpr std::size_t kEagerPieceBytes = 4000;
+  static constexpr std::size_t kEagerPiecesUpTo = 16 * kEagerPieceBytes;
+  // That exchange started, not waited for: the caller computes while the messages travel.
+  [[nodiscard]] PendingExchange start_exchange(const std::vector<std::vector<std::byte>>& send,
+                                               std::vector<std::vector<std::byte>>& recv) const;
   void broadcast(std::vector<int>& values, int root) const;
   void broadcast(std::string& text, int root) const;
   void barrier() const;

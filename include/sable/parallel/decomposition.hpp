@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "sable/neighbor/cell_grid.hpp"
@@ -40,10 +41,13 @@ class Decomposition {
   bool partitioned() const { return partitioned_; }
   const std::vector<int>& owners() const { return owner_; }
 
-  // Partitions the blocks for the given work per block (the same vector on every rank).
-  void partition(const std::vector<std::int64_t>& block_work, const Comm& comm);
-  // Largest work of a rank over the mean work (1 is perfect balance).
+  // Partitions the blocks for the given work per block (the same vector on every rank), rank r
+  // getting the fraction shares[r] of the work (equal shares when empty; the same on every rank).
+  void partition(const std::vector<std::int64_t>& block_work, const Comm& comm, std::span<const double> shares = {});
+  // Largest over the ranks of a rank's work over its share of the total (1 is perfect balance).
   double imbalance(const std::vector<std::int64_t>& block_work) const;
+  // Each rank's fraction of the work at the last partition (equal until one is asked for).
+  const std::vector<double>& shares() const { return shares_; }
 
  private:
   std::array<int, 3> cdims_{1, 1, 1};  // cells
@@ -51,12 +55,17 @@ class Decomposition {
   int edge_ = 1;
   int ranks_ = 1;
   std::vector<int> owner_;
+  std::vector<double> shares_;
   bool partitioned_ = false;
 };
 
 // Rank of every block by METIS k-way partitioning of the block graph (serial METIS, fixed seed:
-// the same input gives the same map).
+// the same input gives the same map); part r gets the fraction shares[r] of the work (METIS'
+// target partition weights; equal when empty).
 std::vector<int> partition_blocks(const std::array<int, 3>& block_dims, const std::array<int, 3>& cell_dims,
-                                  int block_edge, const std::vector<std::int64_t>& block_work, int parts);
+                                  int block_edge, const std::vector<std::int64_t>& block_work, int parts,
+                                  std::span<const double> shares = {});
+// Shares made valid: one per part, each positive, summing to 1 (equal when empty).
+std::vector<double> normalized_shares(std::span<const double> shares, int parts);
 
 }  // namespace sable

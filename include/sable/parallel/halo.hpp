@@ -27,6 +27,7 @@ struct HaloStats {
   double ghost_fraction = 0.0;  // ghosts / owned particles, over all ranks
   std::int64_t repartitions = 0;
   std::int64_t migrated = 0;    // particles that changed owner, cumulative over all ranks
+  std::int64_t speed_repartitions = 0;  // of the repartitions, those asked for by the ranks' speeds
 };
 
 class Halo {
@@ -39,14 +40,25 @@ class Halo {
 
   bool active() const { return comm_.size() > 1; }
   // Forgets the ghosts (before migration).
-  void drop_ghosts(ParticleStore& p) const;
+  void drop_ghosts(ParticleStore& p);
   // Repartitions if due, then moves every owned particle to the owner of its cell, with the
   // history entries it is part of (merged into the receivers' archives).
   void migrate(System& sys, HistoryArchives& history);
+  // The next migration repartitions, giving rank r the fraction shares[r] of the work (the same
+  // on every rank): a balance by the ranks' measured speeds (Simulation). Later repartitions keep
+  // these shares.
+  void repartition_with_shares(std::vector<double> shares);
   // Appends ghost copies from the other ranks, sorted by (cell, id); owned particles must be sorted.
   void build_ghosts(System& sys);
   // Refreshes the ghosts' every-step fields (positions, velocities, spins, contact counts, water).
   void update_ghosts(ParticleStore& p);
+  // The same in two parts, so that a rank computes what needs no ghost while the update travels:
+  // start packs and sends the owned grains' fields; ghosts_arrived() lets the messages progress
+  // and says whether the ghosts' are all in; finish writes them into the ghosts (waiting for them
+  // if need be). Between start and finish the ghosts keep the last step's fields.
+  void start_ghost_update(const ParticleStore& p);
+  bool ghosts_arrived();
+  void finish_ghost_update(ParticleStore& p);
 
   const HaloStats& stats() const { return stats_; }
   const Decomposition& decomposition() const { return decomp_; }
@@ -60,6 +72,7 @@ class Halo {
   Decomposition decomp_;
   double threshold_ = 1.2;
   double balanced_to_ = 1.0;  // imbalance right after the last partition
+  std::vector<double> asked_shares_;  // for the next migration's repartition (empty: none asked)
   HaloStats stats_;
   // Exchange plan, valid between rebuilds: owned indices sent to each rank, ghost slots filled from it.
   std::vector<std::vector<std::uint32_t>> send_;
@@ -67,6 +80,10 @@ class Halo {
   // The update's messages, kept from step to step so that a step allocates nothing.
   std::vector<std::vector<std::byte>> update_send_;
   std::vector<std::vector<std::byte>> update_recv_;
+  // The update in flight: its receives until finish_ghost_update, its sends until the next update
+  // packs into their buffers again (a rank need not wait for its neighbours to have read them).
+  PendingExchange update_;
+  bool update_started_ = false;
 };
 
 }  // namespace sable

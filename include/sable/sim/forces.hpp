@@ -4,6 +4,7 @@
 // results are bit-identical for any thread and rank count.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "sable/core/exact_sum.hpp"
@@ -41,7 +42,17 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel =
 struct WallResultants {
   std::vector<ExactSum3> force, torque;  // per wall, N and N m
 };
-WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKernel kernel = PairKernel::automatic);
+// The ghosts' every-step update, in flight while this rank's forces start (Simulation): when one
+// thread runs the traversal, the blocks that need no ghost run first (NeighborSearch::ghost_waits),
+// asking arrived() after each, which lets the messages progress, until it says yes; then finish()
+// writes the ghosts in and the other blocks run: the same bits as with the ghosts in from the start.
+// Several threads call finish() first.
+struct GhostsInFlight {
+  std::function<bool()> arrived;
+  std::function<void()> finish;
+};
+WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKernel kernel = PairKernel::automatic,
+                                      const GhostsInFlight* in_flight = nullptr);
 // and those resultants summed over the ranks (exactly: the same bits on every rank) into the walls.
 void sum_wall_resultants(System& sys, WallResultants resultants);
 // The contact counts made by this force evaluation become the ones the next reads.

@@ -79,6 +79,9 @@ class NeighborSearch {
   // What each thread did in one traversal of the plan (for_each_block_colored's result): the
   // plan of the next rebuild gives the threads shares in proportion to their speeds.
   void add_load(std::span<const ThreadLoad> load);
+  // Which blocks need the ghosts' update, for a rank that computes while it travels; made with the
+  // lists (no block waits when there are no ghosts).
+  const GhostWaits& ghost_waits() const { return ghost_waits_; }
   PairList& pairs() { return pairs_; }
   const PairList& pairs() const { return pairs_; }
   // Wall list: entry k of particle i names wall partner[k]; history is the tangential state.
@@ -101,6 +104,7 @@ class NeighborSearch {
   CellGrid grid_;
   CellBinning bins_;
   TraversalPlan plan_;
+  GhostWaits ghost_waits_;
   std::vector<ThreadLoad> load_;  // per thread: what it did in the traversals since plan_ was made
   PairList pairs_;
   PairList walls_;

@@ -29,6 +29,11 @@ class PhaseTimer {
   Scope time(Phase p) { return Scope(*this, p); }
   double seconds(Phase p) const { return seconds_[static_cast<int>(p)]; }
   void set_seconds(Phase p, double s) { seconds_[static_cast<int>(p)] = s; }
+  // Seconds timed in `from` that were spent on `to` (a phase nested in another's scope).
+  void shift(Phase from, Phase to, double s) {
+    seconds_[static_cast<int>(from)] -= s;
+    seconds_[static_cast<int>(to)] += s;
+  }
   // The time spent in each phase since `earlier`, a copy of this timer taken before.
   PhaseTimer since(const PhaseTimer& earlier) const {
     PhaseTimer d;

@@ -15,6 +15,7 @@
 #include "sable/parallel/halo.hpp"
 #include "sable/sim/neighbor_search.hpp"
 #include "sable/sim/phase_timer.hpp"
+#include "sable/sim/speed_balance.hpp"
 #include "sable/sim/system.hpp"
 
 namespace sable {
@@ -28,6 +29,7 @@ enum class Distribution {
 struct ParallelSettings {
   double rebalance_threshold = 1.2;  // repartition at a rebuild when max/mean rank work exceeds it
   int block_edge = 0;                // cells per edge of the partition's blocks; 0: partition_block_edge chooses
+  SpeedBalanceSettings speed_balance;  // repartitioning by the ranks' measured speeds
 };
 
 class Simulation {
@@ -68,6 +70,11 @@ class Simulation {
   void keep_step_times(bool on) { keep_step_times_ = on; }
   const std::vector<PhaseTimer>& step_times() const { return step_times_; }
 
+  // Repartitions now, rank r getting the fraction shares[r] of the work, and rebuilds the lists
+  // where the grains were at the last rebuild (as resume does): the same bits as without it, on
+  // any number of ranks. What the speed balance does (collective; nothing on one rank).
+  void repartition_in_place(std::vector<double> shares);
+
   // Brings the ghosts up to date with their owners' state at the end of the step (velocities
   // after the last kick, contact counts, water). Call before probing contacts (measurements,
   // snapshots); the step itself does not need it. Free on one rank and when already done.
@@ -84,13 +91,21 @@ class Simulation {
   // A step whose first pass also gives the grains the half kick `pending` (0: none) that the
   // previous one left; it ends after the forces, before its own last half kick.
   void step_once(double pending);
-  void forces();
+  // ghosts_in_flight: the ghosts' update was started (Halo::start_ghost_update) and the forces
+  // finish it, computing what needs no ghost while it travels.
+  void forces(bool ghosts_in_flight = false);
   void rebuild(HistoryArchives history, bool at_build_positions = false);
+  // Every speed_balance.every steps: the ranks' paces (median busy seconds a step) and work since
+  // the last look, and a repartition by their speeds if judge_speeds says so.
+  void balance_by_speed();
 
   System sys_;
   NeighborSearch nb_;
   Halo halo_;
+  SpeedBalanceSettings speed_balance_;
   PhaseTimer timer_;
+  std::vector<double> busy_steps_;  // each step's busy seconds since the last look at the speeds
+  double repartition_cost_ = 0.0;  // seconds the last repartition by speed took (the slowest rank's)
   double stage_start_ = 0.0;
   bool ghosts_synced_ = false;
   HistoryArchives initial_history_;
