@@ -259,21 +259,23 @@ particles:
     return path
 
 
-def run_sable(sable, scene, out, cores, ranks, steps, places="cores", extra=()):
+def run_sable(sable, scene, out, cores, ranks, steps, places="cores", extra=(), env_extra=None):
     """places: OpenMP's OMP_PLACES ("{1}" pins a one-thread run to core 1, bench/scaling.py's copies);
-    extra: more flags of `sable run` (bench/step_noise.py's --step-times)."""
+    extra: more flags of `sable run` (bench/step_noise.py's --step-times); env_extra: variables for
+    every rank (bench/ab_weak.py's Open MPI settings)."""
     if os.path.exists(out):
         shutil.rmtree(out)
     cmd = [sable, "run", scene, "--no-progress", "--out", out, *extra]
     env = dict(os.environ, OMP_NUM_THREADS=str(cores // ranks), OMP_PROC_BIND="close", OMP_PLACES=places,
                OMP_WAIT_POLICY="active", OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    env.update(env_extra or {})
     if ranks > 1:
         # Beyond the machine's cores (bench/scaling.py): oversubscribed, unbound, threads yielding.
         over = cores > (os.cpu_count() or 1)
         if over:
             env["OMP_WAIT_POLICY"] = "passive"
-        cmd = ["mpirun", "-np", str(ranks), "--oversubscribe", "--bind-to", "none" if over else "core",
-               "-x", "OMP_NUM_THREADS", "-x", "OMP_WAIT_POLICY"] + cmd
+        passed = [a for key in ["OMP_NUM_THREADS", "OMP_WAIT_POLICY", *(env_extra or {})] for a in ("-x", key)]
+        cmd = ["mpirun", "-np", str(ranks), "--oversubscribe", "--bind-to", "none" if over else "core", *passed] + cmd
     text, rss = timed(cmd, env=env)
     m = re.search(r"done: (\d+) steps in ([0-9.eE+-]+) s \(stepping loop ([0-9.eE+-]+) s\), ([0-9.eE+-]+) particle-steps/s, (\d+) grains", text)
     series = {}
