@@ -24,6 +24,10 @@ bench/scaling.py's paired column) as the product of three factors, from the mean
             lockstep = the slower rank's work over the mean, minus 1, step by step: ranks that meet
             every step move at the slower one's pace, so a burst on one core stalls both (corr: the
             correlation of the two ranks' per-step work; bursts that hit one core at a time give ~0).
+            Two models from the same steps say what the remedies would leave of it: slack, the
+            loss if a rank could run two thirds of a step ahead of the other (ranks decoupled but
+            for the ghosts); orc500, the loss if every 500 steps the work had been dealt out to
+            equal both ranks' work over the window (a free, clairvoyant balance by speed).
 
 The figures go to docs/performance.md ("Where the weak 2 x 1 run loses"); every run's row to
 --out/step_noise.csv.
@@ -49,6 +53,30 @@ def read_steps(path):
             exchange.append(seconds["exchange"])
             work.append(sum(seconds.values()) - seconds["exchange"])
     return work, exchange
+
+
+def with_slack(wa, wb, early=2.0 / 3.0):
+    """The two ranks' time if each could run the first `early` of a step's work before the other
+    rank's ghosts of that step are in (one step's slack, no other meeting): rank A's step n ends at
+    max(its step n-1 end + early work, B's step n-1 end) + the rest. A model from the measured
+    steps, for what decoupling the ranks would buy (docs/performance.md, session 20)."""
+    ta = tb = 0.0
+    for a, b in zip(wa, wb):
+        ta, tb = max(ta + early * a, tb) + (1.0 - early) * a, max(tb + early * b, ta) + (1.0 - early) * b
+    return max(ta, tb)
+
+
+def with_oracle_balance(wa, wb, window):
+    """The lockstep time if, every `window` steps, the work had been dealt out so that both ranks'
+    work over the window were equal (each rank's steps scaled): a repartition by speed that knew
+    the window in advance and cost nothing, the best balancing by repartition could do."""
+    total = 0.0
+    for s in range(0, len(wa), window):
+        a, b = wa[s:s + window], wb[s:s + window]
+        sa, sb = sum(a), sum(b)
+        m = 0.5 * (sa + sb)
+        total += sum(max(x * m / sa, y * m / sb) for x, y in zip(a, b))
+    return total
 
 
 def percentile(values, q):
@@ -120,7 +148,7 @@ def main():
         return r
 
     print(f"{'round':>5} {'run':<10} {'work med':>8} {'mean':>7} {'p90':>7} {'tail':>5} {'stalls':>6} {'exch':>6}  |  "
-          f"{'eff':>5} = {'share':>5} x {'ghosts':>6} x {'meet':>5}   {'lockstep':>8} {'corr':>5}")
+          f"{'eff':>5} = {'share':>5} x {'ghosts':>6} x {'meet':>5}   {'lockstep':>8} {'slack':>6} {'orc500':>6} {'corr':>5}")
     rows = []
     for k in range(args.repeat):
         round_rows = []
@@ -147,22 +175,25 @@ def main():
                   "ghosts": (1e-6 * round_rows[2]["work_mean_us"]) / mean_work,
                   "meet": mean_work / step,
                   "lockstep": slower / mean_work - 1.0,
+                  "slack": with_slack(wa[:n], wb[:n]) / (n * mean_work) - 1.0,
+                  "oracle500": with_oracle_balance(wa[:n], wb[:n], 500) / (n * mean_work) - 1.0,
                   "correlation": correlation(wa[:n], wb[:n])})
         round_rows.append(r)
         for x in round_rows:
             tail = (f"  |  {x['efficiency']:5.2f} = {x['share']:5.2f} x {x['ghosts']:6.2f} x {x['meet']:5.2f}   "
-                    f"{x['lockstep']:8.3f} {x['correlation']:5.2f}") if x["run"] == "2x1" else ""
+                    f"{x['lockstep']:8.3f} {x['slack']:6.3f} {x['oracle500']:6.3f} {x['correlation']:5.2f}") if x["run"] == "2x1" else ""
             print(f"{k:>5} {x['run']:<10} {x['work_median_us']:8.1f} {x['work_mean_us']:7.1f} {x['work_p90_us']:7.1f} "
                   f"{x['tail']:5.2f} {x['stalls_per_1000']:6.1f} {x['exchange_mean_us']:6.1f}{tail}", flush=True)
         rows += round_rows
     mpi = [x for x in rows if x["run"] == "2x1"]
     if len(mpi) > 1:
         print("median over rounds: " + ", ".join(
-            f"{key} {statistics.median(x[key] for x in mpi):.3f}" for key in ("efficiency", "share", "ghosts", "meet", "lockstep")))
+            f"{key} {statistics.median(x[key] for x in mpi):.3f}"
+            for key in ("efficiency", "share", "ghosts", "meet", "lockstep", "slack", "oracle500")))
     path = os.path.join(args.out, "step_noise.csv")
     keys = ["round", "run", "particle_steps_per_second", "work_median_us", "work_mean_us", "work_p90_us", "tail",
             "stalls_per_1000", "stall_share", "exchange_mean_us", "efficiency", "share", "ghosts", "meet", "lockstep",
-            "correlation"]
+            "slack", "oracle500", "correlation"]
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
