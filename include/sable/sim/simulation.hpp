@@ -1,9 +1,10 @@
 // Time stepping as an explicit sequence of named, timed phases:
 //   kick(dt/2) and drift(dt), one pass that also runs the guard's per-grain checks → guard (one
 //   reduction: rebuild due? a fault? a stop asked for?)
-//   → [rebuild if due: containment check, migrate, ghosts, lists | else: ghost update]
-//   → forces (gravity, pairs, walls, water) → kick(dt/2), which advance() leaves to the next
-//   step's first pass when nobody looks at the grains in between
+//   → [rebuild if due: containment check, migrate, ghosts, lists | else: ghost update started]
+//   → forces (gravity, pairs, walls, water; the blocks that need no ghost first, then the ghost
+//   update finished, then the others) → the wall resultants summed over the ranks → kick(dt/2),
+//   which advance() leaves to the next step's first pass when nobody looks at the grains in between
 // On several ranks (System::comm) each rank steps its own particles; the halo keeps the ghosts.
 #pragma once
 
