@@ -66,7 +66,14 @@ void Simulation::forces(bool ghosts_in_flight) {
                                        return in;
                                      },
                                      [this, &timed] { timed([this] { halo_.finish_ghost_update(sys_.particles); }); }};
-      walls = contact_forces_of_rank(sys_, nb_, PairKernel::automatic, &in_flight);
+      try {
+        walls = contact_forces_of_rank(sys_, nb_, PairKernel::automatic, &in_flight);
+      } catch (...) {
+        // The update stays consistent for whoever looks next (a diagnostic snapshot syncs the
+        // ghosts): the other ranks sent their part at the step's start, so it arrives.
+        halo_.finish_ghost_update(sys_.particles);
+        throw;
+      }
     } else {
       walls = contact_forces_of_rank(sys_, nb_);  // zeroes the resultants, adds gravity, then pairs and walls
     }
