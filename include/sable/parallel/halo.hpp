@@ -54,7 +54,7 @@ class Halo {
   void update_ghosts(ParticleStore& p);
   // The same in two parts, so that a rank computes what needs no ghost while the update travels:
   // start packs and sends the owned grains' fields; ghosts_arrived() lets the messages progress
-  // and says whether the ghosts' are all in; finish writes them into the ghosts (waiting for them
+  // and says whether the ghosts' fields are all in; finish writes them into the ghosts (waiting for them
   // if need be). Between start and finish the ghosts keep the last step's fields.
   void start_ghost_update(const ParticleStore& p);
   bool ghosts_arrived();
