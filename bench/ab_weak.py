@@ -19,7 +19,6 @@ import argparse
 import os
 import statistics
 import subprocess
-import sys
 
 import peers
 
@@ -47,24 +46,10 @@ def main():
     ap.add_argument("--build", default=os.path.join(peers.ROOT, "build", "release"), help="for the packing")
     ap.add_argument("--out", default=os.path.join(peers.ROOT, "build", "ab_weak"))
     args = ap.parse_args()
-    if args.repeat < 1:
-        ap.error(f"--repeat {args.repeat}: must be at least 1")
-    if not args.particle_steps >= 1:
-        ap.error(f"--particle-steps {args.particle_steps}: must be at least 1")
-    wx, wy = peers.two_counts(ap, args.weak_tiles, "--weak-tiles", "NXxNY")
-    if (os.cpu_count() or 1) < 2:
-        sys.exit("ab_weak: needs two cores")
+    wx, wy = peers.weak_args(ap, args, "ab_weak")
     base = peers.packing(args.build)
     os.makedirs(args.out, exist_ok=True)
-
-    def scene(cores):
-        grains = peers.tiled(base, cores * wx, wy)
-        work = os.path.join(args.out, f"weak-{len(grains)}")
-        os.makedirs(work, exist_ok=True)
-        steps = max(400, -(-int(args.particle_steps) // len(grains)))
-        return work, steps, peers.sable_scene(work, grains, steps, cores * wx * peers.SIDE, wy * peers.SIDE)
-
-    solo, duo = scene(1), scene(2)
+    solo, duo = (peers.weak_scene(base, cores, wx, wy, args.out, args.particle_steps) for cores in (1, 2))
     names = [v[0] for v in args.variants]
     eff = {n: [] for n in names}
     rel = {n: [] for n in names}

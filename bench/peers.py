@@ -259,6 +259,34 @@ particles:
     return path
 
 
+def weak_args(ap, args, program):
+    """The checks of the weak 2 x 1 benches (bench/step_noise.py, bench/ab_weak.py) before anything
+    runs: --repeat and --particle-steps at least 1, two cores; returns --weak-tiles as (nx, ny)."""
+    if args.repeat < 1:
+        ap.error(f"--repeat {args.repeat}: must be at least 1")
+    if not args.particle_steps >= 1:
+        ap.error(f"--particle-steps {args.particle_steps}: must be at least 1")
+    wx, wy = two_counts(ap, args.weak_tiles, "--weak-tiles", "NXxNY")
+    if (os.cpu_count() or 1) < 2:
+        sys.exit(f"{program}: needs two cores")
+    return wx, wy
+
+
+def weak_steps(grains, particle_steps):
+    """Steps of a weak-case run of `grains`: at least `particle_steps` particle-steps, 400 steps."""
+    return max(400, -(-int(particle_steps) // grains))
+
+
+def weak_scene(base, cores, wx, wy, out, particle_steps):
+    """The weak case on `cores` cores (the packing `base` tiled wx x wy a core, side by side along
+    x), written under `out`: its folder, its steps and its scene file."""
+    grains = tiled(base, cores * wx, wy)
+    work = os.path.join(out, f"weak-{len(grains)}")
+    os.makedirs(work, exist_ok=True)
+    steps = weak_steps(len(grains), particle_steps)
+    return work, steps, sable_scene(work, grains, steps, cores * wx * SIDE, wy * SIDE)
+
+
 def run_sable(sable, scene, out, cores, ranks, steps, places="cores", extra=(), env_extra=None):
     """places: OpenMP's OMP_PLACES ("{1}" pins a one-thread run to core 1, bench/scaling.py's copies);
     extra: more flags of `sable run` (bench/step_noise.py's --step-times); env_extra: variables for

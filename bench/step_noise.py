@@ -100,35 +100,20 @@ def main():
     ap.add_argument("--build", default=os.path.join(peers.ROOT, "build", "release"))
     ap.add_argument("--out", default=os.path.join(peers.ROOT, "build", "step_noise"))
     args = ap.parse_args()
-    if args.repeat < 1:
-        ap.error(f"--repeat {args.repeat}: must be at least 1")
-    if not args.particle_steps >= 1:
-        ap.error(f"--particle-steps {args.particle_steps}: must be at least 1")
     if args.skip < 0:
         ap.error(f"--skip {args.skip}: must be at least 0")
-    wx, wy = peers.two_counts(ap, args.weak_tiles, "--weak-tiles", "NXxNY")
-    if (os.cpu_count() or 1) < 2:
-        sys.exit("step_noise: needs two cores")
+    wx, wy = peers.weak_args(ap, args, "step_noise")
     sable = os.path.join(args.build, "sable")
     base = peers.packing(args.build)
-
-    def steps_of(grains):
-        return max(400, -(-int(args.particle_steps) // grains))
     for cores in (1, 2):  # before anything runs
         grains = cores * wx * wy * len(base)
-        if args.skip > steps_of(grains) - 100:
-            ap.error(f"--skip {args.skip}: leaves fewer than 100 of the {steps_of(grains)} steps of the {grains}-grain run")
+        steps = peers.weak_steps(grains, args.particle_steps)
+        if args.skip > steps - 100:
+            ap.error(f"--skip {args.skip}: leaves fewer than 100 of the {steps} steps of the {grains}-grain run")
     os.makedirs(args.out, exist_ok=True)
 
-    def scene(cores):
-        grains = peers.tiled(base, cores * wx, wy)
-        work = os.path.join(args.out, f"weak-{len(grains)}")
-        os.makedirs(work, exist_ok=True)
-        steps = steps_of(len(grains))
-        return work, steps, peers.sable_scene(work, grains, steps, cores * wx * peers.SIDE, wy * peers.SIDE)
-
     def run(cores, places, name):
-        work, steps, path = scene(cores)
+        work, steps, path = peers.weak_scene(base, cores, wx, wy, args.out, args.particle_steps)
         out = os.path.join(work, name)
         pss, _, _ = peers.run_sable(sable, path, out, cores, cores, steps, places, extra=("--step-times",))
         ranks = [read_steps(os.path.join(out, f"step_times.rank{r}.csv")) for r in range(cores)]

@@ -62,10 +62,7 @@ double Decomposition::imbalance(const std::vector<std::int64_t>& block_work) con
   }
   if (total <= 0.0) return 1.0;
   double worst = 0.0;
-  for (std::size_t r = 0; r < work.size(); ++r) {
-    const double share = shares_.size() == work.size() ? shares_[r] : 1.0 / static_cast<double>(ranks_);
-    worst = std::max(worst, work[r] / (share * total));
-  }
+  for (std::size_t r = 0; r < work.size(); ++r) worst = std::max(worst, work[r] / (shares_[r] * total));
   return worst;
 }
 

@@ -55,7 +55,7 @@ class Decomposition {
   int edge_ = 1;
   int ranks_ = 1;
   std::vector<int> owner_;
-  std::vector<double> shares_;
+  std::vector<double> shares_{1.0};  // one per rank, summing to 1
   bool partitioned_ = false;
 };
 
