@@ -29,22 +29,6 @@ bool Comm::any(bool local) const {
   return out != 0;
 }
 
-Comm::BitsAndMax Comm::any_bits_and_max(unsigned bits, double value) const {
-  if (bits >> kVerdictBits != 0) throw std::logic_error("Comm::any_bits_and_max: flags beyond kVerdictBits");
-  const double v = std::isnan(value) ? std::abs(value) : (value > 0.0 ? value : 0.0);  // no −0 or −NaN
-  if (size() == 1) return {bits, v};
-  // One word per flag, whose maximum is the or, and the value's bits: for doubles ≥ 0 (and a
-  // NaN of positive sign, which then wins) the integers order as the values do.
-  std::array<std::int64_t, kVerdictBits + 1> words{};
-  for (int b = 0; b < kVerdictBits; ++b) words[static_cast<std::size_t>(b)] = (bits >> b) & 1u;
-  words[kVerdictBits] = std::bit_cast<std::int64_t>(v);
-  max(std::span<std::int64_t>(words));
-  BitsAndMax out;
-  for (int b = 0; b < kVerdictBits; ++b) out.bits |= words[static_cast<std::size_t>(b)] != 0 ? 1u << b : 0u;
-  out.max = std::bit_cast<double>(words[kVerdictBits]);
-  return out;
-}
-
 double Comm::max(double local) const {
   double out = local;
   MPI_Allreduce(&local, &out, 1, MPI_DOUBLE, MPI_MAX, comm_);
@@ -97,11 +81,9 @@ namespace {
 // ExactSum's words (low and high halves of its 128-bit fixed-point integer, and its non-finite
 // flag) added as the integers they are, modulo 2^128 like ExactSum itself, flags or-ed: associative
 // and commutative, so any reduction tree over any number of ranks gives the same bits.
-void add_exact_sums(void* in, void* inout, int* len, MPI_Datatype*) {
+void add_exact_words(const std::uint64_t* a, std::uint64_t* b, std::size_t sums) {
   static_assert(ExactSum::kWords == 3);
-  const auto* a = static_cast<const std::uint64_t*>(in);
-  auto* b = static_cast<std::uint64_t*>(inout);
-  for (int k = 0; k < *len; ++k, a += 3, b += 3) {
+  for (std::size_t k = 0; k < sums; ++k, a += 3, b += 3) {
     const std::uint64_t lo = a[0] + b[0];
     b[1] = a[1] + b[1] + (lo < a[0] ? 1u : 0u);
     b[0] = lo;
@@ -109,20 +91,43 @@ void add_exact_sums(void* in, void* inout, int* len, MPI_Datatype*) {
   }
 }
 
-// The MPI type of one ExactSum and the operation adding them, freed when the reduction is done.
-class ExactSumOp {
- public:
-  ExactSumOp() {
-    MPI_Type_contiguous(ExactSum::kWords, MPI_UINT64_T, &type_);
-    MPI_Type_commit(&type_);
-    MPI_Op_create(&add_exact_sums, 1, &op_);
+void add_exact_sums(void* in, void* inout, int* len, MPI_Datatype*) {
+  add_exact_words(static_cast<const std::uint64_t*>(in), static_cast<std::uint64_t*>(inout), static_cast<std::size_t>(*len));
+}
+
+// The verdict's record: kVerdictWords words reduced by their maximum (as signed integers), then
+// exact sums. One record is one element of its MPI type, which MPI never splits, so the
+// operation learns the sums' count from the type's size.
+constexpr std::size_t kVerdictWords = Comm::kVerdictBits + 1;
+
+void verdict_and_sums(void* in, void* inout, int* len, MPI_Datatype* type) {
+  int bytes = 0;
+  MPI_Type_size(*type, &bytes);
+  const auto words = static_cast<std::size_t>(bytes) / sizeof(std::uint64_t);
+  const std::size_t sums = (words - kVerdictWords) / ExactSum::kWords;
+  const auto* a = static_cast<const std::uint64_t*>(in);
+  auto* b = static_cast<std::uint64_t*>(inout);
+  for (int r = 0; r < *len; ++r, a += words, b += words) {
+    for (std::size_t k = 0; k < kVerdictWords; ++k)
+      b[k] = static_cast<std::uint64_t>(std::max(static_cast<std::int64_t>(a[k]), static_cast<std::int64_t>(b[k])));
+    add_exact_words(a + kVerdictWords, b + kVerdictWords, sums);
   }
-  ~ExactSumOp() {
+}
+
+// An MPI type of `words` 64-bit words and an operation on it, freed when the reduction is done.
+class WordsOp {
+ public:
+  WordsOp(int words, MPI_User_function* f) {
+    MPI_Type_contiguous(words, MPI_UINT64_T, &type_);
+    MPI_Type_commit(&type_);
+    MPI_Op_create(f, 1, &op_);
+  }
+  ~WordsOp() {
     MPI_Op_free(&op_);
     MPI_Type_free(&type_);
   }
-  ExactSumOp(const ExactSumOp&) = delete;
-  ExactSumOp& operator=(const ExactSumOp&) = delete;
+  WordsOp(const WordsOp&) = delete;
+  WordsOp& operator=(const WordsOp&) = delete;
   MPI_Datatype type() const { return type_; }
   MPI_Op op() const { return op_; }
 
@@ -131,7 +136,48 @@ class ExactSumOp {
   MPI_Op op_ = MPI_OP_NULL;
 };
 
+std::vector<ExactSum> flatten(std::span<const ExactSum3> values) {
+  std::vector<ExactSum> flat;
+  flat.reserve(3 * values.size());
+  for (const auto& v : values) {
+    flat.push_back(v.x);
+    flat.push_back(v.y);
+    flat.push_back(v.z);
+  }
+  return flat;
+}
+
+void unflatten(std::span<const ExactSum> flat, std::span<ExactSum3> values) {
+  for (std::size_t k = 0; k < values.size(); ++k) values[k] = {flat[3 * k], flat[3 * k + 1], flat[3 * k + 2]};
+}
+
 }  // namespace
+
+Comm::BitsAndMax Comm::any_bits_and_max(unsigned bits, double value, std::span<ExactSum3> sums) const {
+  if (bits >> kVerdictBits != 0) throw std::logic_error("Comm::any_bits_and_max: flags beyond kVerdictBits");
+  const double v = std::isnan(value) ? std::abs(value) : (value > 0.0 ? value : 0.0);  // no −0 or −NaN
+  if (size() == 1) return {bits, v};
+  // One word per flag, whose maximum is the or, and the value's bits: for doubles ≥ 0 (and a
+  // NaN of positive sign, which then wins) the integers order as the values do.
+  const std::vector<ExactSum> flat = flatten(sums);
+  std::vector<std::uint64_t> words(kVerdictWords + flat.size() * ExactSum::kWords);
+  for (int b = 0; b < kVerdictBits; ++b) words[static_cast<std::size_t>(b)] = (bits >> b) & 1u;
+  words[kVerdictBits] = std::bit_cast<std::uint64_t>(v);
+  for (std::size_t k = 0; k < flat.size(); ++k) flat[k].to_words(words.data() + kVerdictWords + k * ExactSum::kWords);
+  if (flat.empty()) {
+    MPI_Allreduce(MPI_IN_PLACE, words.data(), static_cast<int>(kVerdictWords), MPI_INT64_T, MPI_MAX, comm_);
+  } else {
+    const WordsOp reduce(static_cast<int>(words.size()), &verdict_and_sums);
+    MPI_Allreduce(MPI_IN_PLACE, words.data(), 1, reduce.type(), reduce.op(), comm_);
+  }
+  BitsAndMax out;
+  for (int b = 0; b < kVerdictBits; ++b) out.bits |= words[static_cast<std::size_t>(b)] != 0 ? 1u << b : 0u;
+  out.max = std::bit_cast<double>(words[kVerdictBits]);
+  std::vector<ExactSum> total(flat.size());
+  for (std::size_t k = 0; k < total.size(); ++k) total[k].add_words(words.data() + kVerdictWords + k * ExactSum::kWords);
+  unflatten(total, sums);
+  return out;
+}
 
 void Comm::sum(std::span<ExactSum> values) const {
   const int n = size();
@@ -140,7 +186,7 @@ void Comm::sum(std::span<ExactSum> values) const {
   // wall resultants are summed every step, and an all-gather would grow with P.
   std::vector<std::uint64_t> words(values.size() * ExactSum::kWords);
   for (std::size_t k = 0; k < values.size(); ++k) values[k].to_words(words.data() + k * ExactSum::kWords);
-  const ExactSumOp add;
+  const WordsOp add(ExactSum::kWords, &add_exact_sums);
   MPI_Allreduce(MPI_IN_PLACE, words.data(), static_cast<int>(values.size()), add.type(), add.op(), comm_);
   for (std::size_t k = 0; k < values.size(); ++k) {
     ExactSum s;
@@ -150,15 +196,9 @@ void Comm::sum(std::span<ExactSum> values) const {
 }
 
 void Comm::sum(std::span<ExactSum3> values) const {
-  std::vector<ExactSum> flat;
-  flat.reserve(3 * values.size());
-  for (const auto& v : values) {
-    flat.push_back(v.x);
-    flat.push_back(v.y);
-    flat.push_back(v.z);
-  }
+  std::vector<ExactSum> flat = flatten(values);
   sum(std::span<ExactSum>(flat));
-  for (std::size_t k = 0; k < values.size(); ++k) values[k] = {flat[3 * k], flat[3 * k + 1], flat[3 * k + 2]};
+  unflatten(flat, values);
 }
 
 std::vector<std::vector<std::byte>> Comm::exchange(const std::vector<std::vector<std::byte>>& send) const {

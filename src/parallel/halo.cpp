@@ -206,16 +206,19 @@ void Halo::update_ghosts(ParticleStore& p) {
   finish_ghost_update(p);
 }
 
-void Halo::start_ghost_update(const ParticleStore& p) {
+void Halo::start_ghost_update(const ParticleStore& p, Carry what) {
   if (!active()) return;
   if (update_started_) throw std::logic_error("Halo::start_ghost_update: the last update is not finished");
+  if (what != Carry::ghost_update && what != Carry::ghost_update_dry)
+    throw std::logic_error("Halo::start_ghost_update: a ghost update carries ghost_update or ghost_update_dry");
+  update_carry_ = what;
   update_.wait();  // the last update's sends, whose buffers are packed again
   const auto nr = static_cast<std::size_t>(comm_.size());
   update_send_.resize(nr);
   update_recv_.resize(nr);
-  const std::size_t per = packed_bytes(p, Carry::ghost_update);
+  const std::size_t per = packed_bytes(p, what);
   for (std::size_t r = 0; r < nr; ++r) {
-    pack_fields(p, send_[r], Carry::ghost_update, update_send_[r]);
+    pack_fields(p, send_[r], what, update_send_[r]);
     update_recv_[r].resize(recv_[r].size() * per);
   }
   update_ = comm_.start_exchange(update_send_, update_recv_);
@@ -229,7 +232,7 @@ void Halo::finish_ghost_update(ParticleStore& p) {
   update_.wait_arrived();
   update_started_ = false;
   const auto nr = static_cast<std::size_t>(comm_.size());
-  for (std::size_t r = 0; r < nr; ++r) unpack_fields(p, recv_[r], Carry::ghost_update, update_recv_[r]);
+  for (std::size_t r = 0; r < nr; ++r) unpack_fields(p, recv_[r], update_carry_, update_recv_[r]);
 }
 
 }  // namespace sable

@@ -237,9 +237,12 @@ void sum_wall_resultants(System& sys, WallResultants resultants) {
 
 void finish_contact_counts(System& sys) { sys.particles.contact_count.swap(sys.particles.contact_count_next); }
 
+bool holds_water(const System& sys) {
+  return with_interaction(sys.laws, sys.dt, [](const auto& law) { return holds_water_v<decltype(law)>; });
+}
+
 void apply_water_change(System& sys) {
-  const bool water = with_interaction(sys.laws, sys.dt, [](const auto& law) { return holds_water_v<decltype(law)>; });
-  if (!water) return;
+  if (!holds_water(sys)) return;
   auto& p = sys.particles;
   for (std::size_t i = 0; i < p.owned(); ++i) {
     if (p.water_change[i] == 0.0) continue;

@@ -24,9 +24,6 @@ struct GrainKick {
 void drift_walls(System& sys, double dt, double stage_time) {
   for (auto& w : sys.walls) {
     if (const auto* prof = std::get_if<VelocityProfile>(&w.motion)) w.velocity = prof->at(stage_time + 0.5 * dt);
-    // Work done on the grains by the wall, −(force of grains on wall) · v_wall dt, by the trapezoid
-    // rule over the step: half with the force before the move, half with the one after (wall_work_after_forces).
-    w.work -= 0.5 * dot(w.force, w.velocity) * dt;
     w.displacement += dt * w.velocity;
   }
 }
@@ -95,8 +92,8 @@ DriftPass kick_drift(System& sys, double pending, double h, double dt, double st
 
 namespace sable {
 
-void wall_work_after_forces(System& sys, double dt) {
-  for (auto& w : sys.walls) w.work -= 0.5 * dot(w.force, w.velocity) * dt;
+void add_wall_half_step_work(System& sys, double dt) {
+  for (auto& w : sys.walls) w.work -= half_step_work(w.force, w.velocity, dt);
 }
 
 }  // namespace sable

@@ -46,10 +46,11 @@ Simulation::Simulation(System sys, double skin, Distribution d, ParallelSettings
     : sys_(keep_share(std::move(sys), d)),
       nb_(sys_, skin),
       halo_(sys_.comm, nb_.grid(), nb_.range(), par.rebalance_threshold, par.block_edge),
+      ghost_update_(holds_water(sys_) ? Carry::ghost_update : Carry::ghost_update_dry),
       speed_balance_(par.speed_balance),
       initial_history_{HistoryArchive(nb_.pairs().width), HistoryArchive(nb_.walls().width)} {}
 
-void Simulation::forces(bool ghosts_in_flight) {
+void Simulation::forces(bool ghosts_in_flight, bool defer_walls) {
   WallResultants walls;
   double in_flight_seconds = 0.0;  // the ghosts' update, inside the contacts' scope: exchange
   {
@@ -81,6 +82,10 @@ void Simulation::forces(bool ghosts_in_flight) {
     apply_water_change(sys_);
   }
   timer_.shift(Phase::contact_forces, Phase::exchange, in_flight_seconds);
+  if (defer_walls) {
+    wall_sum_.hold(sys_, std::move(walls));
+    return;
+  }
   auto t = timer_.time(Phase::exchange);
   sum_wall_resultants(sys_, std::move(walls));
 }
@@ -188,15 +193,22 @@ std::int64_t Simulation::advance(std::int64_t count) {
   // Only this loop knows of it: every step it runs ends as step() does, but the last half kick of
   // one step and the first of the next use the same forces, so one pass does both with the same
   // operations (integrator.hpp, kick_drift), instead of two streams through the grains.
+  // The walls' motion may change between calls (a new stage), not within one.
+  const bool defer_walls = DeferredWallSum::allowed(sys_);
   double pending = 0.0;
   std::int64_t done = 0;
   while (done < count) {
     const bool last = done + 1 == count;
     const PhaseTimer before = timer_;
-    step_once(pending);
+    step_once(pending, defer_walls);
     ++done;
     const double h = 0.5 * sys_.dt;
     const bool end = last || stop_requested_;
+    if (end) {
+      // Whoever looks next sees the walls as a step without deferral leaves them.
+      auto t = timer_.time(Phase::exchange);
+      wall_sum_.settle(sys_, sys_.dt);
+    }
     {
       auto t = timer_.time(Phase::integrate);
       if (end) {
@@ -215,7 +227,7 @@ std::int64_t Simulation::advance(std::int64_t count) {
   return done;
 }
 
-void Simulation::step_once(double pending) {
+void Simulation::step_once(double pending, bool defer_walls) {
   const double dt = sys_.dt;
   const std::int64_t every = speed_balance_.every;
   if (halo_.active() && every > 0 && sys_.step > 0 && sys_.step % every == 0) balance_by_speed();
@@ -223,6 +235,9 @@ void Simulation::step_once(double pending) {
   {
     auto t = timer_.time(Phase::integrate);
     drift = kick_drift(sys_, pending, 0.5 * dt, dt, stage_time(), GrainScan::travel2(sys_.guard, dt));
+    // The first half of the walls' work, with the last step's resultants: now if they are known,
+    // after the verdict that sums them if they are held.
+    if (!wall_sum_.pending()) add_wall_half_step_work(sys_, dt);
   }
   enum : unsigned { kRebuildDue = 1, kFault = 2, kStop = 4, kDeepOverlap = 8 };
   unsigned flags = 0;
@@ -238,9 +253,16 @@ void Simulation::step_once(double pending) {
     if (scan.fault) flags |= kFault;
     if (stop_flag_ && *stop_flag_ != 0) flags |= kStop;
     if (!overlap_warned_ && sys_.deepest_overlap.ratio > sys_.guard.overlap_warning) flags |= kDeepOverlap;
-    const Comm::BitsAndMax verdict = sys_.comm.any_bits_and_max(flags, drift.speed2);
+    const bool walls_held = wall_sum_.pending();
+    const Comm::BitsAndMax verdict = sys_.comm.any_bits_and_max(flags, drift.speed2, wall_sum_.sums());
     flags = verdict.bits;
     speed2 = verdict.max;
+    if (walls_held) {
+      // The last step's second half of the work, then this step's first: the order of a step
+      // that summed them at once.
+      wall_sum_.apply(sys_, dt);
+      add_wall_half_step_work(sys_, dt);
+    }
     if (flags & kFault) raise_if_any(sys_.comm, scan.fault);
     if (flags & kDeepOverlap) {
       warnings_.push_back(deep_overlap_warning(sys_));
@@ -260,13 +282,13 @@ void Simulation::step_once(double pending) {
     rebuild(std::move(history));
   } else if (in_flight) {
     auto t = timer_.time(Phase::exchange);
-    halo_.start_ghost_update(sys_.particles);
+    halo_.start_ghost_update(sys_.particles, ghost_update_);
   }
   nb_.near().moved(step_travel(sys_, speed2));
-  forces(in_flight);
-  {
+  forces(in_flight, defer_walls);
+  if (!defer_walls) {
     auto t = timer_.time(Phase::integrate);
-    wall_work_after_forces(sys_, dt);
+    add_wall_half_step_work(sys_, dt);
   }
   sys_.time += dt;
   ++sys_.step;

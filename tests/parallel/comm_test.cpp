@@ -74,6 +74,33 @@ TEST(CommVerdict, ZeroSpeedsGiveZeroAndANaNOnOneRankReachesEvery) {
   EXPECT_EQ(v.bits, 0u);
 }
 
+TEST(CommVerdict, SumsInTheVerdictGetTheBitsOfTheirOwnExactSum) {
+  const Comm world = Comm::world();
+  const int r = world.rank();
+  // Terms whose rounded double sum depends on the order, a non-finite one on the last rank.
+  auto terms = [&] {
+    std::vector<ExactSum3> t(4);
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      const double s = (r % 2 == 0 ? 1.0 : -1.0) * (1.0 + 1e-3 * static_cast<double>(k));
+      t[k].add(Vec3{s * 1e8, 1e-9 * (r + 1), 0.1 * (r + 1) * static_cast<double>(k)});
+      t[k].add(Vec3{0.3, -1e8 * s, 1.0 / 3.0});
+    }
+    if (r == world.size() - 1) t[3].add(Vec3{std::numeric_limits<double>::infinity(), 0.0, 0.0});
+    return t;
+  };
+  std::vector<ExactSum3> alone = terms(), with_verdict = terms();
+  world.sum(std::span<ExactSum3>(alone));
+  const Comm::BitsAndMax v = world.any_bits_and_max(r == 0 ? 4u : 0u, 0.5 + r, with_verdict);
+  EXPECT_EQ(v.bits, 4u);
+  EXPECT_EQ(v.max, 0.5 + (world.size() - 1));
+  for (std::size_t k = 0; k < alone.size(); ++k) {
+    const Vec3 a = alone[k].value(), b = with_verdict[k].value();
+    EXPECT_EQ(std::memcmp(&a, &b, sizeof(Vec3)), 0) << "sum " << k;
+  }
+  EXPECT_FALSE(std::isfinite(with_verdict[3].value().x));
+  EXPECT_DOUBLE_EQ(with_verdict[0].value().z, world.size() / 3.0);
+}
+
 TEST(CommVerdict, FlagsBeyondTheVerdictsBitsAreRefused) {
   EXPECT_THROW(Comm::world().any_bits_and_max(1u << Comm::kVerdictBits, 0.0), std::logic_error);
 }

@@ -55,6 +55,28 @@ TEST(ParticlePacking, TheEveryStepFieldsOfTheSentGrainsLandInTheirSlotsBitForBit
   }
 }
 
+TEST(ParticlePacking, ADryUpdateCarriesTheMotionAndLeavesTheGhostsWaterAndContactCounts) {
+  ParticleStore from = grains(10, 0.5);
+  ParticleStore to = grains(6, 100.0);
+  const std::vector<std::uint32_t> which{3, 8}, slots{5, 1};
+  std::vector<std::byte> bytes;
+  pack_fields(from, which, Carry::ghost_update_dry, bytes);
+  // Position, velocity and spin: 72 bytes a grain, the water (8) and the contact count (4) left out.
+  EXPECT_EQ(packed_bytes(from, Carry::ghost_update_dry), 9 * sizeof(double));
+  EXPECT_EQ(packed_bytes(from, Carry::ghost_update), 10 * sizeof(double) + sizeof(std::int32_t));
+  EXPECT_EQ(bytes.size(), which.size() * packed_bytes(from, Carry::ghost_update_dry));
+  const ParticleStore before = to;
+  unpack_fields(to, slots, Carry::ghost_update_dry, bytes);
+  for (std::size_t k = 0; k < which.size(); ++k) {
+    const auto i = which[k], s = slots[k];
+    EXPECT_TRUE(same_bits(to.position[s], from.position[i]));
+    EXPECT_TRUE(same_bits(to.velocity[s], from.velocity[i]));
+    EXPECT_TRUE(same_bits(to.angular_velocity[s], from.angular_velocity[i]));
+    EXPECT_TRUE(same_bits(to.water[s], before.water[s]));
+    EXPECT_EQ(to.contact_count[s], before.contact_count[s]);
+  }
+}
+
 TEST(ParticlePacking, AnUpdateOfTheWrongSizeIsRefused) {
   ParticleStore from = grains(4, 0.0);
   ParticleStore to = grains(4, 0.0);

@@ -7,6 +7,7 @@
 // list's schedule of the one-rank run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -30,6 +31,7 @@ struct Outcome {
   std::map<std::int64_t, GrainState> grains;                // owned by this rank
   std::map<std::pair<std::int64_t, std::int64_t>, std::vector<double>> history;  // pairs with an owned grain
   std::vector<Vec3> wall_force;
+  std::vector<double> wall_work;
   double balance = 0.0;
   double mean_normal_force = 0.0;  // probes the contacts with ghosts: they must be in sync
   WaterBudget water;
@@ -59,6 +61,8 @@ System wet_box(const Comm& comm, std::size_t grains, const std::string& normal, 
   b.wall("x1", Plane{{L, 0, 0}, {-1, 0, 0}}, 1).wall("y0", Plane{{0, 0, 0}, {0, 1, 0}}, 1);
   b.wall("y1", Plane{{0, L, 0}, {0, -1, 0}}, 1);
   System sys = b.build();
+  // The floor slides: its work on the grains is summed over the ranks a step late (DeferredWallSum).
+  sys.walls.front().motion = VelocityProfile::constant({0.05, 0.0, 0.0});
   sys.domain_lo = {-1e-3, -1e-3, -1e-3};
   sys.domain_hi = {L + 1e-3, L + 1e-3, 1.5 * L + 1e-3};
   for (auto& w : sys.particles.water) w = 2e-11;
@@ -106,11 +110,14 @@ struct Repartition {
 Outcome run(System sys, int steps, ParallelSettings par = work_balance(), const std::vector<Repartition>& repartitions = {}) {
   Simulation sim(std::move(sys), 4e-5, Distribution::replicated, par);
   sim.setup();
-  for (int s = 0; s < steps; ++s) {
-    for (const Repartition& r : repartitions)
-      if (r.before_step == s) sim.repartition_in_place(r.shares);
-    sim.step();
+  // As a run's output schedule does: steps in calls of advance, which sum the walls' resultants
+  // over the ranks in the next step's verdict, with repartitions between them.
+  int done = 0;
+  for (const Repartition& r : repartitions) {
+    if (r.before_step > done) done += static_cast<int>(sim.advance(r.before_step - done));
+    sim.repartition_in_place(r.shares);
   }
+  while (done < steps) done += static_cast<int>(sim.advance(std::min(steps - done, 997)));
   sim.sync_ghosts();
   Outcome o;
   const auto& sy = sim.system();
@@ -126,7 +133,10 @@ Outcome run(System sys, int steps, ParallelSettings par = work_balance(), const 
       if (p.id[i] > p.id[j]) sy.laws.flip_pair_state(h.data());
       o.history[{std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])}] = h;
     }
-  for (const auto& w : sy.walls) o.wall_force.push_back(w.force);
+  for (const auto& w : sy.walls) {
+    o.wall_force.push_back(w.force);
+    o.wall_work.push_back(w.work);
+  }
   const Measurement m = measure(sy, sim.neighbors());
   o.balance = m.energy.balance();
   o.mean_normal_force = m.contacts.mean_normal_force;
@@ -159,7 +169,10 @@ void expect_same_as_one_rank(const Outcome& one, const Outcome& many, const Comm
   EXPECT_EQ(world.sum(mismatches), 0) << "grains or contacts differ from the one-rank run";
   EXPECT_EQ(many.total, static_cast<std::int64_t>(one.grains.size())) << "every grain owned by exactly one rank";
   ASSERT_EQ(many.wall_force.size(), one.wall_force.size());
-  for (std::size_t w = 0; w < many.wall_force.size(); ++w) EXPECT_TRUE(same(many.wall_force[w], one.wall_force[w]));
+  for (std::size_t w = 0; w < many.wall_force.size(); ++w) {
+    EXPECT_TRUE(same(many.wall_force[w], one.wall_force[w]));
+    EXPECT_TRUE(same(many.wall_work[w], one.wall_work[w]));
+  }
   EXPECT_TRUE(same(many.balance, one.balance));
   EXPECT_TRUE(same(many.mean_normal_force, one.mean_normal_force));
   EXPECT_TRUE(same(many.water.total(), one.water.total()));

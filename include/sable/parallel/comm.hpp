@@ -57,13 +57,15 @@ class Comm {
   bool any(bool local) const;
   // The or of flags (below 2^kVerdictBits) and the largest of values ≥ 0, in one reduction: the
   // questions every rank must answer alike at each step, and the fastest grain's speed, which
-  // keeps the ranks' near lists (neighbor/near_list.hpp) on one schedule.
+  // keeps the ranks' near lists (neighbor/near_list.hpp) on one schedule. `sums` are summed over
+  // the ranks in the same reduction, exactly as sum() does (the previous step's wall resultants
+  // of a scene that needs them only later: one meeting of the ranks a step fewer).
   static constexpr int kVerdictBits = 8;
   struct BitsAndMax {
     unsigned bits = 0;
     double max = 0.0;
   };
-  BitsAndMax any_bits_and_max(unsigned bits, double value) const;
+  BitsAndMax any_bits_and_max(unsigned bits, double value, std::span<ExactSum3> sums = {}) const;
   double max(double local) const;
   std::int64_t sum(std::int64_t local) const;
   std::int64_t max(std::int64_t local) const;

@@ -18,6 +18,7 @@
 #include "sable/neighbor/search_range.hpp"
 #include "sable/parallel/comm.hpp"
 #include "sable/parallel/decomposition.hpp"
+#include "sable/parallel/particle_packing.hpp"
 #include "sable/sim/system.hpp"
 
 namespace sable {
@@ -55,8 +56,10 @@ class Halo {
   // The same in two parts, so that a rank computes what needs no ghost while the update travels:
   // start packs and sends the owned grains' fields; ghosts_arrived() lets the messages progress
   // and says whether the ghosts' fields are all in; finish writes them into the ghosts (waiting for them
-  // if need be). Between start and finish the ghosts keep the last step's fields.
-  void start_ghost_update(const ParticleStore& p);
+  // if need be). Between start and finish the ghosts keep the last step's fields. `what`: all
+  // those fields (ghost_update) or, for a scene whose law holds no water, those its pair forces
+  // read (ghost_update_dry: positions, velocities, spins; 72 bytes a ghost instead of 84).
+  void start_ghost_update(const ParticleStore& p, Carry what = Carry::ghost_update);
   bool ghosts_arrived();
   void finish_ghost_update(ParticleStore& p);
 
@@ -83,6 +86,7 @@ class Halo {
   // The update in flight: its receives until finish_ghost_update, its sends until the next update
   // packs into their buffers again (a rank need not wait for its neighbours to have read them).
   PendingExchange update_;
+  Carry update_carry_ = Carry::ghost_update;
   bool update_started_ = false;
 };
 

@@ -59,15 +59,17 @@ class ByteReader {
 // Which fields a message carries.
 enum class Carry {
   all,          // migration: the particle changes owner with its whole state
-  ghost_build,  // a new ghost: every field a ghost keeps (on_rebuild and every_step)
-  ghost_update, // every step: the every_step fields
+  ghost_build,       // a new ghost: every field a ghost keeps (on_rebuild and every_step*)
+  ghost_update,      // every step: the every_step and every_step_wet fields
+  ghost_update_dry,  // every step of a scene whose law holds no water: the every_step fields
 };
 
 inline bool carried(GhostCarry g, Carry c) {
   switch (c) {
     case Carry::all: return true;
     case Carry::ghost_build: return g != GhostCarry::never;
-    case Carry::ghost_update: return g == GhostCarry::every_step;
+    case Carry::ghost_update: return g == GhostCarry::every_step || g == GhostCarry::every_step_wet;
+    case Carry::ghost_update_dry: return g == GhostCarry::every_step;
   }
   return false;
 }

@@ -16,7 +16,8 @@ namespace sable {
 
 // How a ghost copy of a particle keeps a field up to date.
 enum class GhostCarry {
-  every_step,  // changes every step and is read by pair forces (position, velocity)
+  every_step,      // changes every step and is read by pair forces (position, velocity)
+  every_step_wet,  // the same, but read only by the laws that hold water (a bridge's share of a grain's water)
   on_rebuild,  // constant between neighbor rebuilds (radius, mass, id, material)
   never,       // owner-only state (forces, accumulated energies)
 };
@@ -82,10 +83,10 @@ class ParticleStore {
     f(FieldInfo{"dissipated_damping", "J", GhostCarry::never}, dissipated_damping);
     f(FieldInfo{"work_tangential", "J", GhostCarry::never}, work_tangential);
     f(FieldInfo{"work_cohesion", "J", GhostCarry::never}, work_cohesion);
-    f(FieldInfo{"water", "m3", GhostCarry::every_step}, water);
+    f(FieldInfo{"water", "m3", GhostCarry::every_step_wet}, water);
     f(FieldInfo{"water_change", "m3", GhostCarry::never, false}, water_change);
     f(FieldInfo{"water_created", "m3", GhostCarry::never}, water_created);
-    f(FieldInfo{"contact_count", "-", GhostCarry::every_step}, contact_count);
+    f(FieldInfo{"contact_count", "-", GhostCarry::every_step_wet}, contact_count);
     f(FieldInfo{"contact_count_next", "-", GhostCarry::never, false}, contact_count_next);
   }
 

@@ -59,5 +59,8 @@ void sum_wall_resultants(System& sys, WallResultants resultants);
 void finish_contact_counts(System& sys);
 // Adds the water the bridges took and returned in this evaluation to the owned grains.
 void apply_water_change(System& sys);
+// Whether the scene's law holds water: its pair forces read the grains' water and contact counts
+// (the bridges' shares), which ghosts then carry every step.
+bool holds_water(const System& sys);
 
 }  // namespace sable

@@ -20,13 +20,17 @@ void kick(System& sys, double h);
 // The same for the walls under load control only (the grains' half kick left to the next pass).
 void kick_walls(System& sys, double h);
 // kick(h), then x += dt v for grains, in one pass over them; walls follow their prescribed velocity
-// (at mid-step) or their own velocity. The same pass measures what the rebuild check and the
+// (at mid-step) or their own velocity (their work is add_wall_half_step_work's). The same pass measures what the rebuild check and the
 // guard read (travel2: GrainScan::travel2), instead of two more passes over the grains. A
 // non-zero `pending` is the grains' half kick that the previous step left undone: each grain gets
 // it first, with the same forces, so the two passes kick(pending) and kick_drift(h) become one
 // with the same bits.
 DriftPass kick_drift(System& sys, double pending, double h, double dt, double stage_time, double travel2);
-// The second half of the walls' work over the step, with the forces of the new positions.
-void wall_work_after_forces(System& sys, double dt);
+// The work done on the grains by a wall over half a step, −(force of the grains on the wall) ·
+// v_wall dt / 2: the trapezoid rule over a step takes one half with the force before the move and
+// one with the force after, both with the wall's velocity during the step.
+inline double half_step_work(const Vec3& force, const Vec3& velocity, double dt) { return 0.5 * dot(force, velocity) * dt; }
+// That half for every wall, with its current force and velocity.
+void add_wall_half_step_work(System& sys, double dt);
 
 }  // namespace sable

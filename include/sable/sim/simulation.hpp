@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "sable/parallel/halo.hpp"
+#include "sable/sim/deferred_wall_sum.hpp"
 #include "sable/sim/neighbor_search.hpp"
 #include "sable/sim/phase_timer.hpp"
 #include "sable/sim/speed_balance.hpp"
@@ -90,11 +91,13 @@ class Simulation {
 
  private:
   // A step whose first pass also gives the grains the half kick `pending` (0: none) that the
-  // previous one left; it ends after the forces, before its own last half kick.
-  void step_once(double pending);
+  // previous one left; it ends after the forces, before its own last half kick. defer_walls: the
+  // walls' resultants are summed over the ranks in the next step's verdict (DeferredWallSum).
+  void step_once(double pending, bool defer_walls);
   // ghosts_in_flight: the ghosts' update was started (Halo::start_ghost_update) and the forces
-  // finish it, computing what needs no ghost while it travels.
-  void forces(bool ghosts_in_flight = false);
+  // finish it, computing what needs no ghost while it travels. defer_walls: the walls'
+  // resultants are held for the next verdict instead of summed over the ranks now.
+  void forces(bool ghosts_in_flight = false, bool defer_walls = false);
   void rebuild(HistoryArchives history, bool at_build_positions = false);
   // Every speed_balance.every steps: the ranks' paces (median busy seconds a step) and work since
   // the last look, and a repartition by their speeds if judge_speeds says so.
@@ -103,8 +106,10 @@ class Simulation {
   System sys_;
   NeighborSearch nb_;
   Halo halo_;
+  Carry ghost_update_;  // what the step's ghost update carries: a dry scene's leaves out the water
   SpeedBalanceSettings speed_balance_;
   PhaseTimer timer_;
+  DeferredWallSum wall_sum_;
   std::vector<double> busy_steps_;  // each step's busy seconds since the last look at the speeds
   double repartition_cost_ = 0.0;  // seconds the last repartition by speed took (the slowest rank's)
   double stage_start_ = 0.0;
