@@ -9,11 +9,13 @@
 //    (d = 3 mm, solid fraction 0.6) in a cube: the work of every rank and the ghosts it receives —
 //    the one-cell layer around each of its blocks that other ranks own, faces, edges and corners,
 //    as the halo builds it — and the ranks it exchanges with. A step then takes
-//      t = max over ranks of (W_r c_grain + G_r c_ghost + M_r latency) + allreduce(P),
-//    the per-step reduction of the guard being the one collective.
+//      t = max over ranks of (W_r c_grain + G_r c_ghost + 2 M_r latency) + R allreduce(P),
+//    R the step's reductions over the ranks: 1 (the guard's, which also carries the walls'
+//    resultants of a scene without load control: sim/deferred_wall_sum.hpp) or 2 (a wall under
+//    load control, whose resultants are summed at once).
 //
 // Usage: mpirun -np 2 build/release/bench/sable_bench_scaling_model [--csv build/scaling_model.csv]
-//        [--latency 2e-6] [--tiles 5x6] [--steps 200] [--max-ranks 4096]
+//        [--latency 2e-6] [--reductions 1] [--tiles 5x6] [--steps 200] [--max-ranks 4096]
 #include <omp.h>
 
 #include <algorithm>
@@ -72,7 +74,7 @@ struct Prediction {
 };
 
 // The blocks of a decomposition of N grains on P ranks, partitioned by METIS, and what a step costs.
-Prediction predict(double grains, int ranks, const Costs& c, double latency) {
+Prediction predict(double grains, int ranks, const Costs& c, double latency, int reductions) {
   const double d = 3e-3, skin = 3e-4, phi = 0.6;
   const double volume = grains * (std::numbers::pi / 6.0) * d * d * d / phi;
   const double cell = d + skin;  // reach: the largest grain's diameter plus the skin
@@ -160,9 +162,9 @@ Prediction predict(double grains, int ranks, const Costs& c, double latency) {
   }
   p.imbalance = *std::max_element(w.begin(), w.end()) / mean;
   p.ghost_fraction = ghosts / grains;
-  // The step's two reductions (the guard's flags, the walls' exact resultants): trees of log2(P)
-  // latencies each.
-  p.step_seconds = slowest + 2.0 * std::log2(static_cast<double>(ranks)) * latency;
+  // The step's reductions (the guard's flags, with or followed by the walls' exact resultants):
+  // trees of log2(P) latencies each.
+  p.step_seconds = slowest + reductions * std::log2(static_cast<double>(ranks)) * latency;
   return p;
 }
 
@@ -173,17 +175,18 @@ int main(int argc, char** argv) {
   const Comm world = Comm::world();
   std::string csv = "build/scaling_model.csv", cache = "build/bench-cache";
   double latency = 2e-6;  // s per message on a cluster interconnect (InfiniBand: 1–2 µs; assumption, docs/scaling.md)
-  int nx = 5, ny = 6, steps = 200, max_ranks = 4096;
+  int nx = 5, ny = 6, steps = 200, max_ranks = 4096, reductions = 1;
   for (int k = 1; k + 1 < argc; k += 2) {
     const std::string a = argv[k], v = argv[k + 1];
     if (a == "--csv") csv = v;
     else if (a == "--cache") cache = v;
     else if (a == "--latency") latency = std::stod(v);
+    else if (a == "--reductions") reductions = std::stoi(v);
     else if (a == "--steps") steps = std::stoi(v);
     else if (a == "--max-ranks") max_ranks = std::stoi(v);
     else if (a == "--tiles") std::sscanf(v.c_str(), "%dx%d", &nx, &ny);
     else {
-      std::fprintf(stderr, "usage: mpirun -np 2 %s [--csv FILE] [--latency S] [--tiles NXxNY] [--steps N] [--max-ranks P]\n", argv[0]);
+      std::fprintf(stderr, "usage: mpirun -np 2 %s [--csv FILE] [--latency S] [--reductions 1|2] [--tiles NXxNY] [--steps N] [--max-ranks P]\n", argv[0]);
       return 2;
     }
   }
@@ -192,7 +195,11 @@ int main(int argc, char** argv) {
   if (!world.root()) return 0;
   std::printf("measured on %d rank(s), %d grains: %.3g s per grain-step, %.3g s per ghost-step (ghost fraction %.3f)\n",
               world.size(), nx * ny * 3600, c.grain, c.ghost, c.ghost_fraction);
-  std::printf("assumed: %.3g s per message (--latency)\n\n", latency);
+  if (reductions < 1 || reductions > 2) {
+    std::fprintf(stderr, "--reductions: 1 (no wall under load control) or 2 expected, got %d\n", reductions);
+    return 2;
+  }
+  std::printf("assumed: %.3g s per message (--latency), %d reductions a step (--reductions)\n\n", latency, reductions);
   std::ofstream out(csv);
   out << "kind,grains,ranks,imbalance,ghost_fraction,max_neighbor_ranks,step_seconds,efficiency\n";
   std::printf("%-6s %8s %6s %10s %8s %9s %12s %10s\n", "kind", "grains", "ranks", "imbalance", "ghosts", "partners",
@@ -201,7 +208,7 @@ int main(int argc, char** argv) {
     const double t1 = n * c.grain;
     for (int p = 2; p <= max_ranks; p *= 2) {
       if (n / p < 200) break;  // fewer grains than a block's worth per rank
-      const Prediction pr = predict(n, p, c, latency);
+      const Prediction pr = predict(n, p, c, latency, reductions);
       const double eff = t1 / (p * pr.step_seconds);
       std::printf("%-6s %8.0e %6d %10.3f %8.3f %9.0f %12.4g %10.3f\n", "strong", n, p, pr.imbalance, pr.ghost_fraction,
                   pr.max_neighbors, pr.step_seconds, eff);
@@ -214,7 +221,7 @@ int main(int argc, char** argv) {
     for (int p = 2; p <= max_ranks; p *= 2) {
       const double n = per_rank * p;
       if (n > 1.01e9) break;
-      const Prediction pr = predict(n, p, c, latency);
+      const Prediction pr = predict(n, p, c, latency, reductions);
       const double eff = t1 / pr.step_seconds;
       std::printf("%-6s %8.0e %6d %10.3f %8.3f %9.0f %12.4g %10.3f\n", "weak", n, p, pr.imbalance, pr.ghost_fraction,
                   pr.max_neighbors, pr.step_seconds, eff);

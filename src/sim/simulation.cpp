@@ -242,6 +242,7 @@ void Simulation::step_once(double pending, bool defer_walls) {
   enum : unsigned { kRebuildDue = 1, kFault = 2, kStop = 4, kDeepOverlap = 8 };
   unsigned flags = 0;
   double speed2 = 0.0;  // over all ranks
+  double verdict_seconds = 0.0;  // the reduction: the step's meeting of the ranks, timed as exchange
   {
     auto t = timer_.time(Phase::neighbor);
     if (nb_.rebuild_due(sys_, drift.drift2)) flags |= kRebuildDue;
@@ -254,7 +255,9 @@ void Simulation::step_once(double pending, bool defer_walls) {
     if (stop_flag_ && *stop_flag_ != 0) flags |= kStop;
     if (!overlap_warned_ && sys_.deepest_overlap.ratio > sys_.guard.overlap_warning) flags |= kDeepOverlap;
     const bool walls_held = wall_sum_.pending();
+    const auto start = std::chrono::steady_clock::now();
     const Comm::BitsAndMax verdict = sys_.comm.any_bits_and_max(flags, drift.speed2, wall_sum_.sums());
+    verdict_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     flags = verdict.bits;
     speed2 = verdict.max;
     if (walls_held) {
@@ -269,6 +272,7 @@ void Simulation::step_once(double pending, bool defer_walls) {
       overlap_warned_ = true;
     }
   }
+  timer_.shift(Phase::guard, Phase::exchange, verdict_seconds);
   stop_requested_ = (flags & kStop) != 0;
   const bool due = (flags & kRebuildDue) != 0;
   HistoryArchives history;
