@@ -221,8 +221,9 @@ WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKerne
 }
 
 void sum_wall_resultants(System& sys, WallResultants resultants) {
-  // The load-controlled lid reads these. Forces and torques in one reduction: it is one of the
-  // step's three meetings of the ranks.
+  // The load-controlled lid reads these before the next drift. Forces and torques in one
+  // reduction, a meeting of the ranks of its own (a scene without load control sums them with
+  // the next step's verdict instead: sim/deferred_wall_sum.hpp).
   const std::size_t nw = sys.walls.size();
   if (resultants.force.size() != nw || resultants.torque.size() != nw)
     throw std::logic_error("sum_wall_resultants: one force and one torque per wall expected");
