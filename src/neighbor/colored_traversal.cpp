@@ -1,6 +1,7 @@
 #include "sable/neighbor/colored_traversal.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <thread>
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -161,6 +162,25 @@ GhostWaits plan_ghost_waits(const CellBinning& bins, const PairList& pairs, std:
     }
   }
   return waits;
+}
+
+TraversalPlan ghost_phase_plan(const TraversalPlan& plan, const GhostWaits& waits, bool late) {
+  if (!plan.split) throw std::logic_error("ghost_phase_plan: a plan split over threads expected");
+  TraversalPlan out = plan;
+  out.every_block = false;
+  const std::uint8_t want = late ? 1 : 0;
+  for (std::size_t t = 0; t < plan.steps.size(); ++t) {
+    auto& steps = out.steps[t];
+    steps.clear();
+    for (int color = 0; color < kColors; ++color) {
+      const auto c = static_cast<std::size_t>(color);
+      out.color_start[t][c] = static_cast<std::uint32_t>(steps.size());
+      for (std::uint32_t s = plan.color_start[t][c]; s < plan.color_start[t][c + 1]; ++s)
+        if (waits.late[c].at(plan.steps[t][s].block) == want) steps.push_back(plan.steps[t][s]);
+    }
+    out.color_start[t][kColors] = static_cast<std::uint32_t>(steps.size());
+  }
+  return out;
 }
 
 std::vector<double> next_share_fractions(const TraversalPlan& plan, std::span<const ThreadLoad> load) {

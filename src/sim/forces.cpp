@@ -106,9 +106,11 @@ struct ContactWorker {
 
 // Every block's pairs and wall contacts, color after color (neighbor/colored_traversal.hpp), each
 // thread with its own pair and wall parts; before(first, last) on each thread's share first. With
-// the ghosts in flight, one thread runs the blocks that need none of them while they travel.
+// the ghosts in flight, the blocks that need none of them run while they travel: on one thread
+// polling after each block, on several in a traversal of their own (MPI is called outside the
+// threads' region: the rank's update is then written in between the two traversals).
 template <class Rows, class MakePairs, class MakeWalls, class Before>
-std::vector<ThreadLoad> traverse_contacts(const NeighborSearch& nb, const TraversalPlan& plan, const Rows& pair_rows,
+std::vector<ThreadLoad> traverse_contacts(NeighborSearch& nb, const TraversalPlan& plan, const Rows& pair_rows,
                                           const PairList& walls, MakePairs&& make_pairs, MakeWalls&& make_walls,
                                           Before&& before, const GhostsInFlight* in_flight) {
   const CellBinning& bins = nb.bins();
@@ -121,7 +123,17 @@ std::vector<ThreadLoad> traverse_contacts(const NeighborSearch& nb, const Traver
                                  in_flight->finish);
     return {};
   }
-  if (in_flight != nullptr) in_flight->finish();
+  if (in_flight != nullptr && plan.split) {
+    std::vector<ThreadLoad> load = for_each_block_colored(bins, nb.ghost_phase(false), make_worker, before);
+    in_flight->finish();
+    const std::vector<ThreadLoad> late =
+        for_each_block_colored(bins, nb.ghost_phase(true), make_worker, [](std::uint32_t, std::uint32_t) {});
+    for (std::size_t t = 0; t < load.size() && t < late.size(); ++t) {
+      load[t].seconds += late[t].seconds;
+      load[t].work += late[t].work;
+    }
+    return load;
+  }
   return for_each_block_colored(bins, plan, make_worker, before);
 }
 

@@ -137,6 +137,15 @@ void NeighborSearch::make_plan(int threads) {
       plan_.threads == threads ? next_share_fractions(plan_, load_) : std::vector<double>{};
   plan_ = plan_traversal(bins_, pairs_, walls_, plan_.particles, threads, fractions);
   load_.assign(static_cast<std::size_t>(plan_.threads), ThreadLoad{});
+  ghost_phases_valid_ = false;
+}
+
+const TraversalPlan& NeighborSearch::ghost_phase(bool late) {
+  if (!ghost_phases_valid_) {
+    ghost_phases_ = {ghost_phase_plan(plan_, ghost_waits_, false), ghost_phase_plan(plan_, ghost_waits_, true)};
+    ghost_phases_valid_ = true;
+  }
+  return ghost_phases_[late ? 1 : 0];
 }
 
 const TraversalPlan& NeighborSearch::plan(int threads) {
@@ -203,6 +212,7 @@ void NeighborSearch::build_lists(System& sys, const HistoryArchives& history, bo
   plan_.particles = static_cast<std::uint32_t>(all);
   make_plan(omp_get_max_threads());
   ghost_waits_ = plan_ghost_waits(bins_, pairs_, static_cast<std::uint32_t>(all), static_cast<std::uint32_t>(n));
+  ghost_phases_valid_ = false;
 
   if (old_pairs.size() > 0) {
     for (std::uint32_t i = 0; i < all; ++i) {

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <numeric>
+#include <stdexcept>
 #include <vector>
 
 #include "sable/neighbor/colored_traversal.hpp"
@@ -270,6 +271,60 @@ TEST(GhostWaits, BlocksRunBeforeTheGhostsArriveTouchNoGhostAndKeepEachParticlesC
     EXPECT_EQ(polls, std::min<int>(3, static_cast<int>(waits.early_blocks))) << "no poll once the ghosts are in";
     for (std::uint32_t i = 0; i < s.particles(); ++i) ASSERT_EQ(log[i], in_order[i]) << "particle " << i;
   }
+}
+
+// Several threads a rank while the ghosts travel: a traversal of the early blocks' plan, the
+// ghosts written in, then one of the late blocks' plan. No early block touches a ghost, every
+// block runs once, before() covers each particle once, and each particle's writers come in the
+// order of one thread's traversal with the ghosts in from the start. Under TSan, a write by two
+// threads at once would be reported here.
+TEST(GhostWaits, SeveralThreadsRunTheEarlyBlocksThenTheLateOnesInOneThreadsOrder) {
+  const Scene s;
+  std::vector<std::vector<std::uint32_t>> in_order(s.particles());
+  bool all_in = true;
+  std::uint32_t unused = 0;
+  const TraversalPlan one = plan_traversal(s.c.bins, s.pairs, s.walls, s.particles(), 1);
+  for_each_block_colored(s.c.bins, one, [&] { return WriterLog{s, in_order, all_in, s.particles(), unused}; },
+                         [](std::uint32_t, std::uint32_t) {});
+  const auto first_ghost = static_cast<std::uint32_t>(0.8 * s.particles());
+  const GhostWaits waits = plan_ghost_waits(s.c.bins, s.pairs, s.particles(), first_ghost);
+  ASSERT_GT(waits.late_blocks, 0u);
+  for (int threads : {2, 3, 4}) {
+    SCOPED_TRACE(threads);
+    const TraversalPlan plan = plan_traversal(s.c.bins, s.pairs, s.walls, s.particles(), threads);
+    ASSERT_TRUE(plan.split);
+    const TraversalPlan early = ghost_phase_plan(plan, waits, false), late = ghost_phase_plan(plan, waits, true);
+    std::size_t early_steps = 0, late_steps = 0, all_steps = 0;
+    for (std::size_t t = 0; t < plan.steps.size(); ++t) {
+      early_steps += early.steps[t].size();
+      late_steps += late.steps[t].size();
+      all_steps += plan.steps[t].size();
+    }
+    EXPECT_EQ(early_steps, waits.early_blocks);
+    EXPECT_EQ(late_steps, waits.late_blocks);
+    EXPECT_EQ(early_steps + late_steps, all_steps);
+    std::vector<std::vector<std::uint32_t>> log(s.particles());
+    std::vector<int> zeroed(s.particles(), 0);
+    bool in = false;
+    std::uint32_t too_early = 0;
+    auto make = [&] { return WriterLog{s, log, in, first_ghost, too_early}; };
+    const auto load_early = for_each_block_colored(s.c.bins, early, make, [&](std::uint32_t first, std::uint32_t last) {
+      for (std::uint32_t i = first; i < last; ++i) ++zeroed[i];
+    });
+    in = true;  // the ghosts are written in between the two traversals, outside the threads' region
+    const auto load_late = for_each_block_colored(s.c.bins, late, make, [](std::uint32_t, std::uint32_t) {});
+    EXPECT_EQ(too_early, 0u) << "an early block read a ghost";
+    std::uint64_t work = 0;
+    for (const ThreadLoad& l : load_early) work += l.work;
+    for (const ThreadLoad& l : load_late) work += l.work;
+    EXPECT_EQ(work, std::accumulate(plan.share_work.begin(), plan.share_work.end(), std::uint64_t{0})) << "every block once";
+    for (std::uint32_t i = 0; i < s.particles(); ++i) {
+      ASSERT_EQ(zeroed[i], 1) << "particle " << i;
+      ASSERT_EQ(log[i], in_order[i]) << "particle " << i;
+    }
+  }
+  const TraversalPlan unsplit = plan_traversal(s.c.bins, s.pairs, s.walls, s.particles(), 1);
+  EXPECT_THROW(ghost_phase_plan(unsplit, waits, false), std::logic_error);
 }
 
 }  // namespace

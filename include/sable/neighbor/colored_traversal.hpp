@@ -52,6 +52,7 @@ struct TraversalPlan {
   std::uint32_t particles = 0;  // particles binned
   int threads = 1;              // the thread count it was made for
   bool split = false;           // false: one thread runs every block in order
+  bool every_block = true;      // false: only the blocks of `steps` (ghost_phase_plan)
   std::vector<std::uint32_t> share_edge;  // threads + 1 entries
   std::vector<std::uint64_t> share_work;  // per thread: the work of its share
   // Per thread: its blocks, color after color, interior ones first; color c's are
@@ -90,6 +91,13 @@ struct GhostWaits {
 };
 GhostWaits plan_ghost_waits(const CellBinning& bins, const PairList& pairs, std::uint32_t particles,
                             std::uint32_t first_ghost);
+
+// A split plan's steps of one kind only: the blocks that need no ghost (late = false) or those
+// that wait for them (late = true). Each thread keeps its share and its blocks' order, and every
+// step whom it waits for. Traversing the early plan, then the late one, adds each grain's
+// contributions in the order of one traversal of the whole plan (GhostWaits): what several
+// threads a rank do while the ghosts travel.
+TraversalPlan ghost_phase_plan(const TraversalPlan& plan, const GhostWaits& waits, bool late);
 
 // One thread's run [begin, end) of a color's steps, packed into one atomic word so that its owner,
 // taking from one end, and a thief, taking from the other, never take the same block.
@@ -211,8 +219,17 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
   auto in_order = [&] {
     before(std::uint32_t{0}, plan.particles);
     auto worker = make_worker();
-    for (const auto& blocks : bins.blocks_of_color) {
-      for (const auto& block : blocks) worker.block(block);
+    for (int color = 0; color < kColors; ++color) {
+      const auto c = static_cast<std::size_t>(color);
+      const auto& blocks = bins.blocks_of_color[c];
+      if (plan.every_block) {
+        for (const auto& block : blocks) worker.block(block);
+      } else {
+        // Blocks of one color share no grain they write: any order among them gives the same bits.
+        for (std::size_t t = 0; t < plan.steps.size(); ++t)
+          for (std::uint32_t s = plan.color_start[t][c]; s < plan.color_start[t][c + 1]; ++s)
+            worker.block(blocks[plan.steps[t][s].block]);
+      }
       worker.color_done();
     }
   };

@@ -46,7 +46,8 @@ struct WallResultants {
 // thread runs the traversal, the blocks that need no ghost run first (NeighborSearch::ghost_waits),
 // asking arrived() after each, which lets the messages progress, until it says yes; then finish()
 // writes the ghosts in and the other blocks run: the same bits as with the ghosts in from the start.
-// Several threads call finish() first.
+// Several threads traverse the early blocks (NeighborSearch::ghost_phase), then the main thread
+// calls finish() between the threads' regions, then they traverse the late blocks.
 struct GhostsInFlight {
   std::function<bool()> arrived;
   std::function<void()> finish;

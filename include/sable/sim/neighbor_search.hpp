@@ -82,6 +82,9 @@ class NeighborSearch {
   // Which blocks need the ghosts' update, for a rank that computes while it travels; made with the
   // lists (no block waits when there are no ghosts).
   const GhostWaits& ghost_waits() const { return ghost_waits_; }
+  // The current (split) plan's blocks that need no ghost (late = false) or wait for them
+  // (ghost_phase_plan), made when first asked for after the plan or the lists change.
+  const TraversalPlan& ghost_phase(bool late);
   PairList& pairs() { return pairs_; }
   const PairList& pairs() const { return pairs_; }
   // Wall list: entry k of particle i names wall partner[k]; history is the tangential state.
@@ -105,6 +108,8 @@ class NeighborSearch {
   CellBinning bins_;
   TraversalPlan plan_;
   GhostWaits ghost_waits_;
+  std::array<TraversalPlan, 2> ghost_phases_;  // early, late; of plan_ and ghost_waits_ while valid
+  bool ghost_phases_valid_ = false;
   std::vector<ThreadLoad> load_;  // per thread: what it did in the traversals since plan_ was made
   PairList pairs_;
   PairList walls_;
