@@ -23,10 +23,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <numbers>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -176,29 +178,52 @@ int main(int argc, char** argv) {
   std::string csv = "build/scaling_model.csv", cache = "build/bench-cache";
   double latency = 2e-6;  // s per message on a cluster interconnect (InfiniBand: 1–2 µs; assumption, docs/scaling.md)
   int nx = 5, ny = 6, steps = 200, max_ranks = 4096, reductions = 1;
-  for (int k = 1; k + 1 < argc; k += 2) {
-    const std::string a = argv[k], v = argv[k + 1];
-    if (a == "--csv") csv = v;
-    else if (a == "--cache") cache = v;
-    else if (a == "--latency") latency = std::stod(v);
-    else if (a == "--reductions") reductions = std::stoi(v);
-    else if (a == "--steps") steps = std::stoi(v);
-    else if (a == "--max-ranks") max_ranks = std::stoi(v);
-    else if (a == "--tiles") std::sscanf(v.c_str(), "%dx%d", &nx, &ny);
-    else {
-      std::fprintf(stderr, "usage: mpirun -np 2 %s [--csv FILE] [--latency S] [--reductions 1|2] [--tiles NXxNY] [--steps N] [--max-ranks P]\n", argv[0]);
-      return 2;
+  const char* usage =
+      "usage: mpirun -np 2 %s [--csv FILE] [--cache DIR] [--latency S] [--reductions 1|2] [--tiles NXxNY] [--steps N] "
+      "[--max-ranks P]\n";
+  // A flag's value as a number (an integer if asked) within [lo, hi]: a clear message and exit
+  // code 2 otherwise, on every rank alike.
+  auto number = [&](const std::string& flag, const std::string& text, double lo, double hi, bool integer) {
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !(v >= lo && v <= hi) || (integer && v != std::floor(v))) {
+      char range[96];
+      std::snprintf(range, sizeof range, "%s in [%g, %g]", integer ? "an integer" : "a number", lo, hi);
+      throw std::invalid_argument(flag + ": " + range + " expected, got '" + text + "'");
     }
+    return v;
+  };
+  try {
+    for (int k = 1; k < argc; k += 2) {
+      const std::string a = argv[k];
+      if (k + 1 >= argc) throw std::invalid_argument(a + ": a value expected");
+      const std::string v = argv[k + 1];
+      if (a == "--csv") csv = v;
+      else if (a == "--cache") cache = v;
+      else if (a == "--latency") latency = number(a, v, 0.0, 1.0, false);
+      else if (a == "--reductions") reductions = static_cast<int>(number(a, v, 1, 2, true));
+      else if (a == "--steps") steps = static_cast<int>(number(a, v, 1, 1e6, true));
+      else if (a == "--max-ranks") max_ranks = static_cast<int>(number(a, v, 2, 1 << 20, true));
+      else if (a == "--tiles") {
+        char x = 0;
+        if (std::sscanf(v.c_str(), "%d%c%d", &nx, &x, &ny) != 3 || x != 'x' || nx < 1 || ny < 1)
+          throw std::invalid_argument("--tiles: NXxNY with NX, NY >= 1 expected, got '" + v + "'");
+      } else {
+        throw std::invalid_argument("unknown flag '" + a + "'");
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    if (world.root()) {
+      std::fprintf(stderr, "sable_bench_scaling_model: %s\n", e.what());
+      std::fprintf(stderr, usage, argv[0]);
+    }
+    return 2;
   }
   omp_set_num_threads(1);
   const Costs c = measure_costs(cache, nx, ny, steps);
   if (!world.root()) return 0;
   std::printf("measured on %d rank(s), %d grains: %.3g s per grain-step, %.3g s per ghost-step (ghost fraction %.3f)\n",
               world.size(), nx * ny * 3600, c.grain, c.ghost, c.ghost_fraction);
-  if (reductions < 1 || reductions > 2) {
-    std::fprintf(stderr, "--reductions: 1 (no wall under load control) or 2 expected, got %d\n", reductions);
-    return 2;
-  }
   std::printf("assumed: %.3g s per message (--latency), %d reductions a step (--reductions)\n\n", latency, reductions);
   std::ofstream out(csv);
   out << "kind,grains,ranks,imbalance,ghost_fraction,max_neighbor_ranks,step_seconds,efficiency\n";

@@ -64,6 +64,13 @@ add_test(NAME mpi.direct_shear.np2
 set_tests_properties(mpi.direct_shear.np2 PROPERTIES LABELS "mpi" TIMEOUT 900 PROCESSORS 2
                      ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 
+# A benchmark's bad flags: a clear error and exit code 2, nothing measured.
+if(SABLE_BUILD_BENCH)
+  add_test(NAME bench.scaling_model.flags
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/scaling_model_flags_test.sh $<TARGET_FILE:sable_bench_scaling_model>)
+  set_tests_properties(bench.scaling_model.flags PROPERTIES LABELS "unit" TIMEOUT 120)
+endif()
+
 # Signals during a run (SIGTERM, SIGINT: checkpoint and clean exit; SIGKILL: snapshots stay valid).
 add_test(NAME app.signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/signal_test.sh $<TARGET_FILE:sable>
                                   ${CMAKE_CURRENT_SOURCE_DIR}/data/two_stages.yaml)
