@@ -159,12 +159,18 @@ Comm::BitsAndMax Comm::any_bits_and_max(unsigned bits, double value, std::span<E
   if (size() == 1) return {bits, v};
   // One word per flag, whose maximum is the or, and the value's bits: for doubles ≥ 0 (and a
   // NaN of positive sign, which then wins) the integers order as the values do.
-  const std::vector<ExactSum> flat = flatten(sums);
-  std::vector<std::uint64_t> words(kVerdictWords + flat.size() * ExactSum::kWords);
+  // Then each sum's x, y, z words, as sum() lays them out.
+  constexpr std::size_t kSum3Words = 3 * ExactSum::kWords;
+  std::vector<std::uint64_t> words(kVerdictWords + sums.size() * kSum3Words);
   for (int b = 0; b < kVerdictBits; ++b) words[static_cast<std::size_t>(b)] = (bits >> b) & 1u;
   words[kVerdictBits] = std::bit_cast<std::uint64_t>(v);
-  for (std::size_t k = 0; k < flat.size(); ++k) flat[k].to_words(words.data() + kVerdictWords + k * ExactSum::kWords);
-  if (flat.empty()) {
+  for (std::size_t k = 0; k < sums.size(); ++k) {
+    std::uint64_t* w = words.data() + kVerdictWords + k * kSum3Words;
+    sums[k].x.to_words(w);
+    sums[k].y.to_words(w + ExactSum::kWords);
+    sums[k].z.to_words(w + 2 * ExactSum::kWords);
+  }
+  if (sums.empty()) {
     MPI_Allreduce(MPI_IN_PLACE, words.data(), static_cast<int>(kVerdictWords), MPI_INT64_T, MPI_MAX, comm_);
   } else {
     const WordsOp reduce(static_cast<int>(words.size()), &verdict_and_sums);
@@ -173,9 +179,14 @@ Comm::BitsAndMax Comm::any_bits_and_max(unsigned bits, double value, std::span<E
   BitsAndMax out;
   for (int b = 0; b < kVerdictBits; ++b) out.bits |= words[static_cast<std::size_t>(b)] != 0 ? 1u << b : 0u;
   out.max = std::bit_cast<double>(words[kVerdictBits]);
-  std::vector<ExactSum> total(flat.size());
-  for (std::size_t k = 0; k < total.size(); ++k) total[k].add_words(words.data() + kVerdictWords + k * ExactSum::kWords);
-  unflatten(total, sums);
+  for (std::size_t k = 0; k < sums.size(); ++k) {
+    const std::uint64_t* w = words.data() + kVerdictWords + k * kSum3Words;
+    ExactSum3 total;
+    total.x.add_words(w);
+    total.y.add_words(w + ExactSum::kWords);
+    total.z.add_words(w + 2 * ExactSum::kWords);
+    sums[k] = total;
+  }
   return out;
 }
 

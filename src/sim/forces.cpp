@@ -232,20 +232,31 @@ WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKerne
   return out;
 }
 
+std::vector<ExactSum3> forces_then_torques(const System& sys, WallResultants resultants) {
+  const std::size_t nw = sys.walls.size();
+  if (resultants.force.size() != nw || resultants.torque.size() != nw)
+    throw std::logic_error("wall resultants: one force and one torque per wall expected");
+  std::vector<ExactSum3> both = std::move(resultants.force);
+  both.insert(both.end(), resultants.torque.begin(), resultants.torque.end());
+  return both;
+}
+
+void set_wall_resultants(System& sys, std::span<const ExactSum3> forces_then_torques) {
+  const std::size_t nw = sys.walls.size();
+  if (forces_then_torques.size() != 2 * nw) throw std::logic_error("wall resultants: one force and one torque per wall expected");
+  for (std::size_t w = 0; w < nw; ++w) {
+    sys.walls[w].force = forces_then_torques[w].value();
+    sys.walls[w].torque = forces_then_torques[nw + w].value();
+  }
+}
+
 void sum_wall_resultants(System& sys, WallResultants resultants) {
   // The load-controlled lid reads these before the next drift. Forces and torques in one
   // reduction, a meeting of the ranks of its own (a scene without load control sums them with
   // the next step's verdict instead: sim/deferred_wall_sum.hpp).
-  const std::size_t nw = sys.walls.size();
-  if (resultants.force.size() != nw || resultants.torque.size() != nw)
-    throw std::logic_error("sum_wall_resultants: one force and one torque per wall expected");
-  std::vector<ExactSum3> both = std::move(resultants.force);
-  both.insert(both.end(), resultants.torque.begin(), resultants.torque.end());
+  std::vector<ExactSum3> both = forces_then_torques(sys, std::move(resultants));
   sys.comm.sum(std::span<ExactSum3>(both));
-  for (std::size_t w = 0; w < nw; ++w) {
-    sys.walls[w].force = both[w].value();
-    sys.walls[w].torque = both[nw + w].value();
-  }
+  set_wall_resultants(sys, both);
 }
 
 void finish_contact_counts(System& sys) { sys.particles.contact_count.swap(sys.particles.contact_count_next); }

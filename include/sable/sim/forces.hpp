@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <span>
 #include <vector>
 
 #include "sable/core/exact_sum.hpp"
@@ -56,6 +57,10 @@ WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKerne
                                       const GhostsInFlight* in_flight = nullptr);
 // and those resultants summed over the ranks (exactly: the same bits on every rank) into the walls.
 void sum_wall_resultants(System& sys, WallResultants resultants);
+// Its two halves: the resultants as one vector (every wall's force, then every wall's torque), as
+// one reduction sums them, and such a vector, summed, into the walls.
+std::vector<ExactSum3> forces_then_torques(const System& sys, WallResultants resultants);
+void set_wall_resultants(System& sys, std::span<const ExactSum3> forces_then_torques);
 // The contact counts made by this force evaluation become the ones the next reads.
 void finish_contact_counts(System& sys);
 // Adds the water the bridges took and returned in this evaluation to the owned grains.
