@@ -98,7 +98,7 @@ TEST(Restart, ContinuingFromAOneRankSnapshotOnAllRanksGivesTheUninterruptedBits)
   world.barrier();
   std::filesystem::remove(mine);
   world.barrier();
-  if (world.root()) std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(dir);  // each rank's own (named by its process id)
 }
 
 }  // namespace
