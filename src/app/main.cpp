@@ -96,9 +96,11 @@ void print_done(const sable::RunSummary& s, const char* more) {
               static_cast<long long>(s.grains));
   print_phase_shares("stepping loop", s.loop_seconds, s.phases, s.phase_spread);
   if (s.phase_spread.ranks < 2) return;
-  std::printf("ranks: %d, repartitions %lld (%lld by the ranks' speeds), work imbalance %.3f, ghosts %.3f a grain\n",
+  std::printf("ranks: %d, repartitions %lld (%lld by the ranks' speeds), work imbalance %.3f, ghosts %.3f a grain "
+              "(%.2f of them updated in place)\n",
               s.phase_spread.ranks, static_cast<long long>(s.halo.repartitions),
-              static_cast<long long>(s.halo.speed_repartitions), s.halo.imbalance, s.halo.ghost_fraction);
+              static_cast<long long>(s.halo.speed_repartitions), s.halo.imbalance, s.halo.ghost_fraction,
+              s.halo.in_place_fraction);
 }
 
 void print_warnings(const std::vector<std::string>& warnings) {

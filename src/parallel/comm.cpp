@@ -234,34 +234,72 @@ void Comm::exchange(const std::vector<std::vector<std::byte>>& send, std::vector
 
 PendingExchange Comm::start_exchange(const std::vector<std::vector<std::byte>>& send,
                                      std::vector<std::vector<std::byte>>& recv) const {
+  if (size() == 1 && send.size() == 1 && recv.size() == 1) {
+    recv[0] = send[0];  // sized to what it sends itself
+    return {};
+  }
+  // One segment a message: pieces of the whole message, as before segments existed.
+  std::vector<ConstSegments> send_segments(send.size());
+  std::vector<Segments> recv_segments(recv.size());
+  for (std::size_t r = 0; r < send.size(); ++r) send_segments[r] = {std::span<const std::byte>(send[r])};
+  for (std::size_t r = 0; r < recv.size(); ++r) recv_segments[r] = {std::span<std::byte>(recv[r])};
+  return start_exchange(send_segments, recv_segments);
+}
+
+namespace {
+
+// The pieces of one message, segment after segment: eager pieces of at most kEagerPieceBytes if
+// the message is within kEagerPiecesUpTo in all, else each segment whole. Empty segments send
+// nothing. post(data, bytes).
+template <class Span, class Post>
+void for_each_piece(const std::vector<Span>& segments, Post&& post) {
+  std::size_t total = 0;
+  for (const auto& s : segments) total += s.size();
+  const bool eager = total <= Comm::kEagerPiecesUpTo;
+  for (const auto& s : segments) {
+    const std::size_t piece = eager ? Comm::kEagerPieceBytes : s.size();
+    for (std::size_t at = 0; at < s.size(); at += piece) post(s.data() + at, std::min(piece, s.size() - at));
+  }
+}
+
+}  // namespace
+
+PendingExchange Comm::start_exchange(const std::vector<ConstSegments>& send, std::vector<Segments>& recv) const {
   const int n = size();
   if (static_cast<int>(send.size()) != n || static_cast<int>(recv.size()) != n)
     throw RunError("Comm::exchange: one buffer per rank expected");
   if (n == 1) {
-    recv[0] = send[0];
+    // The message to itself, copied segment into segment as the bytes run.
+    std::size_t bytes = 0, got = 0;
+    for (const auto& s : send[0]) bytes += s.size();
+    for (const auto& s : recv[0]) got += s.size();
+    if (bytes != got) throw RunError("Comm::exchange: a message to itself of another size (internal error)");
+    std::size_t k = 0, at = 0;
+    for (const auto& s : send[0])
+      for (std::size_t done = 0; done < s.size();) {
+        while (at == recv[0][k].size()) {
+          ++k;
+          at = 0;
+        }
+        const std::size_t len = std::min(s.size() - done, recv[0][k].size() - at);
+        std::memcpy(recv[0][k].data() + at, s.data() + done, len);
+        done += len;
+        at += len;
+      }
     return {};
   }
-  // Point to point: only ranks with something to say talk.
+  // Point to point: only ranks with something to say talk. One tag: the pieces arrive in order.
   std::vector<MPI_Request> receives, sends;
-  // A message of a few eager pieces goes as those pieces (one tag: they arrive in order).
-  auto pieces = [](std::size_t bytes, auto&& post) {
-    const std::size_t piece = bytes <= kEagerPiecesUpTo ? kEagerPieceBytes : bytes;
-    for (std::size_t at = 0; at < bytes; at += piece) post(at, std::min(piece, bytes - at));
-  };
-  for (int r = 0; r < n; ++r) {
-    auto& buf = recv[static_cast<std::size_t>(r)];
-    pieces(buf.size(), [&](std::size_t at, std::size_t len) {
+  for (int r = 0; r < n; ++r)
+    for_each_piece(recv[static_cast<std::size_t>(r)], [&](std::byte* data, std::size_t len) {
       receives.emplace_back();
-      MPI_Irecv(buf.data() + at, static_cast<int>(len), MPI_BYTE, r, 7, comm_, &receives.back());
+      MPI_Irecv(data, static_cast<int>(len), MPI_BYTE, r, 7, comm_, &receives.back());
     });
-  }
-  for (int r = 0; r < n; ++r) {
-    const auto& buf = send[static_cast<std::size_t>(r)];
-    pieces(buf.size(), [&](std::size_t at, std::size_t len) {
+  for (int r = 0; r < n; ++r)
+    for_each_piece(send[static_cast<std::size_t>(r)], [&](const std::byte* data, std::size_t len) {
       sends.emplace_back();
-      MPI_Isend(buf.data() + at, static_cast<int>(len), MPI_BYTE, r, 7, comm_, &sends.back());
+      MPI_Isend(data, static_cast<int>(len), MPI_BYTE, r, 7, comm_, &sends.back());
     });
-  }
   return PendingExchange(std::move(receives), std::move(sends));
 }
 

@@ -143,7 +143,7 @@ void Halo::migrate(System& sys, HistoryArchives& history) {
   stats_.migrated += comm_.sum(left);
 }
 
-void Halo::build_ghosts(System& sys) {
+void Halo::build_ghosts(System& sys, const CellGrid& traversal) {
   if (!active()) return;
   auto& p = sys.particles;
   const int nr = comm_.size(), me = comm_.rank();
@@ -188,7 +188,7 @@ void Halo::build_ghosts(System& sys) {
   from_rank_begin[static_cast<std::size_t>(nr)] = p.size();
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
-  const auto ghosts = cell_order(grid_, p, n, p.size());
+  const auto ghosts = cell_order(traversal, p, n, p.size());
   order.insert(order.end(), ghosts.begin(), ghosts.end());
   p.permute(order);
   std::vector<std::uint32_t> slot_of(order.size());
@@ -196,9 +196,20 @@ void Halo::build_ghosts(System& sys) {
   for (int r = 0; r < nr; ++r)
     for (std::size_t a = from_rank_begin[static_cast<std::size_t>(r)]; a < from_rank_begin[static_cast<std::size_t>(r) + 1]; ++a)
       recv_[static_cast<std::size_t>(r)].push_back(slot_of[a]);
+  in_place_.assign(static_cast<std::size_t>(nr), 0);
+  std::int64_t in_place = 0;
+  for (std::size_t r = 0; r < recv_.size(); ++r) {
+    const auto& slots = recv_[r];
+    bool run = !slots.empty();
+    for (std::size_t k = 1; k < slots.size() && run; ++k) run = slots[k] == slots[0] + k;
+    in_place_[r] = run ? 1 : 0;
+    if (run) in_place += static_cast<std::int64_t>(slots.size());
+  }
   const auto owned = comm_.sum(static_cast<std::int64_t>(n));
   const auto ghost_count = comm_.sum(static_cast<std::int64_t>(p.ghosts()));
+  const auto in_place_count = comm_.sum(in_place);
   stats_.ghost_fraction = owned > 0 ? static_cast<double>(ghost_count) / static_cast<double>(owned) : 0.0;
+  stats_.in_place_fraction = ghost_count > 0 ? static_cast<double>(in_place_count) / static_cast<double>(ghost_count) : 0.0;
 }
 
 void Halo::update_ghosts(ParticleStore& p) {
@@ -206,7 +217,7 @@ void Halo::update_ghosts(ParticleStore& p) {
   finish_ghost_update(p);
 }
 
-void Halo::start_ghost_update(const ParticleStore& p, Carry what) {
+void Halo::start_ghost_update(ParticleStore& p, Carry what) {
   if (!active()) return;
   if (update_started_) throw std::logic_error("Halo::start_ghost_update: the last update is not finished");
   if (what != Carry::ghost_update && what != Carry::ghost_update_dry)
@@ -216,12 +227,29 @@ void Halo::start_ghost_update(const ParticleStore& p, Carry what) {
   const auto nr = static_cast<std::size_t>(comm_.size());
   update_send_.resize(nr);
   update_recv_.resize(nr);
+  update_send_segments_.resize(nr);
+  update_recv_segments_.resize(nr);
   const std::size_t per = packed_bytes(p, what);
+  // Both sides cut a message into the same segments, one a field (packed_segment_bytes).
+  auto cut = [](auto* data, const std::vector<std::size_t>& sizes, auto& segments) {
+    segments.clear();
+    for (const std::size_t b : sizes) {
+      segments.emplace_back(data, b);
+      data += b;
+    }
+  };
   for (std::size_t r = 0; r < nr; ++r) {
     pack_fields(p, send_[r], what, update_send_[r]);
-    update_recv_[r].resize(recv_[r].size() * per);
+    cut(static_cast<const std::byte*>(update_send_[r].data()), packed_segment_bytes(p, what, send_[r].size()),
+        update_send_segments_[r]);
+    if (r < in_place_.size() && in_place_[r] != 0) {
+      update_recv_segments_[r] = field_segments(p, what, recv_[r].front(), recv_[r].size());
+    } else {
+      update_recv_[r].resize(recv_[r].size() * per);
+      cut(update_recv_[r].data(), packed_segment_bytes(p, what, recv_[r].size()), update_recv_segments_[r]);
+    }
   }
-  update_ = comm_.start_exchange(update_send_, update_recv_);
+  update_ = comm_.start_exchange(update_send_segments_, update_recv_segments_);
   update_started_ = true;
 }
 
@@ -232,7 +260,8 @@ void Halo::finish_ghost_update(ParticleStore& p) {
   update_.wait_arrived();
   update_started_ = false;
   const auto nr = static_cast<std::size_t>(comm_.size());
-  for (std::size_t r = 0; r < nr; ++r) unpack_fields(p, recv_[r], update_carry_, update_recv_[r]);
+  for (std::size_t r = 0; r < nr; ++r)
+    if (r >= in_place_.size() || in_place_[r] == 0) unpack_fields(p, recv_[r], update_carry_, update_recv_[r]);
 }
 
 }  // namespace sable

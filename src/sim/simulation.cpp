@@ -106,7 +106,7 @@ void Simulation::rebuild(HistoryArchives history, bool at_build_positions) {
   }
   {
     auto t = timer_.time(Phase::exchange);
-    halo_.build_ghosts(sys_);
+    halo_.build_ghosts(sys_, nb_.grid());
   }
   auto t = timer_.time(Phase::neighbor);
   nb_.build_lists(sys_, history, at_build_positions);

@@ -150,6 +150,50 @@ TEST(CommExchangeInFlight, DeliversWhatTheBlockingExchangeDoesWhileTheRankComput
   }
 }
 
+TEST(CommExchangeInFlight, SegmentsArriveWhereTheReceiverPutsThem) {
+  // Each message as segments of 0, 4500 (two eager pieces), 7 + to and 3 + from bytes, received
+  // into separate buffers; and one of 70 000 bytes in two segments (above the eager pieces: each
+  // segment whole). The bytes must land segment by segment as the sender laid them out.
+  const Comm world = Comm::world();
+  const int n = world.size(), me = world.rank();
+  for (const bool large : {false, true}) {
+    auto sizes = [large](int from, int to) {
+      return large ? std::vector<std::size_t>{30'000, 40'000}
+                   : std::vector<std::size_t>{0, 4500, 7 + static_cast<std::size_t>(to), 3 + static_cast<std::size_t>(from)};
+    };
+    auto bytes = [&](int from, int to) {
+      std::size_t b = 0;
+      for (const std::size_t s : sizes(from, to)) b += s;
+      std::vector<std::byte> m(b);
+      for (std::size_t k = 0; k < b; ++k)
+        m[k] = static_cast<std::byte>((k * 13 + 5 * static_cast<std::size_t>(from) + static_cast<std::size_t>(to)) & 0xff);
+      return m;
+    };
+    std::vector<std::vector<std::byte>> out(static_cast<std::size_t>(n));
+    std::vector<std::vector<std::vector<std::byte>>> in(static_cast<std::size_t>(n));
+    std::vector<Comm::ConstSegments> send(static_cast<std::size_t>(n));
+    std::vector<Comm::Segments> recv(static_cast<std::size_t>(n));
+    for (int r = 0; r < n; ++r) {
+      const auto q = static_cast<std::size_t>(r);
+      out[q] = bytes(me, r);
+      std::size_t at = 0;
+      for (const std::size_t s : sizes(me, r)) {
+        send[q].push_back(std::span<const std::byte>(out[q]).subspan(at, s));
+        at += s;
+      }
+      for (const std::size_t s : sizes(r, me)) in[q].emplace_back(s);
+      for (auto& buffer : in[q]) recv[q].push_back(std::span<std::byte>(buffer));
+    }
+    world.start_exchange(send, recv).wait();
+    for (int r = 0; r < n; ++r) {
+      const auto want = bytes(r, me);
+      std::vector<std::byte> got;
+      for (const auto& buffer : in[static_cast<std::size_t>(r)]) got.insert(got.end(), buffer.begin(), buffer.end());
+      EXPECT_EQ(got, want) << "from rank " << r << (large ? ", large" : "");
+    }
+  }
+}
+
 TEST(CommExchangeInFlight, AMovedExchangeIsWaitedForOnceAndAnEmptyOneHasArrived) {
   const Comm world = Comm::world();
   const int n = world.size(), me = world.rank();

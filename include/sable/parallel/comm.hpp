@@ -103,6 +103,13 @@ class Comm {
   // That exchange started, not waited for: the caller computes while the messages travel.
   [[nodiscard]] PendingExchange start_exchange(const std::vector<std::vector<std::byte>>& send,
                                                std::vector<std::vector<std::byte>>& recv) const;
+  // The same with each message as consecutive segments, so that a receiver can take each segment
+  // straight where it belongs (the ghost update: one field after another, into the ghosts' slots).
+  // The pieces follow the segments (a piece never spans two); sender and receiver must give the
+  // same segment sizes. A message above kEagerPiecesUpTo goes as one message a segment.
+  using Segments = std::vector<std::span<std::byte>>;
+  using ConstSegments = std::vector<std::span<const std::byte>>;
+  [[nodiscard]] PendingExchange start_exchange(const std::vector<ConstSegments>& send, std::vector<Segments>& recv) const;
   void broadcast(std::vector<int>& values, int root) const;
   void broadcast(std::string& text, int root) const;
   void barrier() const;

@@ -29,6 +29,9 @@ struct HaloStats {
   std::int64_t repartitions = 0;
   std::int64_t migrated = 0;    // particles that changed owner, cumulative over all ranks
   std::int64_t speed_repartitions = 0;  // of the repartitions, those asked for by the ranks' speeds
+  // Ghosts whose every-step update lands straight in their slots, over all ranks' ghosts: those
+  // of a rank that sends a run of consecutive slots in their order (all of them with two ranks).
+  double in_place_fraction = 0.0;
 };
 
 class Halo {
@@ -49,17 +52,23 @@ class Halo {
   // on every rank): a balance by the ranks' measured speeds (Simulation). Later repartitions keep
   // these shares.
   void repartition_with_shares(std::vector<double> shares);
-  // Appends ghost copies from the other ranks, sorted by (cell, id); owned particles must be sorted.
-  void build_ghosts(System& sys);
+  // Appends ghost copies from the other ranks, sorted by (cell, id) in the cell order of
+  // `traversal` (the neighbor search's grid, with its blocks); owned particles must be sorted in
+  // that order. The senders then hold a rank's ghosts in the order it does, so a rank whose
+  // ghosts from one sender are a run of slots (all of them, with two ranks) gets their updates
+  // straight into those slots.
+  void build_ghosts(System& sys, const CellGrid& traversal);
   // Refreshes the ghosts' every-step fields (positions, velocities, spins, contact counts, water).
   void update_ghosts(ParticleStore& p);
   // The same in two parts, so that a rank computes what needs no ghost while the update travels:
   // start packs and sends the owned grains' fields; ghosts_arrived() lets the messages progress
   // and says whether the ghosts' fields are all in; finish writes them into the ghosts (waiting for them
-  // if need be). Between start and finish the ghosts keep the last step's fields. `what`: all
-  // those fields (ghost_update) or, for a scene whose law holds no water, those its pair forces
-  // read (ghost_update_dry: positions, velocities, spins; 72 bytes a ghost instead of 84).
-  void start_ghost_update(const ParticleStore& p, Carry what = Carry::ghost_update);
+  // if need be). Between start and finish the ghosts' updated fields are undefined: a message
+  // whose ghosts are consecutive slots in its order lands in them as it arrives, inside any MPI
+  // call of this thread (the others are unpacked by finish). `what`: all those fields
+  // (ghost_update) or, for a scene whose law holds no water, those its pair forces read
+  // (ghost_update_dry: positions, velocities, spins; 72 bytes a ghost instead of 84).
+  void start_ghost_update(ParticleStore& p, Carry what = Carry::ghost_update);
   bool ghosts_arrived();
   void finish_ghost_update(ParticleStore& p);
 
@@ -80,9 +89,13 @@ class Halo {
   // Exchange plan, valid between rebuilds: owned indices sent to each rank, ghost slots filled from it.
   std::vector<std::vector<std::uint32_t>> send_;
   std::vector<std::vector<std::uint32_t>> recv_;
+  // Per rank: its ghosts here are the slots recv_[r].front() onwards, in order (no unpacking).
+  std::vector<char> in_place_;
   // The update's messages, kept from step to step so that a step allocates nothing.
   std::vector<std::vector<std::byte>> update_send_;
   std::vector<std::vector<std::byte>> update_recv_;
+  std::vector<Comm::ConstSegments> update_send_segments_;
+  std::vector<Comm::Segments> update_recv_segments_;
   // The update in flight: its receives until finish_ghost_update, its sends until the next update
   // packs into their buffers again (a rank need not wait for its neighbours to have read them).
   PendingExchange update_;
