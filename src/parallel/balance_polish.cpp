@@ -80,9 +80,13 @@ std::vector<int> polish_balance(const std::array<int, 3>& bd, std::span<const st
     return best;
   };
 
-  // One block per overloaded part per round, the most overloaded first. A round that moves nothing
-  // ends the polish; the cap only bounds the time on pathological input.
-  constexpr int kMaxRounds = 1024;
+  // One block per overloaded part per round, the most overloaded first: each move is the best for
+  // the cut given the ones before. (Letting a part make all its moves of a round at once, in the
+  // round's first order, scattered bumps over the boundary: the settled layer's ghosts in
+  // decomposition_test at 1.19 × a plane's, against 1.05 this way.) A round that moves nothing
+  // ends the polish. The cap only bounds the time on pathological input: two parts of a fine grid
+  // (65 536 blocks, 3 % apart) need ~1000 rounds, 0.4 s.
+  constexpr int kMaxRounds = 1 << 14;
   std::vector<int> order(static_cast<std::size_t>(parts));
   for (int round = 0; round < kMaxRounds; ++round) {
     std::iota(order.begin(), order.end(), 0);

@@ -67,6 +67,21 @@ TEST(BalancePolish, AnOverloadedHalfHandsALayerAcrossAndTheCutStaysAPlane) {
   EXPECT_EQ(after, plane_split(d, 8)) << "the layer x = 8 goes over whole";
 }
 
+TEST(BalancePolish, AFinelyBlockedHalfHandsOverMoreBlocksThanAThousandRounds) {
+  // 64 × 32 × 20 blocks, the plane two layers off the middle: 1280 blocks must move, one a round
+  // (a cap of 1024 rounds stopped such a polish at 1.03). The cut ends a plane but for the last
+  // layer's unfinished row (the tolerance stops it a few blocks short).
+  const std::array<int, 3> d{64, 32, 20};
+  const std::vector<std::int64_t> work(64 * 32 * 20, 3);
+  const std::vector<double> halves{0.5, 0.5};
+  const std::vector<int> before = plane_split(d, 34);
+  ASSERT_NEAR(relative_loads(before, work, halves)[0], 1.0625, 1e-12);
+  const std::vector<int> after = polish_balance(d, work, halves, before);
+  const auto load = relative_loads(after, work, halves);
+  EXPECT_LE(*std::max_element(load.begin(), load.end()), 1.0 + kPolishTolerance);
+  EXPECT_LE(cut_faces(d, after), cut_faces(d, before) + 2 * 32 + 2);
+}
+
 TEST(BalancePolish, EveryPartEndsWithinABlockOfItsShare) {
   // Uneven work (blocks of 1 to 9 units) and uneven shares, from a map far off them: each part
   // ends within one block's work of its share (the granularity), whatever the start.
