@@ -230,23 +230,16 @@ void Halo::start_ghost_update(ParticleStore& p, Carry what) {
   update_send_segments_.resize(nr);
   update_recv_segments_.resize(nr);
   const std::size_t per = packed_bytes(p, what);
-  // Both sides cut a message into the same segments, one a field (packed_segment_bytes).
-  auto cut = [](auto* data, const std::vector<std::size_t>& sizes, auto& segments) {
-    segments.clear();
-    for (const std::size_t b : sizes) {
-      segments.emplace_back(data, b);
-      data += b;
-    }
-  };
+  // Both sides cut a message into the same segments, one a field.
   for (std::size_t r = 0; r < nr; ++r) {
     pack_fields(p, send_[r], what, update_send_[r]);
-    cut(static_cast<const std::byte*>(update_send_[r].data()), packed_segment_bytes(p, what, send_[r].size()),
-        update_send_segments_[r]);
+    packed_segments(p, what, send_[r].size(), static_cast<const std::byte*>(update_send_[r].data()),
+                    update_send_segments_[r]);
     if (r < in_place_.size() && in_place_[r] != 0) {
-      update_recv_segments_[r] = field_segments(p, what, recv_[r].front(), recv_[r].size());
+      field_segments(p, what, recv_[r].front(), recv_[r].size(), update_recv_segments_[r]);
     } else {
       update_recv_[r].resize(recv_[r].size() * per);
-      cut(update_recv_[r].data(), packed_segment_bytes(p, what, recv_[r].size()), update_recv_segments_[r]);
+      packed_segments(p, what, recv_[r].size(), update_recv_[r].data(), update_recv_segments_[r]);
     }
   }
   update_ = comm_.start_exchange(update_send_segments_, update_recv_segments_);

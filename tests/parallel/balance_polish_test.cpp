@@ -52,19 +52,32 @@ std::vector<int> plane_split(const std::array<int, 3>& d, int split) {
   return part;
 }
 
+// Uniform work on the blocks `d`, two halves split by the plane x = split, polished: the maps
+// before and after, and each half's load before and after, relative to its share.
+struct PolishedSplit {
+  std::vector<int> before, after;
+  std::vector<double> load_before, load;
+};
+PolishedSplit polish_plane_split(const std::array<int, 3>& d, int split, std::int64_t unit) {
+  const std::vector<std::int64_t> work(static_cast<std::size_t>(d[0] * d[1] * d[2]), unit);
+  const std::vector<double> halves{0.5, 0.5};
+  PolishedSplit out;
+  out.before = plane_split(d, split);
+  out.load_before = relative_loads(out.before, work, halves);
+  out.after = polish_balance(d, work, halves, out.before);
+  out.load = relative_loads(out.after, work, halves);
+  return out;
+}
+
 TEST(BalancePolish, AnOverloadedHalfHandsALayerAcrossAndTheCutStaysAPlane) {
   // Uniform work, the plane one layer off the middle: part 0 holds 9/16 of the work (1.125 × its
   // share). Balance needs one layer of blocks moved; moved as a layer, the cut is a plane again.
   const std::array<int, 3> d{16, 8, 6};
-  const std::vector<std::int64_t> work(16 * 8 * 6, 7);
-  const std::vector<double> halves{0.5, 0.5};
-  const std::vector<int> before = plane_split(d, 9);
-  ASSERT_NEAR(relative_loads(before, work, halves)[0], 1.125, 1e-12);
-  const std::vector<int> after = polish_balance(d, work, halves, before);
-  const auto load = relative_loads(after, work, halves);
-  EXPECT_LE(*std::max_element(load.begin(), load.end()), 1.0 + kPolishTolerance);
-  EXPECT_LE(cut_faces(d, after), cut_faces(d, before));
-  EXPECT_EQ(after, plane_split(d, 8)) << "the layer x = 8 goes over whole";
+  const PolishedSplit s = polish_plane_split(d, 9, 7);
+  ASSERT_NEAR(s.load_before[0], 1.125, 1e-12);
+  EXPECT_LE(*std::max_element(s.load.begin(), s.load.end()), 1.0 + kPolishTolerance);
+  EXPECT_LE(cut_faces(d, s.after), cut_faces(d, s.before));
+  EXPECT_EQ(s.after, plane_split(d, 8)) << "the layer x = 8 goes over whole";
 }
 
 TEST(BalancePolish, AFinelyBlockedHalfHandsOverMoreBlocksThanAThousandRounds) {
@@ -72,14 +85,10 @@ TEST(BalancePolish, AFinelyBlockedHalfHandsOverMoreBlocksThanAThousandRounds) {
   // (a cap of 1024 rounds stopped such a polish at 1.03). The cut ends a plane but for the last
   // layer's unfinished row (the tolerance stops it a few blocks short).
   const std::array<int, 3> d{64, 32, 20};
-  const std::vector<std::int64_t> work(64 * 32 * 20, 3);
-  const std::vector<double> halves{0.5, 0.5};
-  const std::vector<int> before = plane_split(d, 34);
-  ASSERT_NEAR(relative_loads(before, work, halves)[0], 1.0625, 1e-12);
-  const std::vector<int> after = polish_balance(d, work, halves, before);
-  const auto load = relative_loads(after, work, halves);
-  EXPECT_LE(*std::max_element(load.begin(), load.end()), 1.0 + kPolishTolerance);
-  EXPECT_LE(cut_faces(d, after), cut_faces(d, before) + 2 * 32 + 2);
+  const PolishedSplit s = polish_plane_split(d, 34, 3);
+  ASSERT_NEAR(s.load_before[0], 1.0625, 1e-12);
+  EXPECT_LE(*std::max_element(s.load.begin(), s.load.end()), 1.0 + kPolishTolerance);
+  EXPECT_LE(cut_faces(d, s.after), cut_faces(d, s.before) + 2 * 32 + 2);
 }
 
 TEST(BalancePolish, EveryPartEndsWithinABlockOfItsShare) {

@@ -113,25 +113,28 @@ inline void pack_fields(const ParticleStore& p, std::span<const std::uint32_t> w
   });
 }
 
-// The sizes of the segments of what pack_fields packs for `count` particles, one a carried field:
-// the message's layout, which a segmented exchange follows (Comm::start_exchange).
-inline std::vector<std::size_t> packed_segment_bytes(const ParticleStore& p, Carry c, std::size_t count) {
-  std::vector<std::size_t> out;
+// The segments of what pack_fields packed for `count` particles, one a carried field, as spans of
+// `packed`: the message's layout, which a segmented exchange follows (Comm::start_exchange).
+// `out` is cleared and keeps its storage, so that a step allocates nothing.
+template <class Byte>
+void packed_segments(const ParticleStore& p, Carry c, std::size_t count, Byte* packed, std::vector<std::span<Byte>>& out) {
+  out.clear();
   p.for_each_field([&](const FieldInfo& f, const auto& field) {
-    if (carried(f.ghost, c)) out.push_back(count * sizeof(typename std::decay_t<decltype(field)>::value_type));
+    if (!carried(f.ghost, c)) return;
+    const std::size_t bytes = count * sizeof(typename std::decay_t<decltype(field)>::value_type);
+    out.emplace_back(packed, bytes);
+    packed += bytes;
   });
-  return out;
 }
 
 // The same segments as the carried fields' own storage for the slots [first, first + count): a
 // message in that layout can be received straight into them, with nothing to unpack.
-inline std::vector<std::span<std::byte>> field_segments(ParticleStore& p, Carry c, std::size_t first, std::size_t count) {
-  std::vector<std::span<std::byte>> out;
+inline void field_segments(ParticleStore& p, Carry c, std::size_t first, std::size_t count,
+                           std::vector<std::span<std::byte>>& out) {
+  out.clear();
   p.for_each_field([&](const FieldInfo& f, auto& field) {
-    if (!carried(f.ghost, c)) return;
-    out.push_back(std::as_writable_bytes(std::span(field.data() + first, count)));
+    if (carried(f.ghost, c)) out.push_back(std::as_writable_bytes(std::span(field.data() + first, count)));
   });
-  return out;
 }
 
 // Writes what pack_fields packed into the slots `slots` (fields not carried are left as they are).
