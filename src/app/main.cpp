@@ -97,10 +97,10 @@ void print_done(const sable::RunSummary& s, const char* more) {
   print_phase_shares("stepping loop", s.loop_seconds, s.phases, s.phase_spread);
   if (s.phase_spread.ranks < 2) return;
   std::printf("ranks: %d, repartitions %lld (%lld by the ranks' speeds), work imbalance %.3f, ghosts %.3f a grain "
-              "(%.2f of them updated in place)\n",
+              "(%.2f of them updated in place, %.2f through shared memory)\n",
               s.phase_spread.ranks, static_cast<long long>(s.halo.repartitions),
               static_cast<long long>(s.halo.speed_repartitions), s.halo.imbalance, s.halo.ghost_fraction,
-              s.halo.in_place_fraction);
+              s.halo.in_place_fraction, s.halo.channel_fraction);
 }
 
 void print_warnings(const std::vector<std::string>& warnings) {

@@ -6,8 +6,10 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <thread>
 
 #include "sable/core/error.hpp"
+#include "sable/parallel/node_channels.hpp"
 
 namespace sable {
 
@@ -264,7 +266,8 @@ void for_each_piece(const std::vector<Span>& segments, Post&& post) {
 
 }  // namespace
 
-PendingExchange Comm::start_exchange(const std::vector<ConstSegments>& send, std::vector<Segments>& recv) const {
+PendingExchange Comm::start_exchange(const std::vector<ConstSegments>& send, std::vector<Segments>& recv,
+                                     NodeChannels* channels) const {
   const int n = size();
   if (static_cast<int>(send.size()) != n || static_cast<int>(recv.size()) != n)
     throw RunError("Comm::exchange: one buffer per rank expected");
@@ -289,41 +292,77 @@ PendingExchange Comm::start_exchange(const std::vector<ConstSegments>& send, std
     return {};
   }
   // Point to point: only ranks with something to say talk. One tag: the pieces arrive in order.
+  auto total = [](const auto& segments) {
+    std::size_t bytes = 0;
+    for (const auto& s : segments) bytes += s.size();
+    return bytes;
+  };
   std::vector<MPI_Request> receives, sends;
-  for (int r = 0; r < n; ++r)
-    for_each_piece(recv[static_cast<std::size_t>(r)], [&](std::byte* data, std::size_t len) {
+  std::vector<PendingExchange::FromChannel> shared;
+  for (int r = 0; r < n; ++r) {
+    const auto& into = recv[static_cast<std::size_t>(r)];
+    if (channels != nullptr && channels->carries_from(r, total(into))) {
+      shared.push_back({r, std::span<const std::span<std::byte>>(into)});
+      continue;
+    }
+    for_each_piece(into, [&](std::byte* data, std::size_t len) {
       receives.emplace_back();
       MPI_Irecv(data, static_cast<int>(len), MPI_BYTE, r, 7, comm_, &receives.back());
     });
-  for (int r = 0; r < n; ++r)
-    for_each_piece(send[static_cast<std::size_t>(r)], [&](const std::byte* data, std::size_t len) {
+  }
+  for (int r = 0; r < n; ++r) {
+    const auto& out = send[static_cast<std::size_t>(r)];
+    if (channels != nullptr && channels->carries_to(r, total(out))) {
+      channels->send(r, out);
+      continue;
+    }
+    for_each_piece(out, [&](const std::byte* data, std::size_t len) {
       sends.emplace_back();
       MPI_Isend(data, static_cast<int>(len), MPI_BYTE, r, 7, comm_, &sends.back());
     });
-  return PendingExchange(std::move(receives), std::move(sends));
+  }
+  return PendingExchange(std::move(receives), std::move(sends), channels, std::move(shared));
 }
 
 PendingExchange::PendingExchange(PendingExchange&& o) noexcept
-    : receives_(std::exchange(o.receives_, {})), sends_(std::exchange(o.sends_, {})) {}
+    : receives_(std::exchange(o.receives_, {})),
+      sends_(std::exchange(o.sends_, {})),
+      channels_(std::exchange(o.channels_, nullptr)),
+      shared_(std::exchange(o.shared_, {})) {}
 
 PendingExchange& PendingExchange::operator=(PendingExchange&& o) noexcept {
   if (this != &o) {
     wait();
     receives_ = std::exchange(o.receives_, {});
     sends_ = std::exchange(o.sends_, {});
+    channels_ = std::exchange(o.channels_, nullptr);
+    shared_ = std::exchange(o.shared_, {});
   }
   return *this;
 }
 
+bool PendingExchange::shared_arrived() {
+  std::erase_if(shared_, [this](const FromChannel& m) { return channels_->try_receive(m.from, m.into); });
+  return shared_.empty();
+}
+
 bool PendingExchange::arrived() {
-  if (receives_.empty()) return true;
+  const bool shared = shared_.empty() || shared_arrived();
+  if (receives_.empty()) return shared;
   int done = 0;
   MPI_Testall(static_cast<int>(receives_.size()), receives_.data(), &done, MPI_STATUSES_IGNORE);
   if (done != 0) receives_.clear();
-  return done != 0;
+  return shared && done != 0;
 }
 
 void PendingExchange::wait_arrived() {
+  // The channels' messages are polled (with the MPI ones progressing meanwhile), then MPI's are
+  // waited for. A rank that polls in vain yields its core after a while: more ranks than cores
+  // (the oversubscribed tests) would otherwise spin away the time slice of the rank they wait for.
+  for (std::size_t polls = 0; !shared_.empty(); ++polls) {
+    if (arrived()) return;
+    if (polls >= 256) std::this_thread::yield();
+  }
   if (receives_.empty()) return;
   MPI_Waitall(static_cast<int>(receives_.size()), receives_.data(), MPI_STATUSES_IGNORE);
   receives_.clear();

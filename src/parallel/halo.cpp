@@ -1,6 +1,7 @@
 #include "sable/parallel/halo.hpp"
 
 #include <algorithm>
+#include <array>
 #include <numeric>
 #include <stdexcept>
 #include <unordered_map>
@@ -33,8 +34,14 @@ void get_entries(ByteReader& in, HistoryArchive& a) {
 
 }  // namespace
 
-Halo::Halo(const Comm& comm, const CellGrid& grid, const SearchRange& range, double rebalance_threshold, int block_edge)
-    : comm_(comm), grid_(grid), range_(range), decomp_(grid, comm.size(), block_edge), threshold_(rebalance_threshold) {}
+Halo::Halo(const Comm& comm, const CellGrid& grid, const SearchRange& range, double rebalance_threshold, int block_edge,
+           bool node_channels)
+    : comm_(comm),
+      grid_(grid),
+      range_(range),
+      decomp_(grid, comm.size(), block_edge),
+      threshold_(rebalance_threshold),
+      use_channels_(node_channels) {}
 
 void Halo::drop_ghosts(ParticleStore& p) {
   if (update_started_) throw std::logic_error("Halo::drop_ghosts: a ghost update is in flight");
@@ -205,11 +212,37 @@ void Halo::build_ghosts(System& sys, const CellGrid& traversal) {
     in_place_[r] = run ? 1 : 0;
     if (run) in_place += static_cast<std::int64_t>(slots.size());
   }
-  const auto owned = comm_.sum(static_cast<std::int64_t>(n));
-  const auto ghost_count = comm_.sum(static_cast<std::int64_t>(p.ghosts()));
-  const auto in_place_count = comm_.sum(in_place);
-  stats_.ghost_fraction = owned > 0 ? static_cast<double>(ghost_count) / static_cast<double>(owned) : 0.0;
-  stats_.in_place_fraction = ghost_count > 0 ? static_cast<double>(in_place_count) / static_cast<double>(ghost_count) : 0.0;
+  const std::int64_t through_channels = fit_channels(p);
+  std::array<std::int64_t, 4> counts{static_cast<std::int64_t>(n), static_cast<std::int64_t>(p.ghosts()), in_place,
+                                     through_channels};
+  comm_.sum(std::span<std::int64_t>(counts));
+  const auto [owned, ghost_count, in_place_count, channel_count] = counts;
+  auto share = [](std::int64_t part, std::int64_t whole) {
+    return whole > 0 ? static_cast<double>(part) / static_cast<double>(whole) : 0.0;
+  };
+  stats_.ghost_fraction = share(ghost_count, owned);
+  stats_.in_place_fraction = share(in_place_count, ghost_count);
+  stats_.channel_fraction = share(channel_count, ghost_count);
+}
+
+std::int64_t Halo::fit_channels(const ParticleStore& p) {
+  if (!use_channels_) return 0;
+  // Sized for the larger update (with water), half as much again, so that the ghost layer's
+  // growth between rebuilds seldom sets up new channels (a collective call over the node).
+  const std::size_t per = packed_bytes(p, Carry::ghost_update);
+  const auto nr = static_cast<std::size_t>(comm_.size());
+  std::vector<std::size_t> need(nr);
+  for (std::size_t r = 0; r < nr; ++r) need[r] = send_[r].size() * per;
+  if (comm_.any(!channels_.fit(need))) {
+    update_.wait();  // nothing in flight through the channels about to go
+    for (auto& b : need) b += b / 2;
+    channels_ = NodeChannels(comm_, need);
+  }
+  std::int64_t ghosts = 0;  // here, updated through a channel
+  for (std::size_t r = 0; r < nr; ++r)
+    if (channels_.carries_from(static_cast<int>(r), recv_[r].size() * per))
+      ghosts += static_cast<std::int64_t>(recv_[r].size());
+  return ghosts;
 }
 
 void Halo::update_ghosts(ParticleStore& p) {
@@ -242,7 +275,7 @@ void Halo::start_ghost_update(ParticleStore& p, Carry what) {
       packed_segments(p, what, recv_[r].size(), update_recv_[r].data(), update_recv_segments_[r]);
     }
   }
-  update_ = comm_.start_exchange(update_send_segments_, update_recv_segments_);
+  update_ = comm_.start_exchange(update_send_segments_, update_recv_segments_, use_channels_ ? &channels_ : nullptr);
   update_started_ = true;
 }
 

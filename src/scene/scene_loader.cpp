@@ -482,7 +482,7 @@ Scene read_scene(const std::string& text, const std::string& file, const std::ve
   }
 
   if (auto par = root.find("parallel")) {
-    par->allow_keys({"rebalance_threshold", "block_edge", "speed_balance_every", "speed_balance_threshold"});
+    par->allow_keys({"rebalance_threshold", "block_edge", "speed_balance_every", "speed_balance_threshold", "node_channels"});
     // Repartitioning costs a migration of many grains: not for small gains (docs/scene-reference.md).
     scene.parallel.rebalance_threshold =
         par->number("rebalance_threshold", scene.parallel.rebalance_threshold, Range{1.0, std::numeric_limits<double>::infinity(), false, false});
@@ -491,6 +491,8 @@ Scene read_scene(const std::string& text, const std::string& file, const std::ve
     auto& sb = scene.parallel.speed_balance;
     sb.every = par->integer("speed_balance_every", sb.every, 0, 1'000'000'000);
     sb.threshold = par->number("speed_balance_threshold", sb.threshold, Range{1.0, std::numeric_limits<double>::infinity(), false, false});
+    // The ghost update through shared memory between ranks of a node (parallel/node_channels.hpp).
+    scene.parallel.node_channels = par->boolean("node_channels", scene.parallel.node_channels);
   }
   if (auto g = root.find("guard")) {
     g->allow_keys({"max_travel", "overlap_warning"});

@@ -45,7 +45,7 @@ System keep_share(System sys, Distribution d) {
 Simulation::Simulation(System sys, double skin, Distribution d, ParallelSettings par)
     : sys_(keep_share(std::move(sys), d)),
       nb_(sys_, skin),
-      halo_(sys_.comm, nb_.grid(), nb_.range(), par.rebalance_threshold, par.block_edge),
+      halo_(sys_.comm, nb_.grid(), nb_.range(), par.rebalance_threshold, par.block_edge, par.node_channels),
       ghost_update_(holds_water(sys_) ? Carry::ghost_update : Carry::ghost_update_dry),
       speed_balance_(par.speed_balance),
       initial_history_{HistoryArchive(nb_.pairs().width), HistoryArchive(nb_.walls().width)} {}

@@ -74,29 +74,36 @@ TEST(Halo, EveryGrainHasOneOwnerAndGhostsAreBitwiseCopies) {
 
 TEST(Halo, GhostsInARunOfSlotsAreUpdatedInPlaceWithTheOwnersBits) {
   // Along a row each rank's ghosts from one side are a run of cells, sent in their cell order: the
-  // every-step update lands straight in their slots, and the ghosts still carry their owners' bits.
+  // every-step update lands straight in their slots, and the ghosts still carry their owners' bits,
+  // whether the update goes through the node's shared memory (all these ranks share one node) or
+  // by MPI messages.
   const Comm world = Comm::world();
-  Simulation sim(row(world, 60), 1e-4);
-  sim.setup();
-  if (world.size() > 1) {
-    EXPECT_EQ(sim.halo().stats().in_place_fraction, 1.0);
+  for (const bool channels : {true, false}) {
+    ParallelSettings par;
+    par.node_channels = channels;
+    Simulation sim(row(world, 60), 1e-4, Distribution::replicated, par);
+    sim.setup();
+    if (world.size() > 1) {
+      EXPECT_EQ(sim.halo().stats().in_place_fraction, 1.0);
+      EXPECT_EQ(sim.halo().stats().channel_fraction, channels ? 1.0 : 0.0);
+    }
+    for (int step = 0; step < 30; ++step) sim.step();
+    sim.sync_ghosts();
+    const auto& p = sim.system().particles;
+    std::vector<double> owned(3 * 60, 0.0);
+    for (std::size_t i = 0; i < p.owned(); ++i) {
+      const auto k = 3 * static_cast<std::size_t>(p.id[i]);
+      owned[k] = p.position[i].x, owned[k + 1] = p.velocity[i].y, owned[k + 2] = p.angular_velocity[i].z;
+    }
+    MPI_Allreduce(MPI_IN_PLACE, owned.data(), 3 * 60, MPI_DOUBLE, MPI_SUM, world.raw());
+    std::int64_t mismatched = 0;
+    for (std::size_t g = p.owned(); g < p.size(); ++g) {
+      const auto k = 3 * static_cast<std::size_t>(p.id[g]);
+      const double mine[3] = {p.position[g].x, p.velocity[g].y, p.angular_velocity[g].z};
+      if (std::memcmp(mine, &owned[k], sizeof(mine)) != 0) ++mismatched;
+    }
+    EXPECT_EQ(world.sum(mismatched), 0) << (channels ? "through node channels" : "by MPI messages");
   }
-  for (int step = 0; step < 30; ++step) sim.step();
-  sim.sync_ghosts();
-  const auto& p = sim.system().particles;
-  std::vector<double> owned(3 * 60, 0.0);
-  for (std::size_t i = 0; i < p.owned(); ++i) {
-    const auto k = 3 * static_cast<std::size_t>(p.id[i]);
-    owned[k] = p.position[i].x, owned[k + 1] = p.velocity[i].y, owned[k + 2] = p.angular_velocity[i].z;
-  }
-  MPI_Allreduce(MPI_IN_PLACE, owned.data(), 3 * 60, MPI_DOUBLE, MPI_SUM, world.raw());
-  std::int64_t mismatched = 0;
-  for (std::size_t g = p.owned(); g < p.size(); ++g) {
-    const auto k = 3 * static_cast<std::size_t>(p.id[g]);
-    const double mine[3] = {p.position[g].x, p.velocity[g].y, p.angular_velocity[g].z};
-    if (std::memcmp(mine, &owned[k], sizeof(mine)) != 0) ++mismatched;
-  }
-  EXPECT_EQ(world.sum(mismatched), 0);
 }
 
 TEST(Halo, AGrainMovingToAnotherRankTakesItsSpringAndWaterWithIt) {

@@ -17,16 +17,24 @@
 
 namespace sable {
 
+class NodeChannels;
+
 // A point-to-point exchange in flight (Comm::start_exchange). Its messages read and fill the
 // caller's buffers, which must outlive it; it waits for them when it ends, so that MPI never
 // writes into a freed buffer. MPI moves a message only inside its calls (Open MPI's shared-memory
 // transport sends one above 4 kB by rendezvous, a handshake each side must answer): arrived()
-// lets it progress while the caller computes.
+// lets it progress while the caller computes. Messages through node channels (from: the rank they
+// come from; into: the receiver's segments) are copied out by the first arrived() that finds them.
 class PendingExchange {
  public:
+  struct FromChannel {
+    int from = 0;
+    std::span<const std::span<std::byte>> into;
+  };
   PendingExchange() = default;
-  PendingExchange(std::vector<MPI_Request> receives, std::vector<MPI_Request> sends)
-      : receives_(std::move(receives)), sends_(std::move(sends)) {}
+  PendingExchange(std::vector<MPI_Request> receives, std::vector<MPI_Request> sends,
+                  NodeChannels* channels = nullptr, std::vector<FromChannel> shared = {})
+      : receives_(std::move(receives)), sends_(std::move(sends)), channels_(channels), shared_(std::move(shared)) {}
   PendingExchange(PendingExchange&& o) noexcept;
   PendingExchange& operator=(PendingExchange&& o) noexcept;
   PendingExchange(const PendingExchange&) = delete;
@@ -40,7 +48,11 @@ class PendingExchange {
   void wait();
 
  private:
+  bool shared_arrived();
+
   std::vector<MPI_Request> receives_, sends_;
+  NodeChannels* channels_ = nullptr;
+  std::vector<FromChannel> shared_;
 };
 
 class Comm {
@@ -107,9 +119,13 @@ class Comm {
   // straight where it belongs (the ghost update: one field after another, into the ghosts' slots).
   // The pieces follow the segments (a piece never spans two); sender and receiver must give the
   // same segment sizes. A message above kEagerPiecesUpTo goes as one message a segment.
+  // With `channels`, a message that one of them carries (NodeChannels::carries_to/from: the
+  // sender's and the receiver's view agree) goes through shared memory instead, whole; the
+  // channels must outlive the exchange.
   using Segments = std::vector<std::span<std::byte>>;
   using ConstSegments = std::vector<std::span<const std::byte>>;
-  [[nodiscard]] PendingExchange start_exchange(const std::vector<ConstSegments>& send, std::vector<Segments>& recv) const;
+  [[nodiscard]] PendingExchange start_exchange(const std::vector<ConstSegments>& send, std::vector<Segments>& recv,
+                                               NodeChannels* channels = nullptr) const;
   void broadcast(std::vector<int>& values, int root) const;
   void broadcast(std::string& text, int root) const;
   void barrier() const;

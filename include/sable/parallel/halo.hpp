@@ -18,6 +18,7 @@
 #include "sable/neighbor/search_range.hpp"
 #include "sable/parallel/comm.hpp"
 #include "sable/parallel/decomposition.hpp"
+#include "sable/parallel/node_channels.hpp"
 #include "sable/parallel/particle_packing.hpp"
 #include "sable/sim/system.hpp"
 
@@ -32,6 +33,8 @@ struct HaloStats {
   // Ghosts whose every-step update lands straight in their slots, over all ranks' ghosts: those
   // of a rank that sends a run of consecutive slots in their order (all of them with two ranks).
   double in_place_fraction = 0.0;
+  // Of the ghosts, those whose update comes through a node channel (shared memory), over all ranks.
+  double channel_fraction = 0.0;
 };
 
 class Halo {
@@ -40,7 +43,10 @@ class Halo {
   // rebalance_threshold: repartition at a rebuild when the imbalance exceeds it.
   // range: how far from its cell a grain can have partners (the ghost layer's depth per grain).
   // block_edge: cells per edge of the partition's blocks (0: partition_block_edge chooses).
-  Halo(const Comm& comm, const CellGrid& grid, const SearchRange& range, double rebalance_threshold, int block_edge = 0);
+  // node_channels: the every-step update between ranks of one node goes through shared memory
+  // (parallel/node_channels.hpp) rather than MPI messages; the same bytes either way.
+  Halo(const Comm& comm, const CellGrid& grid, const SearchRange& range, double rebalance_threshold, int block_edge = 0,
+       bool node_channels = true);
 
   bool active() const { return comm_.size() > 1; }
   // Forgets the ghosts (before migration).
@@ -77,6 +83,8 @@ class Halo {
 
  private:
   std::vector<std::int64_t> block_work(const System& sys) const;
+  // After a ghost build: channels that hold every update message to a rank of this node.
+  std::int64_t fit_channels(const ParticleStore& p);
 
   Comm comm_ = Comm::self();
   CellGrid grid_;
@@ -99,6 +107,9 @@ class Halo {
   // The update in flight: its receives until finish_ghost_update, its sends until the next update
   // packs into their buffers again (a rank need not wait for its neighbours to have read them).
   PendingExchange update_;
+  // The update's channels to the ranks of this node, grown at a ghost build when a message outgrows them.
+  bool use_channels_ = true;
+  NodeChannels channels_;
   Carry update_carry_ = Carry::ghost_update;
   bool update_started_ = false;
 };

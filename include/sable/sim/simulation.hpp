@@ -32,6 +32,8 @@ struct ParallelSettings {
   double rebalance_threshold = 1.2;  // repartition at a rebuild when max/mean rank work exceeds it
   int block_edge = 0;                // cells per edge of the partition's blocks; 0: partition_block_edge chooses
   SpeedBalanceSettings speed_balance;  // repartitioning by the ranks' measured speeds
+  // The every-step ghost update between ranks of one node through shared memory (Halo).
+  bool node_channels = true;
 };
 
 class Simulation {
