@@ -106,17 +106,12 @@ void verdict_and_sums(void* in, void* inout, int* len, MPI_Datatype* type) {
   int bytes = 0;
   MPI_Type_size(*type, &bytes);
   const auto words = static_cast<std::size_t>(bytes) / sizeof(std::uint64_t);
-  const std::size_t sums = (words - kVerdictWords) / ExactSum::kWords;
+  const std::size_t sums = (words - kVerdictWords) / (3 * ExactSum::kWords);
   const auto* a = static_cast<const std::uint64_t*>(in);
   auto* b = static_cast<std::uint64_t*>(inout);
-  for (int r = 0; r < *len; ++r, a += words, b += words) {
-    for (std::size_t k = 0; k < kVerdictWords; ++k)
-      b[k] = static_cast<std::uint64_t>(std::max(static_cast<std::int64_t>(a[k]), static_cast<std::int64_t>(b[k])));
-    add_exact_words(a + kVerdictWords, b + kVerdictWords, sums);
-  }
+  for (int r = 0; r < *len; ++r, a += words, b += words) VerdictRecord::merge(a, b, sums);
 }
 
-// An MPI type of `words` 64-bit words and an operation on it, freed when the reduction is done.
 class WordsOp {
  public:
   WordsOp(int words, MPI_User_function* f) {
@@ -155,34 +150,36 @@ void unflatten(std::span<const ExactSum> flat, std::span<ExactSum3> values) {
 
 }  // namespace
 
-Comm::BitsAndMax Comm::any_bits_and_max(unsigned bits, double value, std::span<ExactSum3> sums) const {
-  if (bits >> kVerdictBits != 0) throw std::logic_error("Comm::any_bits_and_max: flags beyond kVerdictBits");
+std::size_t VerdictRecord::words(std::size_t sums) { return kVerdictWords + sums * 3 * ExactSum::kWords; }
+
+void VerdictRecord::write(unsigned bits, double value, std::span<const ExactSum3> sums, std::uint64_t* words) {
+  if (bits >> Comm::kVerdictBits != 0) throw std::logic_error("Comm::any_bits_and_max: flags beyond kVerdictBits");
   const double v = std::isnan(value) ? std::abs(value) : (value > 0.0 ? value : 0.0);  // no −0 or −NaN
-  if (size() == 1) return {bits, v};
   // One word per flag, whose maximum is the or, and the value's bits: for doubles ≥ 0 (and a
   // NaN of positive sign, which then wins) the integers order as the values do.
   // Then each sum's x, y, z words, as sum() lays them out.
-  constexpr std::size_t kSum3Words = 3 * ExactSum::kWords;
-  std::vector<std::uint64_t> words(kVerdictWords + sums.size() * kSum3Words);
-  for (int b = 0; b < kVerdictBits; ++b) words[static_cast<std::size_t>(b)] = (bits >> b) & 1u;
-  words[kVerdictBits] = std::bit_cast<std::uint64_t>(v);
+  for (int b = 0; b < Comm::kVerdictBits; ++b) words[b] = (bits >> b) & 1u;
+  words[Comm::kVerdictBits] = std::bit_cast<std::uint64_t>(v);
   for (std::size_t k = 0; k < sums.size(); ++k) {
-    std::uint64_t* w = words.data() + kVerdictWords + k * kSum3Words;
+    std::uint64_t* w = words + kVerdictWords + k * 3 * ExactSum::kWords;
     sums[k].x.to_words(w);
     sums[k].y.to_words(w + ExactSum::kWords);
     sums[k].z.to_words(w + 2 * ExactSum::kWords);
   }
-  if (sums.empty()) {
-    MPI_Allreduce(MPI_IN_PLACE, words.data(), static_cast<int>(kVerdictWords), MPI_INT64_T, MPI_MAX, comm_);
-  } else {
-    const WordsOp reduce(static_cast<int>(words.size()), &verdict_and_sums);
-    MPI_Allreduce(MPI_IN_PLACE, words.data(), 1, reduce.type(), reduce.op(), comm_);
-  }
-  BitsAndMax out;
-  for (int b = 0; b < kVerdictBits; ++b) out.bits |= words[static_cast<std::size_t>(b)] != 0 ? 1u << b : 0u;
-  out.max = std::bit_cast<double>(words[kVerdictBits]);
+}
+
+void VerdictRecord::merge(const std::uint64_t* in, std::uint64_t* inout, std::size_t sums) {
+  for (std::size_t k = 0; k < kVerdictWords; ++k)
+    inout[k] = static_cast<std::uint64_t>(std::max(static_cast<std::int64_t>(in[k]), static_cast<std::int64_t>(inout[k])));
+  add_exact_words(in + kVerdictWords, inout + kVerdictWords, 3 * sums);
+}
+
+Comm::BitsAndMax VerdictRecord::read(const std::uint64_t* words, std::span<ExactSum3> sums) {
+  Comm::BitsAndMax out;
+  for (int b = 0; b < Comm::kVerdictBits; ++b) out.bits |= words[b] != 0 ? 1u << b : 0u;
+  out.max = std::bit_cast<double>(words[Comm::kVerdictBits]);
   for (std::size_t k = 0; k < sums.size(); ++k) {
-    const std::uint64_t* w = words.data() + kVerdictWords + k * kSum3Words;
+    const std::uint64_t* w = words + kVerdictWords + k * 3 * ExactSum::kWords;
     ExactSum3 total;
     total.x.add_words(w);
     total.y.add_words(w + ExactSum::kWords);
@@ -190,6 +187,19 @@ Comm::BitsAndMax Comm::any_bits_and_max(unsigned bits, double value, std::span<E
     sums[k] = total;
   }
   return out;
+}
+
+Comm::BitsAndMax Comm::any_bits_and_max(unsigned bits, double value, std::span<ExactSum3> sums) const {
+  std::vector<std::uint64_t> words(VerdictRecord::words(sums.size()));
+  VerdictRecord::write(bits, value, sums, words.data());
+  if (size() == 1) return VerdictRecord::read(words.data(), {});
+  if (sums.empty()) {
+    MPI_Allreduce(MPI_IN_PLACE, words.data(), static_cast<int>(kVerdictWords), MPI_INT64_T, MPI_MAX, comm_);
+  } else {
+    const WordsOp reduce(static_cast<int>(words.size()), &verdict_and_sums);
+    MPI_Allreduce(MPI_IN_PLACE, words.data(), 1, reduce.type(), reduce.op(), comm_);
+  }
+  return VerdictRecord::read(words.data(), sums);
 }
 
 void Comm::sum(std::span<ExactSum> values) const {

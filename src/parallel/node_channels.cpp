@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cstring>
-#include <exception>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -26,24 +25,9 @@ constexpr int kPublished = 0, kRead = 1;
 
 }  // namespace
 
-NodeChannels::NodeChannels(const Comm& comm, std::span<const std::size_t> capacity) {
+NodeChannels::NodeChannels(const Comm& comm, std::span<const std::size_t> capacity) : group_(comm) {
   const int n = comm.size(), me = comm.rank();
-  if (static_cast<int>(capacity.size()) != n)
-    throw std::logic_error("NodeChannels: one capacity per rank expected");
-  MPI_Comm_split_type(comm.raw(), MPI_COMM_TYPE_SHARED, me, MPI_INFO_NULL, &node_);
-  // Each rank of comm on this node, by its rank here.
-  MPI_Group all = MPI_GROUP_NULL, here = MPI_GROUP_NULL;
-  MPI_Comm_group(comm.raw(), &all);
-  MPI_Comm_group(node_, &here);
-  std::vector<int> ranks(static_cast<std::size_t>(n));
-  for (int r = 0; r < n; ++r) ranks[static_cast<std::size_t>(r)] = r;
-  node_rank_.assign(static_cast<std::size_t>(n), MPI_UNDEFINED);
-  MPI_Group_translate_ranks(all, n, ranks.data(), here, node_rank_.data());
-  MPI_Group_free(&all);
-  MPI_Group_free(&here);
-  for (int& r : node_rank_)
-    if (r == MPI_UNDEFINED) r = -1;
-
+  if (static_cast<int>(capacity.size()) != n) throw std::logic_error("NodeChannels: one capacity per rank expected");
   // This rank's segment: a channel per rank on the node it sends to, in rank order.
   out_.assign(static_cast<std::size_t>(n), {});
   in_.assign(static_cast<std::size_t>(n), {});
@@ -51,26 +35,19 @@ NodeChannels::NodeChannels(const Comm& comm, std::span<const std::size_t> capaci
   std::size_t size = 0;
   for (int r = 0; r < n; ++r) {
     const auto q = static_cast<std::size_t>(r);
-    if (r == me || node_rank_[q] < 0 || capacity[q] == 0) continue;
+    if (r == me || !group_.holds(r) || capacity[q] == 0) continue;
     out_[q].capacity = capacity[q];
     out_[q].stride = round_up(capacity[q]);
     offered[2 * q] = size;
     offered[2 * q + 1] = capacity[q];
     size += kHeader + 2 * out_[q].stride;
   }
-  MPI_Info info = MPI_INFO_NULL;
-  MPI_Info_create(&info);
-  MPI_Info_set(info, "alloc_shared_noncontig", "true");  // each segment on its owner's memory
-  std::byte* base = nullptr;
-  MPI_Win_allocate_shared(static_cast<MPI_Aint>(size), 1, info, node_, &base, &window_);
-  MPI_Info_free(&info);
-  MPI_Win_lock_all(MPI_MODE_NOCHECK, window_);
-  for (int r = 0; r < n; ++r) {
-    const auto q = static_cast<std::size_t>(r);
-    if (out_[q].capacity == 0) continue;
-    out_[q].header = base + offered[2 * q];
-    out_[q].slots = out_[q].header + kHeader;
-    std::memset(out_[q].header, 0, kHeader);
+  window_ = SharedWindow(group_, size);
+  for (auto& c : out_) {
+    if (c.capacity == 0) continue;
+    c.header = window_.mine() + offered[2 * static_cast<std::size_t>(&c - out_.data())];
+    c.slots = c.header + kHeader;
+    std::memset(c.header, 0, kHeader);
   }
   // Where each sender keeps this rank's channel.
   std::vector<std::uint64_t> told(2 * static_cast<std::size_t>(n), 0);
@@ -78,53 +55,22 @@ NodeChannels::NodeChannels(const Comm& comm, std::span<const std::size_t> capaci
   for (int r = 0; r < n; ++r) {
     const auto q = static_cast<std::size_t>(r);
     if (told[2 * q + 1] == 0) continue;
-    MPI_Aint bytes = 0;
-    int unit = 0;
-    std::byte* theirs = nullptr;
-    MPI_Win_shared_query(window_, node_rank_[q], &bytes, &unit, &theirs);
     in_[q].capacity = static_cast<std::size_t>(told[2 * q + 1]);
     in_[q].stride = round_up(in_[q].capacity);
-    in_[q].header = theirs + told[2 * q];
+    in_[q].header = window_.of(group_.rank_of(r)) + told[2 * q];
     in_[q].slots = in_[q].header + kHeader;
   }
-  // The zeroed counters are seen by every rank before anyone sends.
-  MPI_Win_sync(window_);
-  MPI_Barrier(node_);
-  MPI_Win_sync(window_);
+  window_.settle(group_);  // the zeroed counters are seen by every rank before anyone sends
 }
-
-NodeChannels::NodeChannels(NodeChannels&& o) noexcept
-    : node_(std::exchange(o.node_, MPI_COMM_NULL)),
-      window_(std::exchange(o.window_, MPI_WIN_NULL)),
-      node_rank_(std::move(o.node_rank_)),
-      out_(std::move(o.out_)),
-      in_(std::move(o.in_)) {}
 
 NodeChannels& NodeChannels::operator=(NodeChannels&& o) noexcept {
   if (this != &o) {
-    release();
-    node_ = std::exchange(o.node_, MPI_COMM_NULL);
-    window_ = std::exchange(o.window_, MPI_WIN_NULL);
-    node_rank_ = std::move(o.node_rank_);
+    window_ = std::move(o.window_);
+    group_ = std::move(o.group_);
     out_ = std::move(o.out_);
     in_ = std::move(o.in_);
   }
   return *this;
-}
-
-NodeChannels::~NodeChannels() { release(); }
-
-void NodeChannels::release() noexcept {
-  if (window_ == MPI_WIN_NULL) return;
-  if (std::uncaught_exceptions() == 0) {
-    MPI_Win_unlock_all(window_);
-    MPI_Win_free(&window_);
-    MPI_Comm_free(&node_);
-  }
-  window_ = MPI_WIN_NULL;
-  node_ = MPI_COMM_NULL;
-  out_.clear();
-  in_.clear();
 }
 
 bool NodeChannels::carries_to(int r, std::size_t bytes) const {
@@ -145,8 +91,8 @@ std::size_t NodeChannels::capacity_to(int r) const {
 bool NodeChannels::fit(std::span<const std::size_t> bytes) const {
   for (std::size_t q = 0; q < bytes.size(); ++q) {
     if (bytes[q] == 0) continue;
-    if (q >= node_rank_.size()) return false;  // not set up for these ranks
-    if (node_rank_[q] >= 0 && bytes[q] > out_[q].capacity) return false;
+    if (!group_.set_up() || q >= out_.size()) return false;  // not set up for these ranks
+    if (group_.holds(static_cast<int>(q)) && bytes[q] > out_[q].capacity) return false;
   }
   return true;
 }

@@ -46,6 +46,8 @@ Simulation::Simulation(System sys, double skin, Distribution d, ParallelSettings
     : sys_(keep_share(std::move(sys), d)),
       nb_(sys_, skin),
       halo_(sys_.comm, nb_.grid(), nb_.range(), par.rebalance_threshold, par.block_edge, par.node_channels),
+      // The walls' forces and torques, held for the verdict (DeferredWallSum).
+      verdict_(sys_.comm, 2 * sys_.walls.size(), par.node_channels),
       ghost_update_(holds_water(sys_) ? Carry::ghost_update : Carry::ghost_update_dry),
       speed_balance_(par.speed_balance),
       initial_history_{HistoryArchive(nb_.pairs().width), HistoryArchive(nb_.walls().width)} {}
@@ -256,7 +258,7 @@ void Simulation::step_once(double pending, bool defer_walls) {
     if (!overlap_warned_ && sys_.deepest_overlap.ratio > sys_.guard.overlap_warning) flags |= kDeepOverlap;
     const bool walls_held = wall_sum_.pending();
     const auto start = std::chrono::steady_clock::now();
-    const Comm::BitsAndMax verdict = sys_.comm.any_bits_and_max(flags, drift.speed2, wall_sum_.sums());
+    const Comm::BitsAndMax verdict = verdict_.any_bits_and_max(flags, drift.speed2, wall_sum_.sums());
     verdict_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     flags = verdict.bits;
     speed2 = verdict.max;

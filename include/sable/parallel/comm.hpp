@@ -135,6 +135,19 @@ class Comm {
   MPI_Comm comm_;
 };
 
+// The verdict's record (Comm::any_bits_and_max) as words, for a transport of its own
+// (parallel/node_verdict.hpp): each rank writes its own, merges the others' into it (flags and the
+// value by their maximum, sums exactly: associative and commutative, so any order gives the same
+// bits) and reads the result.
+struct VerdictRecord {
+  static std::size_t words(std::size_t sums);
+  // Throws std::logic_error for flags beyond Comm::kVerdictBits.
+  static void write(unsigned bits, double value, std::span<const ExactSum3> sums, std::uint64_t* words);
+  static void merge(const std::uint64_t* in, std::uint64_t* inout, std::size_t sums);
+  // The flags and the value; `sums` get the summed ones.
+  static Comm::BitsAndMax read(const std::uint64_t* words, std::span<ExactSum3> sums);
+};
+
 // MPI_Init/MPI_Finalize for a program's lifetime (threads: funneled, OpenMP regions do not call MPI).
 class MpiSession {
  public:

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "sable/parallel/comm.hpp"
+#include "sable/parallel/shared_window.hpp"
 
 namespace sable {
 
@@ -39,15 +40,10 @@ class NodeChannels {
   // Collective over `comm` (every rank calls it, with its own capacities). capacity[r]: the most
   // bytes this rank sends rank r in one message through the channel; 0: no channel. Ranks on
   // other nodes get no channel whatever is asked.
+  // Freeing them is collective too (parallel/shared_window.hpp).
   NodeChannels(const Comm& comm, std::span<const std::size_t> capacity);
-  NodeChannels(NodeChannels&& o) noexcept;
-  NodeChannels& operator=(NodeChannels&& o) noexcept;
-  NodeChannels(const NodeChannels&) = delete;
-  NodeChannels& operator=(const NodeChannels&) = delete;
-  // Collective (MPI_Win_free), as every rank's run ends alike; while an exception unwinds (one
-  // rank's failure, which ends the job with MPI_Abort) the window is left to the process's end,
-  // rather than wait for ranks that will not come.
-  ~NodeChannels();
+  NodeChannels(NodeChannels&&) noexcept = default;
+  NodeChannels& operator=(NodeChannels&& o) noexcept;  // frees the old window before its group
 
   // Whether a message of `bytes` (> 0) to, or from, rank r goes through a channel: it does when it
   // fits the channel's capacity, which sender and receiver both know, so they answer alike.
@@ -75,11 +71,9 @@ class NodeChannels {
     std::size_t stride = 0;
     std::uint64_t count = 0;      // messages sent (out) or received (in) so far
   };
-  void release() noexcept;
-
-  MPI_Comm node_ = MPI_COMM_NULL;
-  MPI_Win window_ = MPI_WIN_NULL;
-  std::vector<int> node_rank_;  // per rank of comm: its rank on this node, or -1
+  // Declared in this order: the window goes before the group it was allocated over.
+  NodeGroup group_;
+  SharedWindow window_;
   std::vector<Channel> out_, in_;  // per rank of comm
 };
 

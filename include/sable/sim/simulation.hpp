@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "sable/parallel/halo.hpp"
+#include "sable/parallel/node_verdict.hpp"
 #include "sable/sim/deferred_wall_sum.hpp"
 #include "sable/sim/neighbor_search.hpp"
 #include "sable/sim/phase_timer.hpp"
@@ -108,6 +109,7 @@ class Simulation {
   System sys_;
   NeighborSearch nb_;
   Halo halo_;
+  NodeVerdict verdict_;  // the step's verdict over the ranks (through the node's memory if they share one)
   Carry ghost_update_;  // what the step's ghost update carries: a dry scene's leaves out the water
   SpeedBalanceSettings speed_balance_;
   PhaseTimer timer_;
