@@ -3,7 +3,9 @@
 // run shares one node: each rank writes its record into its own segment and publishes the round's
 // number; each reads the others' records as they come and merges them into its own (max and exact
 // sums: the same bits in any order). Ranks on several nodes, or more than kMostRanks, use MPI's
-// reduction (each rank reads every other's record, which grows with the ranks).
+// reduction: each rank reads every other's record, which grows with the ranks, where MPI's tree
+// grows with their logarithm. Measured on 2 ranks only (this host's 2 cores); 16 is where 15
+// records of 13 cache lines a rank may still beat a tree's 4 rounds, not a measured bound.
 //
 // Why: the verdict is the step's one meeting of the ranks. On the 2-core weak case MPI's reduction
 // of its 99 words took 3.7–6 µs a step past the moment both ranks were in (1.3 µs in a loop of its
