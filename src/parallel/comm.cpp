@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
-#include <thread>
 
 #include "sable/core/error.hpp"
 #include "sable/parallel/node_channels.hpp"
@@ -148,13 +147,19 @@ void unflatten(std::span<const ExactSum> flat, std::span<ExactSum3> values) {
   for (std::size_t k = 0; k < values.size(); ++k) values[k] = {flat[3 * k], flat[3 * k + 1], flat[3 * k + 2]};
 }
 
+// The verdict's flags, checked, and its value as the reduction orders it: no −0 or −NaN.
+void check_verdict_bits(unsigned bits) {
+  if (bits >> Comm::kVerdictBits != 0) throw std::logic_error("Comm::any_bits_and_max: flags beyond kVerdictBits");
+}
+double verdict_value(double value) { return std::isnan(value) ? std::abs(value) : (value > 0.0 ? value : 0.0); }
+
 }  // namespace
 
 std::size_t VerdictRecord::words(std::size_t sums) { return kVerdictWords + sums * 3 * ExactSum::kWords; }
 
 void VerdictRecord::write(unsigned bits, double value, std::span<const ExactSum3> sums, std::uint64_t* words) {
-  if (bits >> Comm::kVerdictBits != 0) throw std::logic_error("Comm::any_bits_and_max: flags beyond kVerdictBits");
-  const double v = std::isnan(value) ? std::abs(value) : (value > 0.0 ? value : 0.0);  // no −0 or −NaN
+  check_verdict_bits(bits);
+  const double v = verdict_value(value);
   // One word per flag, whose maximum is the or, and the value's bits: for doubles ≥ 0 (and a
   // NaN of positive sign, which then wins) the integers order as the values do.
   // Then each sum's x, y, z words, as sum() lays them out.
@@ -190,9 +195,12 @@ Comm::BitsAndMax VerdictRecord::read(const std::uint64_t* words, std::span<Exact
 }
 
 Comm::BitsAndMax Comm::any_bits_and_max(unsigned bits, double value, std::span<ExactSum3> sums) const {
+  if (size() == 1) {  // every step of a one-rank run: no record to build
+    check_verdict_bits(bits);
+    return {bits, verdict_value(value)};
+  }
   std::vector<std::uint64_t> words(VerdictRecord::words(sums.size()));
   VerdictRecord::write(bits, value, sums, words.data());
-  if (size() == 1) return VerdictRecord::read(words.data(), {});
   if (sums.empty()) {
     MPI_Allreduce(MPI_IN_PLACE, words.data(), static_cast<int>(kVerdictWords), MPI_INT64_T, MPI_MAX, comm_);
   } else {
@@ -367,12 +375,8 @@ bool PendingExchange::arrived() {
 
 void PendingExchange::wait_arrived() {
   // The channels' messages are polled (with the MPI ones progressing meanwhile), then MPI's are
-  // waited for. A rank that polls in vain yields its core after a while: more ranks than cores
-  // (the oversubscribed tests) would otherwise spin away the time slice of the rank they wait for.
-  for (std::size_t polls = 0; !shared_.empty(); ++polls) {
-    if (arrived()) return;
-    if (polls >= 256) std::this_thread::yield();
-  }
+  // waited for.
+  poll_until([this] { return shared_.empty() || arrived(); });
   if (receives_.empty()) return;
   MPI_Waitall(static_cast<int>(receives_.size()), receives_.data(), MPI_STATUSES_IGNORE);
   receives_.clear();

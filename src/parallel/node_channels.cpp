@@ -1,24 +1,17 @@
 #include "sable/parallel/node_channels.hpp"
 
-#include <algorithm>
-#include <atomic>
 #include <cstring>
 #include <stdexcept>
-#include <thread>
 #include <utility>
 
 namespace sable {
 
 namespace {
 
-constexpr std::size_t kLine = 64;            // a cache line: the two counters never share one
-constexpr std::size_t kHeader = 2 * kLine;   // published, then read
-constexpr std::size_t kSpinsBeforeYield = 256;
-
-std::size_t round_up(std::size_t bytes) { return (bytes + kLine - 1) / kLine * kLine; }
+constexpr std::size_t kHeader = 2 * kCacheLine;  // published, then read: a line each
 
 std::atomic_ref<std::uint64_t> counter(std::byte* header, int which) {
-  return std::atomic_ref<std::uint64_t>(*reinterpret_cast<std::uint64_t*>(header + static_cast<std::size_t>(which) * kLine));
+  return shared_word(header + static_cast<std::size_t>(which) * kCacheLine);
 }
 
 constexpr int kPublished = 0, kRead = 1;
@@ -37,7 +30,7 @@ NodeChannels::NodeChannels(const Comm& comm, std::span<const std::size_t> capaci
     const auto q = static_cast<std::size_t>(r);
     if (r == me || !group_.holds(r) || capacity[q] == 0) continue;
     out_[q].capacity = capacity[q];
-    out_[q].stride = round_up(capacity[q]);
+    out_[q].stride = whole_lines(capacity[q]);
     offered[2 * q] = size;
     offered[2 * q + 1] = capacity[q];
     size += kHeader + 2 * out_[q].stride;
@@ -56,7 +49,7 @@ NodeChannels::NodeChannels(const Comm& comm, std::span<const std::size_t> capaci
     const auto q = static_cast<std::size_t>(r);
     if (told[2 * q + 1] == 0) continue;
     in_[q].capacity = static_cast<std::size_t>(told[2 * q + 1]);
-    in_[q].stride = round_up(in_[q].capacity);
+    in_[q].stride = whole_lines(in_[q].capacity);
     in_[q].header = window_.of(group_.rank_of(r)) + told[2 * q];
     in_[q].slots = in_[q].header + kHeader;
   }
@@ -83,11 +76,6 @@ bool NodeChannels::carries_from(int r, std::size_t bytes) const {
   return bytes > 0 && q < in_.size() && bytes <= in_[q].capacity;
 }
 
-std::size_t NodeChannels::capacity_to(int r) const {
-  const auto q = static_cast<std::size_t>(r);
-  return q < out_.size() ? out_[q].capacity : 0;
-}
-
 bool NodeChannels::fit(std::span<const std::size_t> bytes) const {
   for (std::size_t q = 0; q < bytes.size(); ++q) {
     if (bytes[q] == 0) continue;
@@ -104,8 +92,7 @@ void NodeChannels::send(int r, std::span<const std::span<const std::byte>> segme
   Channel& c = out_[static_cast<std::size_t>(r)];
   const std::uint64_t k = c.count + 1;
   // The slot's last message, k - 2, read (see the header: with Halo's start/finish it always is).
-  for (std::size_t spins = 0; counter(c.header, kRead).load(std::memory_order_acquire) + 2 < k; ++spins)
-    if (spins >= kSpinsBeforeYield) std::this_thread::yield();
+  poll_until([&c, k] { return counter(c.header, kRead).load(std::memory_order_acquire) + 2 >= k; });
   std::byte* slot = c.slots + (k & 1) * c.stride;
   for (const auto& s : segments) {
     if (!s.empty()) std::memcpy(slot, s.data(), s.size());

@@ -1,20 +1,15 @@
 #include "sable/parallel/node_verdict.hpp"
 
-#include <atomic>
 #include <cstring>
-#include <thread>
 #include <utility>
 
 namespace sable {
 
 namespace {
 
-constexpr std::size_t kLineWords = 8;  // a cache line of words: the round's number has its own
-constexpr std::size_t kSpinsBeforeYield = 256;
+constexpr std::size_t kLineWords = kCacheLine / sizeof(std::uint64_t);  // the round's number has its own line
 
-std::atomic_ref<std::uint64_t> round_of(std::byte* segment) {
-  return std::atomic_ref<std::uint64_t>(*reinterpret_cast<std::uint64_t*>(segment));
-}
+std::atomic_ref<std::uint64_t> round_of(std::byte* segment) { return shared_word(segment); }
 
 std::uint64_t* record(std::byte* segment, std::size_t record_words, std::uint64_t round) {
   return reinterpret_cast<std::uint64_t*>(segment) + kLineWords + (round & 1) * record_words;
@@ -31,7 +26,7 @@ NodeVerdict::NodeVerdict(const Comm& comm, std::size_t max_sums, bool use) : com
     return;
   }
   const std::size_t words = VerdictRecord::words(max_sums);
-  record_words_ = (words + kLineWords - 1) / kLineWords * kLineWords;
+  record_words_ = whole_lines(words * sizeof(std::uint64_t)) / sizeof(std::uint64_t);
   window_ = SharedWindow(group_, (kLineWords + 2 * record_words_) * sizeof(std::uint64_t));
   std::memset(window_.mine(), 0, kLineWords * sizeof(std::uint64_t));
   for (int r = 0; r < n; ++r) segments_.push_back(window_.of(group_.rank_of(r)));
@@ -65,8 +60,7 @@ Comm::BitsAndMax NodeVerdict::any_bits_and_max(unsigned bits, double value, std:
   for (int r = 0; r < static_cast<int>(segments_.size()); ++r) {
     if (r == me) continue;
     std::byte* theirs = segments_[static_cast<std::size_t>(r)];
-    for (std::size_t spins = 0; round_of(theirs).load(std::memory_order_acquire) < k; ++spins)
-      if (spins >= kSpinsBeforeYield) std::this_thread::yield();
+    poll_until([theirs, k] { return round_of(theirs).load(std::memory_order_acquire) >= k; });
     VerdictRecord::merge(record(theirs, record_words_, k), merged_.data(), sums.size());
   }
   return VerdictRecord::read(merged_.data(), sums);

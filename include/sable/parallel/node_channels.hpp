@@ -49,8 +49,6 @@ class NodeChannels {
   // fits the channel's capacity, which sender and receiver both know, so they answer alike.
   bool carries_to(int r, std::size_t bytes) const;
   bool carries_from(int r, std::size_t bytes) const;
-  // The capacity of the channel to rank r (0: none).
-  std::size_t capacity_to(int r) const;
   // Whether every message of bytes[r] to rank r would go through a channel, or could not (rank r
   // on another node): if not, channels of more capacity are due. False before any channel is set
   // up (which ranks share the node is not known yet), unless nothing is to be sent.

@@ -9,12 +9,35 @@
 
 #include <mpi.h>
 
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
+#include <thread>
 #include <vector>
 
 #include "sable/parallel/comm.hpp"
 
 namespace sable {
+
+// What two ranks write stays on separate cache lines (no line shared between writers).
+inline constexpr std::size_t kCacheLine = 64;
+inline constexpr std::size_t whole_lines(std::size_t bytes) { return (bytes + kCacheLine - 1) / kCacheLine * kCacheLine; }
+
+// A counter in shared memory that one rank publishes with release and others read with acquire
+// (an aligned 64-bit word: lock-free, so the same between processes as between threads).
+inline std::atomic_ref<std::uint64_t> shared_word(std::byte* at) {
+  return std::atomic_ref<std::uint64_t>(*reinterpret_cast<std::uint64_t*>(at));
+}
+
+// Polls until ready() is true. After kPollsBeforeYield polls in vain each poll yields the core:
+// with more ranks than cores (the oversubscribed tests) a spinning rank would otherwise burn the
+// time slice of the rank it waits for.
+inline constexpr std::size_t kPollsBeforeYield = 256;
+template <class Ready>
+void poll_until(Ready&& ready) {
+  for (std::size_t polls = 0; !ready(); ++polls)
+    if (polls >= kPollsBeforeYield) std::this_thread::yield();
+}
 
 class NodeGroup {
  public:
