@@ -21,7 +21,10 @@ steps and at least --particle-steps (default 1e7), so that a 3600-grain run is n
 second; more (3e7) shrinks the scatter of the weak points, whose steps take a quarter of a millisecond.
 Every round runs the 1 x 1 reference pinned on each core (the best of all of them is the
 "efficiency" column's yardstick, so that a core slowed for the hour by the host's other tenants
-does not become it), then the other configurations. Column "paired": each round's run over cores x
+does not become it), then the other configurations. Each round first measures the cores' cache-line
+round trip (bench/core_latency.cpp; --out/rounds.csv lists it with each round's paired efficiency): under
+a virtual machine the host moves the two cores between places 100 and 450 ns apart, and threads that
+share the grains pay that distance where ranks pay it once a message. Column "paired": each round's run over cores x
 the mean of that round's one-core runs, as the median [least, most] over the rounds; it compares
 runs taken within a minute of each other, where the best-of column can pair a quiet reference with
 parallel runs in a neighbour's burst, or the reverse.
@@ -34,7 +37,9 @@ import argparse
 import concurrent.futures
 import csv
 import os
+import re
 import statistics
+import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -85,6 +90,18 @@ def main():
                                       ranks, steps, places)
         return pss, rss
 
+    latency_tool = os.path.join(args.build, "bench", "sable_bench_core_latency")
+
+    def core_round_trip():
+        """ns for a cache line between cores 0 and 1 and back (bench/core_latency.cpp), or nan: the
+        host's placement of the two cores, which moves under a virtual machine, sets what threads
+        sharing the grains pay at every line the other core wrote last."""
+        if cores_here < 2 or not os.access(latency_tool, os.X_OK):
+            return float("nan")
+        out = subprocess.run([latency_tool, "0", "1", "100000"], capture_output=True, text=True)
+        m = re.search(r"([0-9.]+) ns a round trip", out.stdout)
+        return float(m.group(1)) if out.returncode == 0 and m else float("nan")
+
     def copies(kind, grains, lx, ly):
         """Two independent 1 x 1 runs at once: their summed throughput and the larger peak memory."""
         work, steps, scene = scene_of(kind, grains, lx, ly)
@@ -95,6 +112,8 @@ def main():
         return sum(d[0] for d in done), max(d[1] for d in done)
 
     strong = peers.tiled(base, sx, sy)
+    round_rows = []  # every round's paired efficiency with the cores' round trip of that round
+    spans = []
     print(f"{'kind':<6} {'ranks':>5} {'threads':>7} {'grains':>7} {'particle-steps/s':>17} {'efficiency':>10} "
           f"{'paired':>14} note")
     reference = {}
@@ -106,6 +125,7 @@ def main():
             return peers.tiled(base, cores * wx, wy), cores * wx * peers.SIDE, wy * peers.SIDE
         best = {}
         paired = {}  # per round: the throughput over cores x that round's mean one-core throughput
+        trips = []  # per round: the cores' round trip, ns
 
         def keep(key, pss, rss):
             if key not in best or pss > best[key][0]:
@@ -117,6 +137,7 @@ def main():
             # the yardstick of that round's parallel runs, taken minutes, not an hour, from them (on
             # a shared host a core can be the slower for an hour, and a neighbour's burst lasts
             # tens of seconds).
+            trips.append(core_round_trip())
             solo = []
             if (1, 1) in configs:
                 grains, lx, ly = case(1)
@@ -132,11 +153,18 @@ def main():
                 pss, rss = run(kind, grains, lx, ly, ranks, threads)
                 keep((ranks, threads), pss, rss)
                 paired.setdefault((ranks, threads), []).append(pss / (ranks * threads * round_ref))
+                round_rows.append({"kind": kind, "round": k, "ranks": ranks, "threads": threads,
+                                   "efficiency_paired": pss / (ranks * threads * round_ref),
+                                   "core_round_trip_ns": trips[-1]})
             if with_copies:
                 pss, rss = copies(kind, *case(1))
                 keep("copies", pss, rss)
                 paired.setdefault("copies", []).append(pss / (2 * round_ref))
+                round_rows.append({"kind": kind, "round": k, "ranks": "copies", "threads": 1,
+                                   "efficiency_paired": pss / (2 * round_ref), "core_round_trip_ns": trips[-1]})
         reference[kind] = best[(1, 1)][0] if (1, 1) in best else float("nan")
+        known = [t for t in trips if t == t]  # nan: not measured
+        trip_lo, trip_hi = (min(known), max(known)) if known else (float("nan"), float("nan"))
         for key in configs + (["copies"] if with_copies else []):
             ranks, threads = key if key != "copies" else ("copies", 1)
             cores = ranks * threads if key != "copies" else 2
@@ -154,13 +182,23 @@ def main():
                          "particle_steps_per_s": pss, "efficiency": eff, "efficiency_paired_median": median,
                          "efficiency_paired_min": per_round[0], "efficiency_paired_max": per_round[-1],
                          "peak_rss_bytes": rss,
-                         "oversubscribed": cores > cores_here})
+                         "oversubscribed": cores > cores_here,
+                         "core_round_trip_ns_min": trip_lo, "core_round_trip_ns_max": trip_hi})
+        if known:
+            print(f"{kind:<6} the cores' round trip over the rounds: {trip_lo:.0f}-{trip_hi:.0f} ns")
+            spans.append((trip_lo, trip_hi))
     os.makedirs(args.out, exist_ok=True)
     path = os.path.join(args.out, "scaling.csv")
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
+    rounds_path = os.path.join(args.out, "rounds.csv")
+    if round_rows:
+        with open(rounds_path, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(round_rows[0]))
+            w.writeheader()
+            w.writerows(round_rows)
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
     for ax, kind in zip(axes, ("strong", "weak")):
         pts = [r for r in rows if r["kind"] == kind]
@@ -189,12 +227,14 @@ def main():
         top = max([r["efficiency"] for r in pts] + [r["efficiency_paired_max"] for r in pts])
         ax.set_ylim(0, max(1.2, top + 0.05))
         ax.grid(alpha=0.3)
+    trip = (f"\nthe cores' cache-line round trip over the rounds: {min(a for a, _ in spans):.0f}-"
+            f"{max(b for _, b in spans):.0f} ns" if spans else "")
     fig.suptitle("sable on this machine (2 cores). Filled: median of the rounds, each against its own one-core "
-                 "runs, bar: their range; hollow: best of all rounds; x: oversubscribed, correctness only",
+                 "runs, bar: their range; hollow: best of all rounds; x: oversubscribed, correctness only" + trip,
                  fontsize=7)
     fig.tight_layout()
     fig.savefig(args.plot, dpi=120)
-    print(f"[scaling] {path}, {args.plot}")
+    print(f"[scaling] {path}, {rounds_path if round_rows else '(no rounds)'}, {args.plot}")
 
 
 if __name__ == "__main__":
