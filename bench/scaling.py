@@ -199,7 +199,7 @@ def main():
             w = csv.DictWriter(f, fieldnames=list(round_rows[0]))
             w.writeheader()
             w.writerows(round_rows)
-    fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
     for ax, kind in zip(axes, ("strong", "weak")):
         pts = [r for r in rows if r["kind"] == kind]
         for r in pts:
@@ -227,6 +227,24 @@ def main():
         top = max([r["efficiency"] for r in pts] + [r["efficiency_paired_max"] for r in pts])
         ax.set_ylim(0, max(1.2, top + 0.05))
         ax.grid(alpha=0.3)
+    # Each round's paired efficiency against the cores' round trip measured just before it.
+    ax = axes[2]
+    for kind, marker in (("strong", "s"), ("weak", "o")):
+        for key, color in (((1, 2), "C1"), ((2, 1), "C0"), (("copies", 1), "C2")):
+            pts = [r for r in round_rows if r["kind"] == kind and (r["ranks"], r["threads"]) == key
+                   and r["core_round_trip_ns"] == r["core_round_trip_ns"]]
+            if pts:
+                label = f"{kind} {key[0]}x{key[1]}" if key[0] != "copies" else f"{kind} copies"
+                ax.plot([r["core_round_trip_ns"] for r in pts], [r["efficiency_paired"] for r in pts], marker,
+                        color=color, mfc="none" if kind == "strong" else color, ms=5, ls="none", label=label)
+    ax.axhline(0.95, ls="--", color="gray", lw=0.8)
+    ax.set_xlabel("the cores' cache-line round trip before the round (ns)")
+    ax.set_ylabel("paired efficiency of the round")
+    ax.set_title("each round against the cores' distance")
+    ax.set_xlim(left=0)
+    ax.grid(alpha=0.3)
+    if ax.lines[1:]:
+        ax.legend(fontsize=6, ncol=2)
     trip = (f"\nthe cores' cache-line round trip over the rounds: {min(a for a, _ in spans):.0f}-"
             f"{max(b for _, b in spans):.0f} ns" if spans else "")
     fig.suptitle("sable on this machine (2 cores). Filled: median of the rounds, each against its own one-core "
