@@ -79,6 +79,20 @@ def packing(build, case="beads"):
     return [tuple(map(float, l.split())) for l in open(path) if l.strip()]
 
 
+def core_round_trip(build):
+    """ns for a cache line between cores 0 and 1 and back (bench/core_latency.cpp), or nan (one core,
+    or the tool not built). Under a virtual machine the host moves the two cores between places
+    100 and 455 ns apart (docs/performance.md, session 24), and threads that share the grains pay
+    that distance at every line the other core wrote last: bench/scaling.py and step_noise.py
+    measure it at the start of each round."""
+    tool = os.path.join(build, "bench", "sable_bench_core_latency")
+    if (os.cpu_count() or 1) < 2 or not os.access(tool, os.X_OK):
+        return float("nan")
+    out = subprocess.run([tool, "0", "1", "100000"], capture_output=True, text=True)
+    m = re.search(r"([0-9.]+) ns a round trip", out.stdout)
+    return float(m.group(1)) if out.returncode == 0 and m else float("nan")
+
+
 def timed(cmd, env=None, cwd=None):
     """Runs cmd under GNU time; returns (stdout+stderr text, peak resident memory in bytes)."""
     out = subprocess.run(["/usr/bin/time", "-f", "PEAK_RSS_KB %M"] + cmd, text=True, capture_output=True, env=env,

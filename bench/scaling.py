@@ -37,9 +37,7 @@ import argparse
 import concurrent.futures
 import csv
 import os
-import re
 import statistics
-import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -90,18 +88,6 @@ def main():
                                       ranks, steps, places)
         return pss, rss
 
-    latency_tool = os.path.join(args.build, "bench", "sable_bench_core_latency")
-
-    def core_round_trip():
-        """ns for a cache line between cores 0 and 1 and back (bench/core_latency.cpp), or nan: the
-        host's placement of the two cores, which moves under a virtual machine, sets what threads
-        sharing the grains pay at every line the other core wrote last."""
-        if cores_here < 2 or not os.access(latency_tool, os.X_OK):
-            return float("nan")
-        out = subprocess.run([latency_tool, "0", "1", "100000"], capture_output=True, text=True)
-        m = re.search(r"([0-9.]+) ns a round trip", out.stdout)
-        return float(m.group(1)) if out.returncode == 0 and m else float("nan")
-
     def copies(kind, grains, lx, ly):
         """Two independent 1 x 1 runs at once: their summed throughput and the larger peak memory."""
         work, steps, scene = scene_of(kind, grains, lx, ly)
@@ -137,7 +123,7 @@ def main():
             # the yardstick of that round's parallel runs, taken minutes, not an hour, from them (on
             # a shared host a core can be the slower for an hour, and a neighbour's burst lasts
             # tens of seconds).
-            trips.append(core_round_trip())
+            trips.append(peers.core_round_trip(args.build))
             solo = []
             if (1, 1) in configs:
                 grains, lx, ly = case(1)

@@ -29,6 +29,8 @@ bench/scaling.py's paired column) as the product of three factors, from the mean
             for the ghosts); orc500, the loss if every 500 steps the work had been dealt out to
             equal both ranks' work over the window (a free, clairvoyant balance by speed).
 
+Each round first measures the cores' cache-line round trip (bench/core_latency.cpp), which a virtual
+machine's host changes under the runs (docs/performance.md, session 24); it is in every row.
 The figures go to docs/performance.md ("Where the weak 2 x 1 run loses"); every run's row to
 --out/step_noise.csv.
 """
@@ -137,6 +139,8 @@ def main():
     rows = []
     for k in range(args.repeat):
         round_rows = []
+        trip = peers.core_round_trip(args.build)  # the host's placement of the cores, this round
+        print(f"{k:>5} the cores' cache-line round trip: {trip:.0f} ns", flush=True)
         for core in range(2):
             pss, ranks = run(1, f"{{{core}}}", f"solo{core}-{k}")
             round_rows.append(stats(f"1x1 core{core}", k, pss, *ranks[0]))
@@ -165,6 +169,7 @@ def main():
                   "correlation": correlation(wa[:n], wb[:n])})
         round_rows.append(r)
         for x in round_rows:
+            x["core_round_trip_ns"] = trip
             tail = (f"  |  {x['efficiency']:5.2f} = {x['share']:5.2f} x {x['ghosts']:6.2f} x {x['meet']:5.2f}   "
                     f"{x['lockstep']:8.3f} {x['slack']:6.3f} {x['oracle500']:6.3f} {x['correlation']:5.2f}") if x["run"] == "2x1" else ""
             print(f"{k:>5} {x['run']:<10} {x['work_median_us']:8.1f} {x['work_mean_us']:7.1f} {x['work_p90_us']:7.1f} "
@@ -178,7 +183,7 @@ def main():
     path = os.path.join(args.out, "step_noise.csv")
     keys = ["round", "run", "particle_steps_per_second", "work_median_us", "work_mean_us", "work_p90_us", "tail",
             "stalls_per_1000", "stall_share", "exchange_mean_us", "efficiency", "share", "ghosts", "meet", "lockstep",
-            "slack", "oracle500", "correlation"]
+            "slack", "oracle500", "correlation", "core_round_trip_ns"]
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
