@@ -23,7 +23,7 @@ Every round runs the 1 x 1 reference pinned on each core (the best of all of the
 "efficiency" column's yardstick, so that a core slowed for the hour by the host's other tenants
 does not become it), then the other configurations. Each round first measures the cores' cache-line
 round trip (bench/core_latency.cpp; --out/rounds.csv lists it with each round's paired efficiency): under
-a virtual machine the host moves the two cores between places 100 and 450 ns apart, and threads that
+a virtual machine the host moves the two cores between places 100 and 455 ns apart, and threads that
 share the grains pay that distance where ranks pay it once a message. Column "paired": each round's run over cores x
 the mean of that round's one-core runs, as the median [least, most] over the rounds; it compares
 runs taken within a minute of each other, where the best-of column can pair a quiet reference with
@@ -110,7 +110,6 @@ def main():
                 return strong, sx * peers.SIDE, sy * peers.SIDE
             return peers.tiled(base, cores * wx, wy), cores * wx * peers.SIDE, wy * peers.SIDE
         best = {}
-        paired = {}  # per round: the throughput over cores x that round's mean one-core throughput
         trips = []  # per round: the cores' round trip, ns
 
         def keep(key, pss, rss):
@@ -138,14 +137,12 @@ def main():
                 grains, lx, ly = case(ranks * threads)
                 pss, rss = run(kind, grains, lx, ly, ranks, threads)
                 keep((ranks, threads), pss, rss)
-                paired.setdefault((ranks, threads), []).append(pss / (ranks * threads * round_ref))
                 round_rows.append({"kind": kind, "round": k, "ranks": ranks, "threads": threads,
                                    "efficiency_paired": pss / (ranks * threads * round_ref),
                                    "core_round_trip_ns": trips[-1]})
             if with_copies:
                 pss, rss = copies(kind, *case(1))
                 keep("copies", pss, rss)
-                paired.setdefault("copies", []).append(pss / (2 * round_ref))
                 round_rows.append({"kind": kind, "round": k, "ranks": "copies", "threads": 1,
                                    "efficiency_paired": pss / (2 * round_ref), "core_round_trip_ns": trips[-1]})
         reference[kind] = best[(1, 1)][0] if (1, 1) in best else float("nan")
@@ -157,7 +154,9 @@ def main():
             grains, _, _ = case(cores if key != "copies" else 1)
             pss, rss = best[key]
             eff = pss / (cores * reference[kind])
-            per_round = sorted(paired.get(key, [1.0]))
+            # Per round: the throughput over cores x that round's mean one-core throughput.
+            per_round = sorted(r["efficiency_paired"] for r in round_rows
+                               if r["kind"] == kind and (r["ranks"], r["threads"]) == (ranks, threads)) or [1.0]
             median = statistics.median(per_round)
             spread = f"{median:.2f} [{per_round[0]:.2f}, {per_round[-1]:.2f}]"
             note = "oversubscribed: correctness only" if cores > cores_here else ""
@@ -229,7 +228,7 @@ def main():
     ax.set_title("each round against the cores' distance")
     ax.set_xlim(left=0)
     ax.grid(alpha=0.3)
-    if ax.lines[1:]:
+    if ax.get_legend_handles_labels()[0]:  # some round's trip was measured
         ax.legend(fontsize=6, ncol=2)
     trip = (f"\nthe cores' cache-line round trip over the rounds: {min(a for a, _ in spans):.0f}-"
             f"{max(b for _, b in spans):.0f} ns" if spans else "")
