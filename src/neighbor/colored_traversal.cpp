@@ -1,5 +1,8 @@
 #include "sable/neighbor/colored_traversal.hpp"
 
+#include <omp.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <stdexcept>
 #include <thread>
@@ -215,7 +218,8 @@ bool BlockRun::take(bool low, std::uint32_t& position) {
   }
 }
 
-TraversalBoard::TraversalBoard(const TraversalPlan& plan) : threads_(static_cast<std::size_t>(plan.threads)) {
+TraversalBoard::TraversalBoard(const TraversalPlan& plan)
+    : threads_(static_cast<std::size_t>(plan.threads)), patience_(plan.patience) {
   for (std::size_t t = 0; t < threads_.size(); ++t)
     for (int color = 0; color < kColors; ++color) {
       const auto c = static_cast<std::size_t>(color);
@@ -225,10 +229,23 @@ TraversalBoard::TraversalBoard(const TraversalPlan& plan) : threads_(static_cast
     }
 }
 
-void TraversalBoard::pause(int& spins) {
-  // The awaited thread is normally a block or two away; past that, give the core away.
-  constexpr int kSpins = 1 << 8;
-  if (spins++ < kSpins) {
+int waiting_patience(int threads, int cpus, int places, bool bound) {
+  const bool own_cores = bound ? places >= threads : cpus >= threads;
+  return own_cores ? kOwnCorePatience : kSharedCorePatience;
+}
+
+int waiting_patience(int threads) {
+  const bool bound = omp_get_proc_bind() != omp_proc_bind_false;
+  int cpus = 1;
+  cpu_set_t mask;
+  CPU_ZERO(&mask);
+  if (sched_getaffinity(0, sizeof mask, &mask) == 0) cpus = CPU_COUNT(&mask);
+  return waiting_patience(threads, cpus, omp_get_num_places(), bound);
+}
+
+void TraversalBoard::pause(int& spins) const {
+  // The awaited thread is normally a block or two away; past the patience, give the core away.
+  if (spins++ < patience_) {
 #if defined(__x86_64__) || defined(__i386__)
     _mm_pause();
 #endif

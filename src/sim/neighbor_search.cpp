@@ -136,6 +136,7 @@ void NeighborSearch::make_plan(int threads) {
   const std::vector<double> fractions =
       plan_.threads == threads ? next_share_fractions(plan_, load_) : std::vector<double>{};
   plan_ = plan_traversal(bins_, pairs_, walls_, plan_.particles, threads, fractions);
+  plan_.patience = waiting_patience(plan_.threads);
   load_.assign(static_cast<std::size_t>(plan_.threads), ThreadLoad{});
   ghost_phases_valid_ = false;
 }

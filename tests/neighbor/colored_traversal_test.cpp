@@ -107,6 +107,19 @@ TEST_P(PlanTraversalOfSizes, BlocksSharingAParticleWithAnotherThreadWaitForItAnd
 
 INSTANTIATE_TEST_SUITE_P(SizeRatios, PlanTraversalOfSizes, ::testing::Values(1.0, 4.0, 10.0));
 
+TEST(WaitingPatience, ThreadsThatMayShareACoreYieldSoonAndThreadsWithCoresOfTheirOwnSpinLonger) {
+  // Bound threads: one place each, or fewer places than threads.
+  EXPECT_EQ(waiting_patience(2, 1, 2, true), kOwnCorePatience);
+  EXPECT_EQ(waiting_patience(4, 8, 2, true), kSharedCorePatience);
+  // Unbound: the CPUs the process may run on.
+  EXPECT_EQ(waiting_patience(2, 2, 1, false), kOwnCorePatience);
+  EXPECT_EQ(waiting_patience(4, 2, 4, false), kSharedCorePatience);
+  EXPECT_EQ(waiting_patience(2, 1, 1, false), kSharedCorePatience);  // a rank bound to one core
+  EXPECT_LT(kSharedCorePatience, kOwnCorePatience);
+  // This process: more threads than any machine has CPUs share cores.
+  EXPECT_EQ(waiting_patience(1 << 20), kSharedCorePatience);
+}
+
 TEST(PlanTraversal, SharesFollowTheGivenFractionsOfTheWork) {
   const Scene s;
   std::uint64_t total = 0;

@@ -23,6 +23,17 @@
 
 namespace sable {
 
+// How long a thread waiting for another spins before it yields its core. When the threads may
+// share cores, the awaited one may need this very core: yield soon (256 pauses, ~5 µs on this
+// host). When each has a core of its own, a yield helps none of them, and on a core that also runs
+// another program it hands that program the rest of the time slice (milliseconds) while the
+// others wait: spin ~40 µs (2048 pauses), past any wait of a running thread. Measured on the weak
+// 1 × 2 case with a busy loop at nice 5 on one core: 2.35 s with the short wait, 1.53 s with the
+// long one (1.14 s alone); with 4 threads on 2 cores the reverse, 1.70 s against 2.43 s
+// (docs/performance.md, session 25).
+inline constexpr int kSharedCorePatience = 1 << 8;
+inline constexpr int kOwnCorePatience = 1 << 11;
+
 // How threads share the blocks: thread t zeroes the particles [share_edge[t], share_edge[t+1]) and
 // runs the blocks whose first particle lies there, the same region of space through all colors and
 // phases, so that its grains stay in its core's cache. The edges give each thread its fraction of
@@ -59,7 +70,16 @@ struct TraversalPlan {
   // steps[t][color_start[t][c], color_start[t][c + 1]).
   std::vector<std::vector<Step>> steps;
   std::vector<std::array<std::uint32_t, kColors + 1>> color_start;
+  // Pauses a waiting thread spins before it yields its core (waiting_patience).
+  int patience = kSharedCorePatience;
 };
+
+// The patience for `threads` threads: kOwnCorePatience when they are bound to places of their own
+// (bound, places ≥ threads) or, unbound, the process may run on at least `cpus` ≥ threads CPUs.
+int waiting_patience(int threads, int cpus, int places, bool bound);
+// The same for this process's OpenMP binding (omp_get_proc_bind, omp_get_num_places) and CPU
+// affinity (sched_getaffinity of the calling thread, which should be the initial one).
+int waiting_patience(int threads);
 
 // The plan for `threads` threads over the binned particles [0, particles), whose pair entries are
 // in `pairs` and wall entries (owned grains' rows only) in `walls`; thread t gets the fraction
@@ -127,9 +147,9 @@ class TraversalBoard {
   bool reached(std::size_t t, int progress) const {
     return threads_[t].progress.value.load(std::memory_order_acquire) >= progress;
   }
-  // Spins briefly, then yields: on an oversubscribed machine the awaited thread may need this core.
+  // Spin for the plan's patience, then yield (waiting_patience).
   void wait_until_reached(std::size_t t, int progress) const;
-  static void pause(int& spins);
+  void pause(int& spins) const;
   // Blocks of thread t's color done, after their contributions were added (release).
   void done(std::size_t t, int color, std::uint32_t blocks) {
     threads_[t].left[static_cast<std::size_t>(color)].value.fetch_sub(blocks, std::memory_order_acq_rel);
@@ -149,6 +169,7 @@ class TraversalBoard {
     std::array<Left, kColors> left;
   };
   std::vector<Thread> threads_;
+  int patience_;
 };
 
 // The entries k = (i, j) of one block's rows, in storage order: body(i, j, k).
@@ -296,7 +317,7 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
           took = true;
           break;
         }
-        if (left && !took) TraversalBoard::pause(spins);
+        if (left && !took) board.pause(spins);
       }
     }
   }
