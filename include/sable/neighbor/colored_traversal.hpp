@@ -150,6 +150,7 @@ class TraversalBoard {
   // Spin for the plan's patience, then yield (waiting_patience).
   void wait_until_reached(std::size_t t, int progress) const;
   void pause(int& spins) const;
+  int patience() const { return patience_; }
   // Blocks of thread t's color done, after their contributions were added (release).
   void done(std::size_t t, int color, std::uint32_t blocks) {
     threads_[t].left[static_cast<std::size_t>(color)].value.fetch_sub(blocks, std::memory_order_acq_rel);
@@ -293,7 +294,10 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
       }
       mine.seconds = omp_get_wtime() - start_time;
       // Then the blocks left in the others' current colors, the partner first (its far end
-      // borders this thread's region), until none is left anywhere.
+      // borders this thread's region), until none is left anywhere, or none could be taken for
+      // the plan's patience: the thread then goes to the region's end. Yielding here instead gave
+      // a program sharing the core the rest of its time slice each step, and the region's end
+      // waited for it: 4 ms a step (docs/performance.md, session 25).
       int spins = 0;
       for (bool left = true; left;) {
         left = false;
@@ -315,9 +319,13 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
           board.done(victim, color, 1);
           mine.seconds += omp_get_wtime() - taken_at;
           took = true;
+          spins = 0;
           break;
         }
-        if (left && !took) board.pause(spins);
+        if (left && !took) {
+          if (spins >= board.patience()) break;
+          board.pause(spins);
+        }
       }
     }
   }
