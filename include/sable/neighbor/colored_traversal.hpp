@@ -27,7 +27,7 @@ namespace sable {
 // share cores, the awaited one may need this very core: yield soon (256 pauses, ~5 µs on this
 // host). When each has a core of its own, a yield helps none of them, and on a core that also runs
 // another program it hands that program the rest of the time slice (milliseconds) while the
-// others wait: spin ~40 µs (2048 pauses), past any wait of a running thread. Measured on the weak
+// others wait: spin ~37 µs (2048 pauses), past any wait of a running thread. Measured on the weak
 // 1 × 2 case with a busy loop at nice 5 on one core: 2.35 s with the short wait, 1.53 s with the
 // long one (1.14 s alone); with 4 threads on 2 cores the reverse, 1.70 s against 2.43 s
 // (docs/performance.md, session 25).
