@@ -34,6 +34,9 @@ foreach(threads 1 2)
   add_test(NAME threaded.determinism.omp${threads} COMMAND sim_tests --gtest_filter=*Determinism*)
   set_tests_properties(threaded.determinism.omp${threads} PROPERTIES LABELS "threaded" ENVIRONMENT "OMP_NUM_THREADS=${threads}")
 endforeach()
+# The threads' shares re-planned between rebuilds (the tests set two threads themselves).
+add_test(NAME threaded.thread_balance COMMAND sim_tests --gtest_filter=ThreadBalance.*)
+set_tests_properties(threaded.thread_balance PROPERTIES LABELS "threaded")
 
 # Ranks × threads: the same bits on any decomposition (the 2-core CI smoke test of the MPI design).
 # More than two ranks oversubscribe this machine, for correctness only.

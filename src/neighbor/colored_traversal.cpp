@@ -186,21 +186,44 @@ TraversalPlan ghost_phase_plan(const TraversalPlan& plan, const GhostWaits& wait
   return out;
 }
 
+std::vector<double> speed_fractions(std::span<const ThreadLoad> load) {
+  std::vector<double> speed(load.size());
+  double speeds = 0.0;
+  for (std::size_t t = 0; t < load.size(); ++t) {
+    if (load[t].seconds <= 0.0 || load[t].work == 0) return {};
+    speed[t] = static_cast<double>(load[t].work) / load[t].seconds;
+    speeds += speed[t];
+  }
+  for (double& f : speed) f /= speeds;
+  return speed;
+}
+
+std::vector<double> median_speed_fractions(std::span<const std::vector<double>> speeds) {
+  std::vector<double> median(speeds.size());
+  double sum = 0.0;
+  for (std::size_t t = 0; t < speeds.size(); ++t) {
+    if (speeds[t].empty()) return {};
+    std::vector<double> s = speeds[t];
+    const auto mid = s.begin() + static_cast<std::ptrdiff_t>(s.size() / 2);
+    std::nth_element(s.begin(), mid, s.end());
+    median[t] = *mid;
+    sum += median[t];
+  }
+  if (!(sum > 0.0)) return {};
+  for (double& m : median) m /= sum;
+  return median;
+}
+
 std::vector<double> next_share_fractions(const TraversalPlan& plan, std::span<const ThreadLoad> load) {
   const auto nt = static_cast<std::size_t>(plan.threads);
   std::vector<double> fraction(nt, 1.0 / static_cast<double>(nt));
   if (!plan.split || load.size() != nt || plan.share_work.size() != nt) return fraction;
+  const std::vector<double> speed = speed_fractions(load);
+  if (speed.empty()) return fraction;  // nothing measured: equal shares
   std::uint64_t total = 0;
   for (std::uint64_t w : plan.share_work) total += w;
-  std::vector<double> speed(nt);
-  double speeds = 0.0;
-  for (std::size_t t = 0; t < nt; ++t) {
-    if (load[t].seconds <= 0.0 || load[t].work == 0) return fraction;  // nothing measured: equal shares
-    speed[t] = static_cast<double>(load[t].work) / load[t].seconds;
-    speeds += speed[t];
-  }
   for (std::size_t t = 0; t < nt; ++t)
-    fraction[t] = 0.5 * static_cast<double>(plan.share_work[t]) / static_cast<double>(total) + 0.5 * speed[t] / speeds;
+    fraction[t] = 0.5 * static_cast<double>(plan.share_work[t]) / static_cast<double>(total) + 0.5 * speed[t];
   return fraction;
 }
 
@@ -254,13 +277,17 @@ void TraversalBoard::pause(int& spins) const {
   }
 }
 
-void TraversalBoard::wait_until_reached(std::size_t t, int progress) const {
+double TraversalBoard::wait_for_progress(std::size_t t, int progress) const {
+  const double start = omp_get_wtime();
   for (int spins = 0; !reached(t, progress);) pause(spins);
+  return omp_get_wtime() - start;
 }
 
-void TraversalBoard::wait_until_done(std::size_t t, int color) const {
+double TraversalBoard::wait_for_blocks(std::size_t t, int color) const {
   const auto& left = threads_[t].left[static_cast<std::size_t>(color)].value;
+  const double start = omp_get_wtime();
   for (int spins = 0; left.load(std::memory_order_acquire) != 0;) pause(spins);
+  return omp_get_wtime() - start;
 }
 
 }  // namespace sable

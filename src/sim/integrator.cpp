@@ -2,6 +2,8 @@
 
 #include "sable/core/parallel.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 
 namespace sable {
@@ -31,26 +33,40 @@ void drift_walls(System& sys, double dt, double stage_time) {
 // The pass of kick_drift; with Pending, each grain first gets the half kick `pending` that the
 // previous step left to it (Simulation::advance).
 template <bool Pending>
-DriftPass kick_drift_grains(ParticleStore& p, double pending, double h, double dt, double travel2) {
+DriftPass kick_drift_grains(ParticleStore& p, double pending, double h, double dt, double travel2,
+                            std::span<const std::uint32_t> shares) {
   const long n = static_cast<long>(p.owned());
+  const int threads = omp_get_max_threads();
+  // Shares that do not cover the owned grains (a plan older than the particles) are not used.
+  const bool by_shares = shares.size() == static_cast<std::size_t>(threads) + 1 && shares.front() == 0 &&
+                         static_cast<long>(shares.back()) >= n;
+  // Largest drift and speed, first fault: order-free, so any split of the grains gives the same.
   double drift2 = 0.0, speed2 = 0.0;
   std::int64_t first_fault = GrainScan::kNone;
-  // One pass: the same operations as kick then drift, each velocity read once.
-#pragma omp parallel for schedule(static) reduction(max : drift2, speed2) reduction(min : first_fault) \
-    if (n >= static_cast<long>(kParallelParticles))
-  for (long i = 0; i < n; ++i) {
-    const GrainKick kick(p, i);
-    Vec3 v = p.velocity[i], w = p.angular_velocity[i];
-    if constexpr (Pending) kick.apply(v, w, pending);
-    kick.apply(v, w, h);
-    p.velocity[i] = v;
-    p.angular_velocity[i] = w;
-    p.position[i] += dt * v;
-    speed2 = std::max(speed2, norm2(v));
-    drift2 = std::max(drift2, norm2(p.position[i] - p.position_at_build[i]));
-    GrainScan g;
-    g.look(p, static_cast<std::size_t>(i), travel2);
-    first_fault = std::min(first_fault, g.first_fault);
+#pragma omp parallel reduction(max : drift2, speed2) reduction(min : first_fault) \
+    if (n >= static_cast<long>(kParallelParticles) && threads > 1)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    long first = n * t / nt, last = n * (t + 1) / nt;  // equal runs, as schedule(static) gives them
+    if (by_shares && nt == threads) {
+      first = std::min<long>(shares[static_cast<std::size_t>(t)], n);
+      last = std::min<long>(shares[static_cast<std::size_t>(t) + 1], n);
+    }
+    // One pass: the same operations as kick then drift, each velocity read once.
+    for (long i = first; i < last; ++i) {
+      const GrainKick kick(p, i);
+      Vec3 v = p.velocity[i], w = p.angular_velocity[i];
+      if constexpr (Pending) kick.apply(v, w, pending);
+      kick.apply(v, w, h);
+      p.velocity[i] = v;
+      p.angular_velocity[i] = w;
+      p.position[i] += dt * v;
+      speed2 = std::max(speed2, norm2(v));
+      drift2 = std::max(drift2, norm2(p.position[i] - p.position_at_build[i]));
+      GrainScan g;
+      g.look(p, static_cast<std::size_t>(i), travel2);
+      first_fault = std::min(first_fault, g.first_fault);
+    }
   }
   return {drift2, speed2, GrainScan{first_fault}};
 }
@@ -80,9 +96,10 @@ void kick(System& sys, double h) {
   kick_walls(sys, h);
 }
 
-DriftPass kick_drift(System& sys, double pending, double h, double dt, double stage_time, double travel2) {
-  const DriftPass pass = pending != 0.0 ? kick_drift_grains<true>(sys.particles, pending, h, dt, travel2)
-                                        : kick_drift_grains<false>(sys.particles, 0.0, h, dt, travel2);
+DriftPass kick_drift(System& sys, double pending, double h, double dt, double stage_time, double travel2,
+                     std::span<const std::uint32_t> shares) {
+  const DriftPass pass = pending != 0.0 ? kick_drift_grains<true>(sys.particles, pending, h, dt, travel2, shares)
+                                        : kick_drift_grains<false>(sys.particles, 0.0, h, dt, travel2, shares);
   kick_walls(sys, h);
   drift_walls(sys, dt, stage_time);
   return pass;

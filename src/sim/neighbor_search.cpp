@@ -133,11 +133,17 @@ void NeighborSearch::rebuild(System& sys) {
 
 void NeighborSearch::make_plan(int threads) {
   // The last plan's speeds carry over to the new lists (the shares are fractions of the work).
-  const std::vector<double> fractions =
-      plan_.threads == threads ? next_share_fractions(plan_, load_) : std::vector<double>{};
+  make_plan(threads, plan_.threads == threads ? next_share_fractions(plan_, load_) : std::vector<double>{});
+}
+
+void NeighborSearch::make_plan(int threads, const std::vector<double>& fractions) {
   plan_ = plan_traversal(bins_, pairs_, walls_, plan_.particles, threads, fractions);
+  plan_aim_ = fractions.size() == static_cast<std::size_t>(plan_.threads)
+                  ? fractions
+                  : std::vector<double>(static_cast<std::size_t>(plan_.threads), 1.0 / plan_.threads);
   plan_.patience = waiting_patience(plan_.threads);
   load_.assign(static_cast<std::size_t>(plan_.threads), ThreadLoad{});
+  traversal_speeds_.assign(static_cast<std::size_t>(plan_.threads), {});
   ghost_phases_valid_ = false;
 }
 
@@ -154,11 +160,32 @@ const TraversalPlan& NeighborSearch::plan(int threads) {
   return plan_;
 }
 
+bool NeighborSearch::rebalance_threads(double tolerance) {
+  if (!plan_.split || load_.size() != plan_aim_.size()) return false;
+  const std::vector<double> speed = median_speed_fractions(traversal_speeds_);
+  if (speed.size() != plan_aim_.size()) return false;  // some thread has not measured anything yet
+  bool off = false;
+  for (std::size_t t = 0; t < speed.size(); ++t) off = off || std::abs(speed[t] - plan_aim_[t]) > tolerance;
+  if (!off) {
+    for (auto& s : traversal_speeds_) s.clear();  // the next look measures afresh
+    return false;
+  }
+  std::vector<double> aim(speed.size());
+  for (std::size_t t = 0; t < aim.size(); ++t) aim[t] = 0.5 * plan_aim_[t] + 0.5 * speed[t];
+  make_plan(plan_.threads, aim);
+  return true;
+}
+
 void NeighborSearch::add_load(std::span<const ThreadLoad> load) {
   if (load.size() != load_.size()) return;
+  // A window of traversals between looks; a caller that never looks keeps only the first ones.
+  constexpr std::size_t kMaxTraversals = 4096;
   for (std::size_t t = 0; t < load.size(); ++t) {
     load_[t].seconds += load[t].seconds;
     load_[t].work += load[t].work;
+    std::vector<double>& speeds = traversal_speeds_[t];
+    if (load[t].seconds > 0.0 && load[t].work > 0 && speeds.size() < kMaxTraversals)
+      speeds.push_back(static_cast<double>(load[t].work) / load[t].seconds);
   }
 }
 

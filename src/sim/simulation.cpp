@@ -25,6 +25,15 @@ double step_travel(const System& sys, double speed2) {
   return sys.dt * std::sqrt(speed2) + 8.0 * std::numeric_limits<double>::epsilon() * extent;
 }
 
+// How often the threads' speeds are looked at between rebuilds, and how far from the plan's aim
+// they must call for a new plan (a fraction of the work). A look costs a few divisions; a plan,
+// made again only when called for, 0.3 ms for 7200 grains. Measured on the weak 1 × 2 case: on a
+// quiet host the speeds call for 0.49–0.52 of the work for the first thread, scatter a new plan
+// would not follow; with the second core 1.45× slower than the first for minutes, 0.59
+// (docs/performance.md, session 26).
+constexpr std::int64_t kThreadBalanceEvery = 100;  // steps
+constexpr double kThreadBalanceTolerance = 0.04;
+
 }  // namespace
 
 System keep_share(System sys, Distribution d) {
@@ -233,10 +242,17 @@ void Simulation::step_once(double pending, bool defer_walls) {
   const double dt = sys_.dt;
   const std::int64_t every = speed_balance_.every;
   if (halo_.active() && every > 0 && sys_.step > 0 && sys_.step % every == 0) balance_by_speed();
+  if (sys_.step > 0 && sys_.step % kThreadBalanceEvery == 0) {
+    auto t = timer_.time(Phase::neighbor);
+    nb_.rebalance_threads(kThreadBalanceTolerance);
+  }
   DriftPass drift;
   {
     auto t = timer_.time(Phase::integrate);
-    drift = kick_drift(sys_, pending, 0.5 * dt, dt, stage_time(), GrainScan::travel2(sys_.guard, dt));
+    const TraversalPlan& plan = nb_.plan();
+    const std::span<const std::uint32_t> shares = plan.split ? std::span<const std::uint32_t>(plan.share_edge)
+                                                             : std::span<const std::uint32_t>{};
+    drift = kick_drift(sys_, pending, 0.5 * dt, dt, stage_time(), GrainScan::travel2(sys_.guard, dt), shares);
     // The first half of the walls' work, with the last step's resultants: now if they are known,
     // after the verdict that sums them if they are held.
     if (!wall_sum_.pending()) add_wall_half_step_work(sys_, dt);

@@ -151,6 +151,18 @@ TEST(NextShareFractions, AThreadTwiceAsFastMovesHalfwayToTwiceTheWork) {
   EXPECT_EQ(next_share_fractions(plan, std::vector<ThreadLoad>{{0.0, 0}, {1.0, 60}}), (std::vector<double>{0.5, 0.5}));
 }
 
+TEST(MedianSpeedFractions, EachThreadCountsWithItsMedianTraversal) {
+  // Thread 0 at 2 units per second in most traversals; thread 1 at 1, with one traversal 50×
+  // slower (its core lent to another program) and one 3× faster.
+  const std::vector<std::vector<double>> speeds{{2.0, 1.9, 2.0, 2.1, 2.0}, {1.0, 0.02, 1.0, 3.0, 1.0}};
+  const std::vector<double> f = median_speed_fractions(speeds);
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_DOUBLE_EQ(f[0], 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(f[1], 1.0 / 3.0);
+  // A thread without a traversal: nothing to go by.
+  EXPECT_TRUE(median_speed_fractions(std::vector<std::vector<double>>{{1.0}, {}}).empty());
+}
+
 // What a traversal did to each particle: the blocks that wrote it, in the order they did. Thread
 // `slow` (if any) takes 100 µs more over each block, so that the others take blocks from it, and a
 // block taken from another thread takes 200 µs more, so that its owner would get to its next color

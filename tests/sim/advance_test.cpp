@@ -24,17 +24,9 @@ using test::same_bits;
 // neighbours by 2 µm and moving at up to 0.03 m/s, on a floor that slides along x, under a lid
 // that falls onto them and presses with 2 N (load control), or that comes down at 0.01 m/s.
 Simulation make_simulation(bool load_control) {
-  constexpr int kSide = 14, kLayers = 13;
-  constexpr double R = 1e-3, spacing = 2 * R - 2e-6, L = kSide * spacing;
   test::SystemBuilder b({test::glass()}, "hertz", "spring", "none");
   b.all_pairs([](PairProperties& p) { p.friction = 0.3; });
-  int k = 0;
-  for (int z = 0; z < kLayers; ++z)
-    for (int y = 0; y < kSide; ++y)
-      for (int x = 0; x < kSide; ++x, ++k) {
-        const double u = 0.03 * ((k * 37) % 11 - 5) / 5.0, w = 0.03 * ((k * 53) % 7 - 3) / 3.0;  // ±0.03 m/s
-        b.grain(0, R, {(x + 0.5) * spacing, (y + 0.5) * spacing, (z + 0.5) * spacing}, {u, w, -u}, {0.0, 1000.0 * w, 0.0});
-      }
+  const double L = b.jostled_lattice(14, 13, 1e-3, 2e-3 - 2e-6);
   b.cube_walls(L, 0);
   System sys = b.build();
   sys.gravity = {0, 0, -9.81};

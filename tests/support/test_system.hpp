@@ -57,6 +57,19 @@ struct SystemBuilder {
                 {rng.uniform(-v, v), rng.uniform(-v, v), rng.uniform(-v, v)});
     return *this;
   }
+  // side × side × layers grains of radius r on a cubic lattice of the given spacing (below 2r:
+  // each overlaps its neighbours), moving at up to 0.03 m/s and spinning, in a fixed pattern.
+  // Returns the lattice's edge, side × spacing.
+  double jostled_lattice(int side, int layers, double r, double spacing, int mat = 0) {
+    int k = 0;
+    for (int z = 0; z < layers; ++z)
+      for (int y = 0; y < side; ++y)
+        for (int x = 0; x < side; ++x, ++k) {
+          const double u = 0.03 * ((k * 37) % 11 - 5) / 5.0, w = 0.03 * ((k * 53) % 7 - 3) / 3.0;  // ±0.03 m/s
+          grain(mat, r, {(x + 0.5) * spacing, (y + 0.5) * spacing, (z + 0.5) * spacing}, {u, w, -u}, {0.0, 1000.0 * w, 0.0});
+        }
+    return side * spacing;
+  }
   // The six faces of the cube [0, L]³, grains inside.
   SystemBuilder& cube_walls(double L, int mat) {
     wall("x0", Plane{{0, 0, 0}, {1, 0, 0}}, mat).wall("x1", Plane{{L, 0, 0}, {-1, 0, 0}}, mat);

@@ -87,11 +87,22 @@ int waiting_patience(int threads);
 TraversalPlan plan_traversal(const CellBinning& bins, const PairList& pairs, const PairList& walls,
                              std::uint32_t particles, int threads, std::span<const double> fractions = {});
 
-// What one thread did in a traversal: the seconds it spent on blocks and their work.
+// What one thread did in a traversal: the seconds it spent on blocks, not counting its waits for
+// the others (a speed, not a share of the region), and their work.
 struct ThreadLoad {
   double seconds = 0.0;
   std::uint64_t work = 0;
 };
+
+// Each thread's speed (work per second) as a fraction of the threads' summed speed: the shares
+// that would have them finish together. Empty when some thread measured nothing.
+std::vector<double> speed_fractions(std::span<const ThreadLoad> load);
+
+// The same from each thread's median speed over several traversals (speeds[t]: thread t's work per
+// second in each): a core the host shares in time slices runs most traversals at full speed and a
+// few not at all, and giving it less work would only idle it in the others; a core slower at
+// every traversal moves the median. Empty when some thread has no traversal.
+std::vector<double> median_speed_fractions(std::span<const std::vector<double>> speeds);
 
 // The fractions of the work for the next plan, from the last one and what each of its threads
 // did: each thread's speed (work per second) sets its fraction, averaged with the last fraction so
@@ -147,17 +158,26 @@ class TraversalBoard {
   bool reached(std::size_t t, int progress) const {
     return threads_[t].progress.value.load(std::memory_order_acquire) >= progress;
   }
-  // Spin for the plan's patience, then yield (waiting_patience).
-  void wait_until_reached(std::size_t t, int progress) const;
+  // Thread `me` waits: it spins for the plan's patience, then yields (waiting_patience). The
+  // seconds it waits add up in waited(me); the clock is read only when there is a wait.
+  void wait_until_reached(std::size_t me, std::size_t t, int progress) {
+    if (!reached(t, progress)) threads_[me].waited += wait_for_progress(t, progress);
+  }
   void pause(int& spins) const;
   int patience() const { return patience_; }
   // Blocks of thread t's color done, after their contributions were added (release).
   void done(std::size_t t, int color, std::uint32_t blocks) {
     threads_[t].left[static_cast<std::size_t>(color)].value.fetch_sub(blocks, std::memory_order_acq_rel);
   }
-  void wait_until_done(std::size_t t, int color) const;
+  void wait_until_done(std::size_t me, std::size_t t, int color) {
+    if (threads_[t].left[static_cast<std::size_t>(color)].value.load(std::memory_order_acquire) != 0)
+      threads_[me].waited += wait_for_blocks(t, color);
+  }
+  double waited(std::size_t me) const { return threads_[me].waited; }
 
  private:
+  double wait_for_progress(std::size_t t, int progress) const;
+  double wait_for_blocks(std::size_t t, int color) const;
   struct alignas(64) Counter {
     std::atomic<int> value{0};
   };
@@ -168,6 +188,7 @@ class TraversalBoard {
     Counter progress;
     std::array<BlockRun, kColors> runs;
     std::array<Left, kColors> left;
+    alignas(64) double waited = 0.0;  // written by its own thread only
   };
   std::vector<Thread> threads_;
   int patience_;
@@ -278,7 +299,7 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
       auto run_step = [&](std::size_t u, int color, std::uint32_t s) {
         const TraversalPlan::Step& step = plan.steps[u][s];
         for (std::uint32_t w = step.wait_first; w < step.wait_end; ++w)
-          if (w != u) board.wait_until_reached(w, color + 1);
+          if (w != u) board.wait_until_reached(t, w, color + 1);
         worker.block(bins.blocks_of_color[static_cast<std::size_t>(color)][step.block]);
         mine.work += step.work;
       };
@@ -289,10 +310,10 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
         while (board.run(t, color).take(true, s)) run_step(t, color, s), ++ran;
         worker.color_done();
         board.done(t, color, ran);
-        board.wait_until_done(t, color);  // blocks taken by others
+        board.wait_until_done(t, t, color);  // blocks taken by others
         board.publish(t, color + 2);
       }
-      mine.seconds = omp_get_wtime() - start_time;
+      mine.seconds = omp_get_wtime() - start_time - board.waited(t);
       // Then the blocks left in the others' current colors, the partner first (its far end
       // borders this thread's region), until none is left anywhere, or none could be taken for
       // the plan's patience: the thread then goes to the region's end. Yielding here instead gave
@@ -313,11 +334,11 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
           // each other only.
           std::uint32_t s = 0;
           if (!board.reached(victim, color + 1) || !board.run(victim, color).take(false, s)) continue;
-          const double taken_at = omp_get_wtime();
+          const double taken_at = omp_get_wtime(), waited_before = board.waited(t);
           run_step(victim, color, s);
           worker.color_done();
           board.done(victim, color, 1);
-          mine.seconds += omp_get_wtime() - taken_at;
+          mine.seconds += omp_get_wtime() - taken_at - (board.waited(t) - waited_before);
           took = true;
           spins = 0;
           break;

@@ -3,6 +3,9 @@
 // as in LAMMPS' fix nve/sphere. Second order for smooth forces.
 #pragma once
 
+#include <cstdint>
+#include <span>
+
 #include "sable/sim/step_guard.hpp"
 #include "sable/sim/system.hpp"
 
@@ -25,7 +28,12 @@ void kick_walls(System& sys, double h);
 // non-zero `pending` is the grains' half kick that the previous step left undone: each grain gets
 // it first, with the same forces, so the two passes kick(pending) and kick_drift(h) become one
 // with the same bits.
-DriftPass kick_drift(System& sys, double pending, double h, double dt, double stage_time, double travel2);
+// shares: the traversal's shares of the particles (TraversalPlan::share_edge, one more entry than
+// threads): thread t then moves the owned grains of [shares[t], shares[t + 1]), those whose
+// resultants it zeroed and summed, still in its core's cache, and the pass keeps step with the
+// traversal's balance of the threads. Empty, or not one share per thread: equal runs.
+DriftPass kick_drift(System& sys, double pending, double h, double dt, double stage_time, double travel2,
+                     std::span<const std::uint32_t> shares = {});
 // The work done on the grains by a wall over half a step, −(force of the grains on the wall) ·
 // v_wall dt / 2: the trapezoid rule over a step takes one half with the force before the move and
 // one with the force after, both with the wall's velocity during the step.

@@ -79,6 +79,15 @@ class NeighborSearch {
   // What each thread did in one traversal of the plan (for_each_block_colored's result): the
   // plan of the next rebuild gives the threads shares in proportion to their speeds.
   void add_load(std::span<const ThreadLoad> load);
+  // A look at the threads' speeds since the last look or plan. If the shares their median speeds
+  // call for (median_speed_fractions: a core shared in time slices does not move them, a slower
+  // one does) are more than `tolerance` of the work away from those the plan was made for,
+  // the plan is made again for the same lists, halfway to them, and true returned; no bit of any
+  // result depends on the shares. Between rebuilds, which a slow flow may not see for thousands
+  // of steps, this is how the threads' shares follow a core that the host made slower. Compared
+  // with the plan's aims rather than the shares it reached (whole blocks), steady speeds stop
+  // calling for plans.
+  bool rebalance_threads(double tolerance);
   // Which blocks need the ghosts' update, for a rank that computes while it travels; made with the
   // lists (no block waits when there are no ghosts).
   const GhostWaits& ghost_waits() const { return ghost_waits_; }
@@ -100,6 +109,7 @@ class NeighborSearch {
 
  private:
   void make_plan(int threads);
+  void make_plan(int threads, const std::vector<double>& fractions);
   void choose_blocks(const System& sys);
   HistoryArchive archive_pairs(const System& sys) const;
   HistoryArchive archive_walls(const System& sys) const;
@@ -111,6 +121,9 @@ class NeighborSearch {
   std::array<TraversalPlan, 2> ghost_phases_;  // early, late; of plan_ and ghost_waits_ while valid
   bool ghost_phases_valid_ = false;
   std::vector<ThreadLoad> load_;  // per thread: what it did in the traversals since plan_ was made
+  std::vector<double> plan_aim_;  // the fractions of the work plan_ was made for
+  // Per thread: its speed (work per second) in each traversal since the last look or plan.
+  std::vector<std::vector<double>> traversal_speeds_;
   PairList pairs_;
   PairList walls_;
   NearPairs near_;

@@ -1,0 +1,191 @@
+// The threads' shares of the grains, between rebuilds (sim/neighbor_search.hpp,
+// NeighborSearch::rebalance_threads; sim/integrator.hpp, kick_drift's shares): the traversal's
+// shares follow the threads' measured speeds without new lists, the kick-drift pass follows the
+// traversal's shares, and neither changes a bit of any result.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include "sable/sim/forces.hpp"
+#include "sable/sim/integrator.hpp"
+#include "support/same_bits.hpp"
+#include "support/test_system.hpp"
+
+namespace sable {
+namespace {
+
+using test::same_bits;
+
+// 2548 grains (above the threaded loops' threshold) on a cubic lattice, overlapping their
+// neighbours by 2 µm and moving at up to 0.03 m/s, in a box, stepped until the contacts have
+// histories of every age.
+Simulation jostled_lattice() {
+  test::SystemBuilder b({test::glass()}, "hertz", "spring", "none");
+  b.all_pairs([](PairProperties& p) { p.friction = 0.3; });
+  const double L = b.jostled_lattice(14, 13, 1e-3, 2e-3 - 2e-6);
+  b.cube_walls(L, 0);
+  System sys = b.build();
+  sys.gravity = {0, 0, -9.81};
+  sys.dt = 2e-7;
+  Simulation sim(std::move(sys), 2e-5);
+  sim.setup();
+  for (int s = 0; s < 50; ++s) sim.step();
+  return sim;
+}
+
+class ThreadBalance : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    omp_set_num_threads(2);
+    if (omp_get_max_threads() != 2) GTEST_SKIP() << "needs two OpenMP threads";
+  }
+  void TearDown() override { omp_set_num_threads(threads_before_); }
+  int threads_before_ = omp_get_max_threads();
+};
+
+struct Moved {
+  std::vector<Vec3> x, v, w;
+  DriftPass pass;
+};
+
+Moved kick_drift_with(const Simulation& sim, std::span<const std::uint32_t> shares) {
+  System sys = sim.system();
+  const DriftPass pass = kick_drift(sys, 0.5 * sys.dt, 0.5 * sys.dt, sys.dt, 0.0, GrainScan::travel2(sys.guard, sys.dt), shares);
+  return {sys.particles.position, sys.particles.velocity, sys.particles.angular_velocity, pass};
+}
+
+void expect_same(const Moved& a, const Moved& b) {
+  EXPECT_TRUE(same_bits(a.x, b.x));
+  EXPECT_TRUE(same_bits(a.v, b.v));
+  EXPECT_TRUE(same_bits(a.w, b.w));
+  EXPECT_EQ(std::memcmp(&a.pass.drift2, &b.pass.drift2, sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(&a.pass.speed2, &b.pass.speed2, sizeof(double)), 0);
+  EXPECT_EQ(a.pass.scan.first_fault, b.pass.scan.first_fault);
+}
+
+TEST_F(ThreadBalance, TheKickDriftMovesEveryGrainTheSameWhicheverThreadMovesIt) {
+  const Simulation sim = jostled_lattice();
+  const auto n = static_cast<std::uint32_t>(sim.system().particles.owned());
+  ASSERT_GE(n, 2048u);
+  const Moved halves = kick_drift_with(sim, {});
+  EXPECT_GT(halves.pass.drift2, 0.0);
+  EXPECT_GT(halves.pass.speed2, 0.0);
+  // The traversal's shares, a lopsided split, one thread with none, and shares past the owned
+  // grains (a rank's shares also cover its ghosts).
+  expect_same(halves, kick_drift_with(sim, sim.neighbors().plan().share_edge));
+  expect_same(halves, kick_drift_with(sim, std::vector<std::uint32_t>{0, n / 7, n}));
+  expect_same(halves, kick_drift_with(sim, std::vector<std::uint32_t>{0, 0, n}));
+  expect_same(halves, kick_drift_with(sim, std::vector<std::uint32_t>{0, n / 2, n + 100}));
+  // Shares that miss grains (a plan older than the particles) or are for another thread count
+  // are not used.
+  expect_same(halves, kick_drift_with(sim, std::vector<std::uint32_t>{0, 10, 20}));
+  expect_same(halves, kick_drift_with(sim, std::vector<std::uint32_t>{0, n / 3, 2 * n / 3, n}));
+  omp_set_num_threads(1);
+  expect_same(halves, kick_drift_with(sim, {}));
+}
+
+struct Evaluation {
+  std::vector<Vec3> force, torque, wall_force;
+  std::vector<double> history;
+};
+
+Evaluation evaluate(const Simulation& sim, NeighborSearch nb) {
+  System sys = sim.system();
+  compute_contact_forces(sys, nb, PairKernel::automatic);
+  Evaluation e{sys.particles.force, sys.particles.torque, {}, nb.pairs().history};
+  for (const auto& w : sys.walls) e.wall_force.push_back(w.force);
+  return e;
+}
+
+// What thread t would have reported after a traversal at `speed` work per second.
+std::vector<ThreadLoad> loads_at(const TraversalPlan& plan, const std::vector<double>& speed) {
+  std::vector<ThreadLoad> load;
+  for (std::size_t t = 0; t < plan.share_work.size(); ++t)
+    load.push_back({static_cast<double>(plan.share_work[t]) / speed[t], plan.share_work[t]});
+  return load;
+}
+
+double first_fraction(const TraversalPlan& plan) {
+  return static_cast<double>(plan.share_work[0]) / static_cast<double>(plan.share_work[0] + plan.share_work[1]);
+}
+
+TEST_F(ThreadBalance, ASlowerThreadGetsLessWorkWithoutNewListsAndTheForcesKeepTheirBits) {
+  const Simulation sim = jostled_lattice();
+  NeighborSearch nb = sim.neighbors();
+  nb.plan(1);  // then a plan for two threads from scratch: equal shares, nothing measured
+  const TraversalPlan before = nb.plan(2);
+  ASSERT_TRUE(before.split);
+  const std::int64_t rebuilds = nb.rebuild_count();
+  // Thread 1 ran at 1/1.45 of thread 0's speed, as a core the host shares with another guest.
+  nb.add_load(loads_at(before, {1.45e9, 1.0e9}));
+  ASSERT_TRUE(nb.rebalance_threads(0.02));
+  const TraversalPlan& after = nb.plan();
+  // Halfway from equal shares to the speeds' 0.59, to within a block's work.
+  const double speeds_call_for = 1.45 / 2.45, halfway = 0.5 * 0.5 + 0.5 * speeds_call_for;
+  EXPECT_NEAR(first_fraction(after), halfway, 0.02);
+  EXPECT_GT(after.share_edge[1], before.share_edge[1]);
+  EXPECT_EQ(after.share_edge.back(), before.share_edge.back());
+  EXPECT_EQ(nb.rebuild_count(), rebuilds);
+  const Evaluation a = evaluate(sim, sim.neighbors());
+  const Evaluation b = evaluate(sim, nb);
+  EXPECT_TRUE(same_bits(a.force, b.force));
+  EXPECT_TRUE(same_bits(a.torque, b.torque));
+  EXPECT_TRUE(same_bits(a.wall_force, b.wall_force));
+  EXPECT_TRUE(same_bits(a.history, b.history));
+}
+
+TEST_F(ThreadBalance, AThreadThatLosesSomeTraversalsToTheHostKeepsItsShare) {
+  const Simulation sim = jostled_lattice();
+  NeighborSearch nb = sim.neighbors();
+  nb.plan(1);
+  const TraversalPlan before = nb.plan(2);
+  ASSERT_TRUE(before.split);
+  // Thread 1's core is shared in time slices: in one traversal of five it waits for the core
+  // (1/20 of the speed), in the others it runs as fast as thread 0. Its total speed is 0.45 of
+  // the two threads' (it would get less work); its median speed is thread 0's.
+  for (int k = 0; k < 100; ++k) nb.add_load(loads_at(before, {1.0e9, k % 5 == 0 ? 0.05e9 : 1.0e9}));
+  EXPECT_FALSE(nb.rebalance_threads(0.04));
+  EXPECT_EQ(nb.plan().share_edge, before.share_edge);
+  // The same core slower at every traversal gets less work.
+  for (int k = 0; k < 100; ++k) nb.add_load(loads_at(before, {1.0e9, 0.7e9}));
+  EXPECT_TRUE(nb.rebalance_threads(0.04));
+  EXPECT_GT(nb.plan().share_edge[1], before.share_edge[1]);
+}
+
+TEST_F(ThreadBalance, ThreadsOfOneSpeedOrUnmeasuredKeepTheirShares) {
+  const Simulation sim = jostled_lattice();
+  NeighborSearch nb = sim.neighbors();
+  nb.plan(1);
+  const TraversalPlan before = nb.plan(2);
+  ASSERT_TRUE(before.split);
+  EXPECT_FALSE(nb.rebalance_threads(0.0));  // nothing measured since the plan
+  nb.add_load(loads_at(before, {1.0e9, 1.01e9}));  // within the tolerance
+  EXPECT_FALSE(nb.rebalance_threads(0.02));
+  EXPECT_EQ(nb.plan().share_edge, before.share_edge);
+  // A steady speed ratio calls for plans only until the aim has come within the tolerance,
+  // whatever the shares whole blocks allow.
+  int plans = 0;
+  for (int look = 0; look < 20; ++look) {
+    nb.add_load(loads_at(nb.plan(), {1.3e9, 1.0e9}));
+    plans += nb.rebalance_threads(0.02) ? 1 : 0;
+  }
+  EXPECT_GE(plans, 1);
+  EXPECT_LE(plans, 3);
+  EXPECT_GT(first_fraction(nb.plan()), 0.53);
+  nb.plan(1);
+  nb.plan(2);
+  EXPECT_EQ(nb.plan().share_edge, before.share_edge);
+  // Each look measures afresh: a slow interval already looked at (here with a wide tolerance)
+  // does not count again; summed with the next, equal one it would call for 0.54.
+  nb.add_load(loads_at(before, {1.45e9, 1.0e9}));
+  EXPECT_FALSE(nb.rebalance_threads(0.5));
+  nb.add_load(loads_at(before, {1.0e9, 1.0e9}));
+  EXPECT_FALSE(nb.rebalance_threads(0.01));
+  EXPECT_EQ(nb.plan().share_edge, before.share_edge);
+}
+
+}  // namespace
+}  // namespace sable
