@@ -161,7 +161,7 @@ const TraversalPlan& NeighborSearch::plan(int threads) {
 }
 
 bool NeighborSearch::rebalance_threads(double tolerance) {
-  if (!plan_.split || load_.size() != plan_aim_.size()) return false;
+  if (!plan_.split) return false;
   const std::vector<double> speed = median_speed_fractions(traversal_speeds_);
   if (speed.size() != plan_aim_.size()) return false;  // some thread has not measured anything yet
   bool off = false;

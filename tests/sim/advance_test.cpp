@@ -24,13 +24,7 @@ using test::same_bits;
 // neighbours by 2 µm and moving at up to 0.03 m/s, on a floor that slides along x, under a lid
 // that falls onto them and presses with 2 N (load control), or that comes down at 0.01 m/s.
 Simulation make_simulation(bool load_control) {
-  test::SystemBuilder b({test::glass()}, "hertz", "spring", "none");
-  b.all_pairs([](PairProperties& p) { p.friction = 0.3; });
-  const double L = b.jostled_lattice(14, 13, 1e-3, 2e-3 - 2e-6);
-  b.cube_walls(L, 0);
-  System sys = b.build();
-  sys.gravity = {0, 0, -9.81};
-  sys.dt = 2e-7;
+  System sys = test::jostled_box();
   for (auto& w : sys.walls) {
     if (w.name == "z0") w.motion = VelocityProfile::constant({0.02, 0, 0});
     if (w.name == "z1")

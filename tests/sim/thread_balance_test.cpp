@@ -19,18 +19,10 @@ namespace {
 
 using test::same_bits;
 
-// 2548 grains (above the threaded loops' threshold) on a cubic lattice, overlapping their
-// neighbours by 2 µm and moving at up to 0.03 m/s, in a box, stepped until the contacts have
-// histories of every age.
+// The jostled box of 2548 grains (test::jostled_box), stepped until the contacts have histories
+// of every age.
 Simulation jostled_lattice() {
-  test::SystemBuilder b({test::glass()}, "hertz", "spring", "none");
-  b.all_pairs([](PairProperties& p) { p.friction = 0.3; });
-  const double L = b.jostled_lattice(14, 13, 1e-3, 2e-3 - 2e-6);
-  b.cube_walls(L, 0);
-  System sys = b.build();
-  sys.gravity = {0, 0, -9.81};
-  sys.dt = 2e-7;
-  Simulation sim(std::move(sys), 2e-5);
+  Simulation sim(test::jostled_box(), 2e-5);
   sim.setup();
   for (int s = 0; s < 50; ++s) sim.step();
   return sim;
@@ -108,15 +100,23 @@ std::vector<ThreadLoad> loads_at(const TraversalPlan& plan, const std::vector<do
   return load;
 }
 
+// The simulation's neighbor search with its plan for two threads made afresh (through a plan for
+// one): equal shares, nothing measured.
+NeighborSearch with_equal_shares(const Simulation& sim) {
+  NeighborSearch nb = sim.neighbors();
+  nb.plan(1);
+  nb.plan(2);
+  return nb;
+}
+
 double first_fraction(const TraversalPlan& plan) {
   return static_cast<double>(plan.share_work[0]) / static_cast<double>(plan.share_work[0] + plan.share_work[1]);
 }
 
 TEST_F(ThreadBalance, ASlowerThreadGetsLessWorkWithoutNewListsAndTheForcesKeepTheirBits) {
   const Simulation sim = jostled_lattice();
-  NeighborSearch nb = sim.neighbors();
-  nb.plan(1);  // then a plan for two threads from scratch: equal shares, nothing measured
-  const TraversalPlan before = nb.plan(2);
+  NeighborSearch nb = with_equal_shares(sim);
+  const TraversalPlan before = nb.plan();
   ASSERT_TRUE(before.split);
   const std::int64_t rebuilds = nb.rebuild_count();
   // Thread 1 ran at 1/1.45 of thread 0's speed, as a core the host shares with another guest.
@@ -139,9 +139,8 @@ TEST_F(ThreadBalance, ASlowerThreadGetsLessWorkWithoutNewListsAndTheForcesKeepTh
 
 TEST_F(ThreadBalance, AThreadThatLosesSomeTraversalsToTheHostKeepsItsShare) {
   const Simulation sim = jostled_lattice();
-  NeighborSearch nb = sim.neighbors();
-  nb.plan(1);
-  const TraversalPlan before = nb.plan(2);
+  NeighborSearch nb = with_equal_shares(sim);
+  const TraversalPlan before = nb.plan();
   ASSERT_TRUE(before.split);
   // Thread 1's core is shared in time slices: in one traversal of five it waits for the core
   // (1/20 of the speed), in the others it runs as fast as thread 0. Its total speed is 0.45 of
@@ -157,9 +156,8 @@ TEST_F(ThreadBalance, AThreadThatLosesSomeTraversalsToTheHostKeepsItsShare) {
 
 TEST_F(ThreadBalance, ThreadsOfOneSpeedOrUnmeasuredKeepTheirShares) {
   const Simulation sim = jostled_lattice();
-  NeighborSearch nb = sim.neighbors();
-  nb.plan(1);
-  const TraversalPlan before = nb.plan(2);
+  NeighborSearch nb = with_equal_shares(sim);
+  const TraversalPlan before = nb.plan();
   ASSERT_TRUE(before.split);
   EXPECT_FALSE(nb.rebalance_threads(0.0));  // nothing measured since the plan
   nb.add_load(loads_at(before, {1.0e9, 1.01e9}));  // within the tolerance
@@ -175,8 +173,7 @@ TEST_F(ThreadBalance, ThreadsOfOneSpeedOrUnmeasuredKeepTheirShares) {
   EXPECT_GE(plans, 1);
   EXPECT_LE(plans, 3);
   EXPECT_GT(first_fraction(nb.plan()), 0.53);
-  nb.plan(1);
-  nb.plan(2);
+  nb = with_equal_shares(sim);
   EXPECT_EQ(nb.plan().share_edge, before.share_edge);
   // Each look measures afresh: a slow interval already looked at (here with a wide tolerance)
   // does not count again; summed with the next, equal one it would call for 0.54.

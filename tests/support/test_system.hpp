@@ -57,19 +57,6 @@ struct SystemBuilder {
                 {rng.uniform(-v, v), rng.uniform(-v, v), rng.uniform(-v, v)});
     return *this;
   }
-  // side × side × layers grains of radius r on a cubic lattice of the given spacing (below 2r:
-  // each overlaps its neighbours), moving at up to 0.03 m/s and spinning, in a fixed pattern.
-  // Returns the lattice's edge, side × spacing.
-  double jostled_lattice(int side, int layers, double r, double spacing, int mat = 0) {
-    int k = 0;
-    for (int z = 0; z < layers; ++z)
-      for (int y = 0; y < side; ++y)
-        for (int x = 0; x < side; ++x, ++k) {
-          const double u = 0.03 * ((k * 37) % 11 - 5) / 5.0, w = 0.03 * ((k * 53) % 7 - 3) / 3.0;  // ±0.03 m/s
-          grain(mat, r, {(x + 0.5) * spacing, (y + 0.5) * spacing, (z + 0.5) * spacing}, {u, w, -u}, {0.0, 1000.0 * w, 0.0});
-        }
-    return side * spacing;
-  }
   // The six faces of the cube [0, L]³, grains inside.
   SystemBuilder& cube_walls(double L, int mat) {
     wall("x0", Plane{{0, 0, 0}, {1, 0, 0}}, mat).wall("x1", Plane{{L, 0, 0}, {-1, 0, 0}}, mat);
@@ -88,6 +75,29 @@ struct SystemBuilder {
 
 inline Material glass() { return {"glass", 2546.0, 62e9, 0.25}; }   // seed Table 1
 inline Material steel() { return {"steel", 7800.0, 200e9, 0.3}; }   // seed Table 1
+
+// 2548 glass grains of radius 1 mm (above the threaded loops' threshold) on a 14 × 14 × 13 cubic
+// lattice, each overlapping its neighbours by 2 µm, moving at up to 0.03 m/s and spinning in a
+// fixed pattern, in the box of the lattice's six faces, under gravity: Hertz with tangential
+// springs, μ = 0.3, dt = 0.2 µs.
+inline System jostled_box() {
+  constexpr int kSide = 14, kLayers = 13;
+  constexpr double R = 1e-3, spacing = 2 * R - 2e-6;
+  SystemBuilder b({glass()}, "hertz", "spring", "none");
+  b.all_pairs([](PairProperties& p) { p.friction = 0.3; });
+  int k = 0;
+  for (int z = 0; z < kLayers; ++z)
+    for (int y = 0; y < kSide; ++y)
+      for (int x = 0; x < kSide; ++x, ++k) {
+        const double u = 0.03 * ((k * 37) % 11 - 5) / 5.0, w = 0.03 * ((k * 53) % 7 - 3) / 3.0;  // ±0.03 m/s
+        b.grain(0, R, {(x + 0.5) * spacing, (y + 0.5) * spacing, (z + 0.5) * spacing}, {u, w, -u}, {0.0, 1000.0 * w, 0.0});
+      }
+  b.cube_walls(kSide * spacing, 0);
+  System sys = b.build();
+  sys.gravity = {0, 0, -9.81};
+  sys.dt = 2e-7;
+  return sys;
+}
 
 // Index of the grain with global id gid (grains are reordered by the neighbor search).
 inline std::size_t index_of(const System& sys, std::int64_t gid) {

@@ -313,7 +313,7 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
         board.wait_until_done(t, t, color);  // blocks taken by others
         board.publish(t, color + 2);
       }
-      mine.seconds = omp_get_wtime() - start_time - board.waited(t);
+      mine.seconds = omp_get_wtime() - start_time;
       // Then the blocks left in the others' current colors, the partner first (its far end
       // borders this thread's region), until none is left anywhere, or none could be taken for
       // the plan's patience: the thread then goes to the region's end. Yielding here instead gave
@@ -334,11 +334,11 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
           // each other only.
           std::uint32_t s = 0;
           if (!board.reached(victim, color + 1) || !board.run(victim, color).take(false, s)) continue;
-          const double taken_at = omp_get_wtime(), waited_before = board.waited(t);
+          const double taken_at = omp_get_wtime();
           run_step(victim, color, s);
           worker.color_done();
           board.done(victim, color, 1);
-          mine.seconds += omp_get_wtime() - taken_at - (board.waited(t) - waited_before);
+          mine.seconds += omp_get_wtime() - taken_at;
           took = true;
           spins = 0;
           break;
@@ -348,6 +348,7 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
           board.pause(spins);
         }
       }
+      mine.seconds -= board.waited(t);  // its own blocks' waits and its taken blocks'
     }
   }
   return load;
