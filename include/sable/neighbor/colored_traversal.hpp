@@ -293,7 +293,9 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
     } else {
       const double start_time = omp_get_wtime();
       const auto t = static_cast<std::size_t>(me);
-      ThreadLoad& mine = load[t];
+      // The tally stays in the thread's own frame until the end: load's entries share a cache
+      // line, which a store at every block would bounce between the cores.
+      ThreadLoad mine;
       auto worker = make_worker();
       // Step s of thread u's color: after the other threads it shares grains with are ready.
       auto run_step = [&](std::size_t u, int color, std::uint32_t s) {
@@ -349,6 +351,7 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
         }
       }
       mine.seconds -= board.waited(t);  // its own blocks' waits and its taken blocks'
+      load[t] = mine;
     }
   }
   return load;
