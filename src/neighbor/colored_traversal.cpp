@@ -186,18 +186,6 @@ TraversalPlan ghost_phase_plan(const TraversalPlan& plan, const GhostWaits& wait
   return out;
 }
 
-std::vector<double> speed_fractions(std::span<const ThreadLoad> load) {
-  std::vector<double> speed(load.size());
-  double speeds = 0.0;
-  for (std::size_t t = 0; t < load.size(); ++t) {
-    if (load[t].seconds <= 0.0 || load[t].work == 0) return {};
-    speed[t] = static_cast<double>(load[t].work) / load[t].seconds;
-    speeds += speed[t];
-  }
-  for (double& f : speed) f /= speeds;
-  return speed;
-}
-
 std::vector<double> median_speed_fractions(std::span<const std::vector<double>> speeds) {
   std::vector<double> median(speeds.size());
   double sum = 0.0;
@@ -214,16 +202,11 @@ std::vector<double> median_speed_fractions(std::span<const std::vector<double>> 
   return median;
 }
 
-std::vector<double> next_share_fractions(const TraversalPlan& plan, std::span<const ThreadLoad> load) {
-  const auto nt = static_cast<std::size_t>(plan.threads);
-  std::vector<double> fraction(nt, 1.0 / static_cast<double>(nt));
-  if (!plan.split || load.size() != nt || plan.share_work.size() != nt) return fraction;
-  const std::vector<double> speed = speed_fractions(load);
-  if (speed.empty()) return fraction;  // nothing measured: equal shares
-  std::uint64_t total = 0;
-  for (std::uint64_t w : plan.share_work) total += w;
-  for (std::size_t t = 0; t < nt; ++t)
-    fraction[t] = 0.5 * static_cast<double>(plan.share_work[t]) / static_cast<double>(total) + 0.5 * speed[t];
+std::vector<double> next_share_fractions(std::span<const double> aim, std::span<const std::vector<double>> speeds) {
+  std::vector<double> fraction(aim.begin(), aim.end());
+  const std::vector<double> speed = median_speed_fractions(speeds);
+  if (speed.size() != fraction.size()) return fraction;  // nothing measured: the aim stays
+  for (std::size_t t = 0; t < fraction.size(); ++t) fraction[t] = 0.5 * fraction[t] + 0.5 * speed[t];
   return fraction;
 }
 

@@ -132,8 +132,9 @@ void NeighborSearch::rebuild(System& sys) {
 }
 
 void NeighborSearch::make_plan(int threads) {
-  // The last plan's speeds carry over to the new lists (the shares are fractions of the work).
-  make_plan(threads, plan_.threads == threads ? next_share_fractions(plan_, load_) : std::vector<double>{});
+  // The last plan's aim and its threads' speeds carry over to the new lists (the shares are
+  // fractions of the work): by the median speeds, as between rebuilds (rebalance_threads).
+  make_plan(threads, plan_.threads == threads ? next_share_fractions(plan_aim_, traversal_speeds_) : std::vector<double>{});
 }
 
 void NeighborSearch::make_plan(int threads, const std::vector<double>& fractions) {
@@ -142,7 +143,6 @@ void NeighborSearch::make_plan(int threads, const std::vector<double>& fractions
                   ? fractions
                   : std::vector<double>(static_cast<std::size_t>(plan_.threads), 1.0 / plan_.threads);
   plan_.patience = waiting_patience(plan_.threads);
-  load_.assign(static_cast<std::size_t>(plan_.threads), ThreadLoad{});
   traversal_speeds_.assign(static_cast<std::size_t>(plan_.threads), {});
   ghost_phases_valid_ = false;
 }
@@ -170,19 +170,15 @@ bool NeighborSearch::rebalance_threads(double tolerance) {
     for (auto& s : traversal_speeds_) s.clear();  // the next look measures afresh
     return false;
   }
-  std::vector<double> aim(speed.size());
-  for (std::size_t t = 0; t < aim.size(); ++t) aim[t] = 0.5 * plan_aim_[t] + 0.5 * speed[t];
-  make_plan(plan_.threads, aim);
+  make_plan(plan_.threads, next_share_fractions(plan_aim_, traversal_speeds_));
   return true;
 }
 
 void NeighborSearch::add_load(std::span<const ThreadLoad> load) {
-  if (load.size() != load_.size()) return;
+  if (load.size() != traversal_speeds_.size()) return;
   // A window of traversals between looks; a caller that never looks keeps only the first ones.
   constexpr std::size_t kMaxTraversals = 4096;
   for (std::size_t t = 0; t < load.size(); ++t) {
-    load_[t].seconds += load[t].seconds;
-    load_[t].work += load[t].work;
     std::vector<double>& speeds = traversal_speeds_[t];
     if (load[t].seconds > 0.0 && load[t].work > 0 && speeds.size() < kMaxTraversals)
       speeds.push_back(static_cast<double>(load[t].work) / load[t].seconds);

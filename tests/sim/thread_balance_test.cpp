@@ -154,6 +154,27 @@ TEST_F(ThreadBalance, AThreadThatLosesSomeTraversalsToTheHostKeepsItsShare) {
   EXPECT_GT(nb.plan().share_edge[1], before.share_edge[1]);
 }
 
+TEST_F(ThreadBalance, ARebuildGivesTheSharesOfTheMedianSpeedsNotOfTheTotals) {
+  const Simulation sim = jostled_lattice();
+  System sys = sim.system();
+  NeighborSearch nb = with_equal_shares(sim);
+  const TraversalPlan before = nb.plan();
+  ASSERT_TRUE(before.split);
+  // Thread 1's core shared in time slices (one traversal in five at 1/20 of the speed): its total
+  // speed would call for 0.45 of the work; the lists' rebuild keeps its half.
+  for (int k = 0; k < 100; ++k) nb.add_load(loads_at(before, {1.0e9, k % 5 == 0 ? 0.05e9 : 1.0e9}));
+  nb.rebuild(sys);
+  EXPECT_NEAR(first_fraction(nb.plan()), 0.5, 0.02);
+  // Slower at every traversal: the rebuild moves its share halfway to its speed's.
+  for (int k = 0; k < 100; ++k) nb.add_load(loads_at(nb.plan(), {1.45e9, 1.0e9}));
+  nb.rebuild(sys);
+  EXPECT_NEAR(first_fraction(nb.plan()), 0.5 * 0.5 + 0.5 * 1.45 / 2.45, 0.02);
+  // With nothing measured since, the next rebuild keeps that aim instead of going back to halves.
+  const double kept = first_fraction(nb.plan());
+  nb.rebuild(sys);
+  EXPECT_NEAR(first_fraction(nb.plan()), kept, 0.02);
+}
+
 TEST_F(ThreadBalance, ThreadsOfOneSpeedOrUnmeasuredKeepTheirShares) {
   const Simulation sim = jostled_lattice();
   NeighborSearch nb = with_equal_shares(sim);

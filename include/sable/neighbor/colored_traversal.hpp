@@ -38,8 +38,8 @@ inline constexpr int kOwnCorePatience = 1 << 11;
 // runs the blocks whose first particle lies there, the same region of space through all colors and
 // phases, so that its grains stay in its core's cache. The edges give each thread its fraction of
 // the work (a grain, its pair entries and its wall entries count one each): equal at first, then
-// in proportion to the speed each thread showed on its last share (next_share_fractions), since
-// neither the count nor the cores are exact measures (on a shared host one core can be 1.25× the
+// in proportion to the median speed each thread showed on its share (next_share_fractions), since
+// neither the count nor the cores are exact measures (on a shared host one core can be 1.45× the
 // other for minutes).
 //
 // The threads never meet between colors. A block whose particles no other thread writes (an
@@ -94,20 +94,17 @@ struct ThreadLoad {
   std::uint64_t work = 0;
 };
 
-// Each thread's speed (work per second) as a fraction of the threads' summed speed: the shares
-// that would have them finish together. Empty when some thread measured nothing.
-std::vector<double> speed_fractions(std::span<const ThreadLoad> load);
-
-// The same from each thread's median speed over several traversals (speeds[t]: thread t's work per
-// second in each): a core the host shares in time slices runs most traversals at full speed and a
+// Each thread's median speed over several traversals (speeds[t]: thread t's work per second in
+// each) as a fraction of the threads' summed medians: the shares that would have them finish
+// together in a typical traversal. A core the host shares in time slices runs most traversals at full speed and a
 // few not at all, and giving it less work would only idle it in the others; a core slower at
 // every traversal moves the median. Empty when some thread has no traversal.
 std::vector<double> median_speed_fractions(std::span<const std::vector<double>> speeds);
 
-// The fractions of the work for the next plan, from the last one and what each of its threads
-// did: each thread's speed (work per second) sets its fraction, averaged with the last fraction so
-// that one noisy interval moves the edges only halfway.
-std::vector<double> next_share_fractions(const TraversalPlan& plan, std::span<const ThreadLoad> load);
+// The fractions of the work for the next plan, from those the last one aimed at and each thread's
+// speeds in its traversals: halfway from the aim to the median speeds' fractions, so that one
+// noisy interval moves the edges only halfway; the aim itself when some thread measured nothing.
+std::vector<double> next_share_fractions(std::span<const double> aim, std::span<const std::vector<double>> speeds);
 
 // The blocks that wait for the ghosts when a rank computes while their update travels
 // (Halo::start_ghost_update): every block that reads or writes a ghost (the particles

@@ -76,8 +76,9 @@ class NeighborSearch {
   // and made again when asked for another count.
   const TraversalPlan& plan() const { return plan_; }
   const TraversalPlan& plan(int threads);
-  // What each thread did in one traversal of the plan (for_each_block_colored's result): the
-  // plan of the next rebuild gives the threads shares in proportion to their speeds.
+  // What each thread did in one traversal of the plan (for_each_block_colored's result): its
+  // speed in it. The next plan, at a look (rebalance_threads) or a rebuild, gives the threads
+  // shares halfway from the last aim to their median speeds (next_share_fractions).
   void add_load(std::span<const ThreadLoad> load);
   // A look at the threads' speeds since the last look or plan. If the shares their median speeds
   // call for (median_speed_fractions: a core shared in time slices does not move them, a slower
@@ -120,9 +121,9 @@ class NeighborSearch {
   GhostWaits ghost_waits_;
   std::array<TraversalPlan, 2> ghost_phases_;  // early, late; of plan_ and ghost_waits_ while valid
   bool ghost_phases_valid_ = false;
-  std::vector<ThreadLoad> load_;  // per thread: what it did in the traversals since plan_ was made
   std::vector<double> plan_aim_;  // the fractions of the work plan_ was made for
-  // Per thread: its speed (work per second) in each traversal since the last look or plan.
+  // Per thread: its speed (work per second) in each traversal since the last look or plan; the
+  // next plan, at a rebuild or a look, follows their medians.
   std::vector<std::vector<double>> traversal_speeds_;
   PairList pairs_;
   PairList walls_;
