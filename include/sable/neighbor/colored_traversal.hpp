@@ -96,9 +96,9 @@ struct ThreadLoad {
 
 // Each thread's median speed over several traversals (speeds[t]: thread t's work per second in
 // each) as a fraction of the threads' summed medians: the shares that would have them finish
-// together in a typical traversal. A core the host shares in time slices runs most traversals at full speed and a
-// few not at all, and giving it less work would only idle it in the others; a core slower at
-// every traversal moves the median. Empty when some thread has no traversal.
+// together in a typical traversal. A core the host shares in time slices runs most traversals at
+// full speed and a few not at all, and giving it less work would only idle it in the others; a
+// core slower at every traversal moves the median. Empty when some thread has no traversal.
 std::vector<double> median_speed_fractions(std::span<const std::vector<double>> speeds);
 
 // The fractions of the work for the next plan, from those the last one aimed at and each thread's
