@@ -202,9 +202,8 @@ std::vector<double> median_speed_fractions(std::span<const std::vector<double>> 
   return median;
 }
 
-std::vector<double> next_share_fractions(std::span<const double> aim, std::span<const std::vector<double>> speeds) {
+std::vector<double> next_share_fractions(std::span<const double> aim, std::span<const double> speed) {
   std::vector<double> fraction(aim.begin(), aim.end());
-  const std::vector<double> speed = median_speed_fractions(speeds);
   if (speed.size() != fraction.size()) return fraction;  // nothing measured: the aim stays
   for (std::size_t t = 0; t < fraction.size(); ++t) fraction[t] = 0.5 * fraction[t] + 0.5 * speed[t];
   return fraction;

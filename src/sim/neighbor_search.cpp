@@ -134,7 +134,8 @@ void NeighborSearch::rebuild(System& sys) {
 void NeighborSearch::make_plan(int threads) {
   // The last plan's aim and its threads' speeds carry over to the new lists (the shares are
   // fractions of the work): by the median speeds, as between rebuilds (rebalance_threads).
-  make_plan(threads, plan_.threads == threads ? next_share_fractions(plan_aim_, traversal_speeds_) : std::vector<double>{});
+  make_plan(threads, plan_.threads == threads ? next_share_fractions(plan_aim_, median_speed_fractions(traversal_speeds_))
+                                            : std::vector<double>{});
 }
 
 void NeighborSearch::make_plan(int threads, const std::vector<double>& fractions) {
@@ -170,7 +171,7 @@ bool NeighborSearch::rebalance_threads(double tolerance) {
     for (auto& s : traversal_speeds_) s.clear();  // the next look measures afresh
     return false;
   }
-  make_plan(plan_.threads, next_share_fractions(plan_aim_, traversal_speeds_));
+  make_plan(plan_.threads, next_share_fractions(plan_aim_, speed));
   return true;
 }
 

@@ -139,17 +139,17 @@ TEST(NextShareFractions, AThreadTwiceAsFastMovesHalfwayToTwiceTheWork) {
   // The last plan aimed at halves; thread 0 then ran at 2 units per second, thread 1 at 1.
   const std::vector<double> aim{0.5, 0.5};
   const std::vector<std::vector<double>> speeds{{2.0, 2.0, 2.0}, {1.0, 1.0, 1.0}};
-  const std::vector<double> f = next_share_fractions(aim, speeds);
+  const std::vector<double> f = next_share_fractions(aim, median_speed_fractions(speeds));
   ASSERT_EQ(f.size(), 2u);
   // 2/3 and 1/3, averaged with the last 1/2 and 1/2.
   EXPECT_DOUBLE_EQ(f[0], 0.5 * 0.5 + 0.5 * 2.0 / 3.0);
   EXPECT_DOUBLE_EQ(f[1], 0.5 * 0.5 + 0.5 * 1.0 / 3.0);
   // A traversal that a thread lost to the host does not move its share: its median is its usual speed.
   const std::vector<std::vector<double>> sliced{{1.0, 1.0, 1.0, 1.0, 1.0}, {1.0, 0.05, 1.0, 1.0, 1.0}};
-  EXPECT_EQ(next_share_fractions(aim, sliced), aim);
+  EXPECT_EQ(next_share_fractions(aim, median_speed_fractions(sliced)), aim);
   // Nothing measured by some thread: the aim stays, whatever it was.
   const std::vector<double> lopsided{0.6, 0.4};
-  EXPECT_EQ(next_share_fractions(lopsided, std::vector<std::vector<double>>{{1.0}, {}}), lopsided);
+  EXPECT_EQ(next_share_fractions(lopsided, median_speed_fractions(std::vector<std::vector<double>>{{1.0}, {}})), lopsided);
 }
 
 TEST(MedianSpeedFractions, EachThreadCountsWithItsMedianTraversal) {

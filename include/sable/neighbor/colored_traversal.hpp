@@ -101,10 +101,11 @@ struct ThreadLoad {
 // core slower at every traversal moves the median. Empty when some thread has no traversal.
 std::vector<double> median_speed_fractions(std::span<const std::vector<double>> speeds);
 
-// The fractions of the work for the next plan, from those the last one aimed at and each thread's
-// speeds in its traversals: halfway from the aim to the median speeds' fractions, so that one
-// noisy interval moves the edges only halfway; the aim itself when some thread measured nothing.
-std::vector<double> next_share_fractions(std::span<const double> aim, std::span<const std::vector<double>> speeds);
+// The fractions of the work for the next plan, from those the last one aimed at and the shares
+// the threads' speeds call for (median_speed_fractions): halfway from one to the other, so that
+// one noisy interval moves the edges only halfway; the aim itself when the speeds are empty (some
+// thread measured nothing).
+std::vector<double> next_share_fractions(std::span<const double> aim, std::span<const double> speed);
 
 // The blocks that wait for the ghosts when a rank computes while their update travels
 // (Halo::start_ghost_update): every block that reads or writes a ghost (the particles
