@@ -25,7 +25,7 @@ ctest --preset release -j 2
 run_build asan
 ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 ctest --preset asan -j 2
 
-run_build tsan neighbor_tests sim_tests
+run_build tsan core_tests neighbor_tests sim_tests
 ctest --preset tsan -j 1
 
 rm -f build-*.configure.log

@@ -5,11 +5,8 @@
 
 #include <algorithm>
 #include <stdexcept>
-#include <thread>
 
-#if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
-#endif
+#include "sable/core/spin_wait.hpp"
 
 namespace sable {
 
@@ -250,13 +247,7 @@ int waiting_patience(int threads) {
 
 void TraversalBoard::pause(int& spins) const {
   // The awaited thread is normally a block or two away; past the patience, give the core away.
-  if (spins++ < patience_) {
-#if defined(__x86_64__) || defined(__i386__)
-    _mm_pause();
-#endif
-  } else {
-    std::this_thread::yield();
-  }
+  spin_or_yield(spins, patience_);
 }
 
 double TraversalBoard::wait_for_progress(std::size_t t, int progress) const {

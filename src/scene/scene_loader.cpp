@@ -482,7 +482,8 @@ Scene read_scene(const std::string& text, const std::string& file, const std::ve
   }
 
   if (auto par = root.find("parallel")) {
-    par->allow_keys({"rebalance_threshold", "block_edge", "speed_balance_every", "speed_balance_threshold", "node_channels"});
+    par->allow_keys({"rebalance_threshold", "block_edge", "speed_balance_every", "speed_balance_threshold", "node_channels",
+                     "thread_team"});
     // Repartitioning costs a migration of many grains: not for small gains (docs/scene-reference.md).
     scene.parallel.rebalance_threshold =
         par->number("rebalance_threshold", scene.parallel.rebalance_threshold, Range{1.0, std::numeric_limits<double>::infinity(), false, false});
@@ -493,6 +494,8 @@ Scene read_scene(const std::string& text, const std::string& file, const std::ve
     sb.threshold = par->number("speed_balance_threshold", sb.threshold, Range{1.0, std::numeric_limits<double>::infinity(), false, false});
     // The ghost update through shared memory between ranks of a node (parallel/node_channels.hpp).
     scene.parallel.node_channels = par->boolean("node_channels", scene.parallel.node_channels);
+    // The plain steps' threads kept in one parallel region (core/thread_team.hpp).
+    scene.parallel.thread_team = par->boolean("thread_team", scene.parallel.thread_team);
   }
   if (auto g = root.find("guard")) {
     g->allow_keys({"max_travel", "overlap_warning"});

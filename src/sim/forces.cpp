@@ -112,7 +112,7 @@ struct ContactWorker {
 template <class Rows, class MakePairs, class MakeWalls, class Before>
 std::vector<ThreadLoad> traverse_contacts(NeighborSearch& nb, const TraversalPlan& plan, const Rows& pair_rows,
                                           const PairList& walls, MakePairs&& make_pairs, MakeWalls&& make_walls,
-                                          Before&& before, const GhostsInFlight* in_flight) {
+                                          Before&& before, const GhostsInFlight* in_flight, ThreadTeam* team) {
   const CellBinning& bins = nb.bins();
   auto make_worker = [&] {
     using Worker = ContactWorker<Rows, decltype(make_pairs()), decltype(make_walls())>;
@@ -124,17 +124,17 @@ std::vector<ThreadLoad> traverse_contacts(NeighborSearch& nb, const TraversalPla
     return {};
   }
   if (in_flight != nullptr && plan.split) {
-    std::vector<ThreadLoad> load = for_each_block_colored(bins, nb.ghost_phase(false), make_worker, before);
+    std::vector<ThreadLoad> load = for_each_block_colored(bins, nb.ghost_phase(false), make_worker, before, team);
     in_flight->finish();
     const std::vector<ThreadLoad> late =
-        for_each_block_colored(bins, nb.ghost_phase(true), make_worker, [](std::uint32_t, std::uint32_t) {});
+        for_each_block_colored(bins, nb.ghost_phase(true), make_worker, [](std::uint32_t, std::uint32_t) {}, team);
     for (std::size_t t = 0; t < load.size() && t < late.size(); ++t) {
       load[t].seconds += late[t].seconds;
       load[t].work += late[t].work;
     }
     return load;
   }
-  return for_each_block_colored(bins, plan, make_worker, before);
+  return for_each_block_colored(bins, plan, make_worker, before, team);
 }
 
 }  // namespace
@@ -155,7 +155,8 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
   sum_wall_resultants(sys, contact_forces_of_rank(sys, nb, kernel));
 }
 
-WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKernel kernel, const GhostsInFlight* in_flight) {
+WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKernel kernel, const GhostsInFlight* in_flight,
+                                      ThreadTeam* team) {
   auto& p = sys.particles;
   PairList& pairs = nb.pairs();
   PairList& wall_list = nb.walls();
@@ -187,14 +188,14 @@ WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKerne
         load = traverse_contacts(nb, plan, rows, wall_list, make_pairs, [&] {
           WallReactions& r = thread_reactions();
           return WallBatch<Law>(law, p, wall_list, sys.walls, r.force, r.torque, thread_deepest(), energy);
-        }, clear, in_flight);
+        }, clear, in_flight, team);
       } else {
         load = traverse_contacts(nb, plan, rows, wall_list, make_pairs,
                                  [&] {
                                    return WallsOneAtATime<Law>{law, p, wall_list, sys.walls, thread_reactions(),
                                                                thread_deepest(), energy};
                                  },
-                                 clear, in_flight);
+                                 clear, in_flight, team);
       }
     };
     if constexpr (!Law::cohesive) {
@@ -208,7 +209,7 @@ WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKerne
           with_walls(NearRows{pairs, near.list()}, make_pairs);
         } else {
           with_walls(pairs, make_pairs);
-          if (near.enabled()) near.filter(pairs, p);
+          if (near.enabled()) near.filter(pairs, p, team);
         }
         near.evaluated(with_near);
         return 0;

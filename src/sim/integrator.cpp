@@ -1,10 +1,12 @@
 #include "sable/sim/integrator.hpp"
 
 #include "sable/core/parallel.hpp"
+#include "sable/core/thread_team.hpp"
 
 #include <omp.h>
 
 #include <algorithm>
+#include <vector>
 
 namespace sable {
 
@@ -34,24 +36,26 @@ void drift_walls(System& sys, double dt, double stage_time) {
 // previous step left to it (Simulation::advance).
 template <bool Pending>
 DriftPass kick_drift_grains(ParticleStore& p, double pending, double h, double dt, double travel2,
-                            std::span<const std::uint32_t> shares) {
+                            std::span<const std::uint32_t> shares, ThreadTeam* team) {
   const long n = static_cast<long>(p.owned());
-  const int threads = omp_get_max_threads();
+  const int threads = n >= static_cast<long>(kParallelParticles) ? omp_get_max_threads() : 1;
   // Shares that do not cover the owned grains (a plan older than the particles) are not used.
   const bool by_shares = shares.size() == static_cast<std::size_t>(threads) + 1 && shares.front() == 0 &&
                          static_cast<long>(shares.back()) >= n;
-  // Largest drift and speed, first fault: order-free, so any split of the grains gives the same.
-  double drift2 = 0.0, speed2 = 0.0;
-  std::int64_t first_fault = GrainScan::kNone;
-#pragma omp parallel reduction(max : drift2, speed2) reduction(min : first_fault) \
-    if (n >= static_cast<long>(kParallelParticles) && threads > 1)
-  {
-    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+  // Each thread's largest drift and speed and first fault, a cache line apart; their maxima and
+  // minimum are order-free, so any split of the grains gives the same.
+  struct alignas(64) Slot {
+    DriftPass seen;
+  };
+  std::vector<Slot> slots(static_cast<std::size_t>(threads));
+  fork(team, threads, [&](int t, int nt) {
     long first = n * t / nt, last = n * (t + 1) / nt;  // equal runs, as schedule(static) gives them
     if (by_shares && nt == threads) {
       first = std::min<long>(shares[static_cast<std::size_t>(t)], n);
       last = std::min<long>(shares[static_cast<std::size_t>(t) + 1], n);
     }
+    double drift2 = 0.0, speed2 = 0.0;
+    GrainScan g;
     // One pass: the same operations as kick then drift, each velocity read once.
     for (long i = first; i < last; ++i) {
       const GrainKick kick(p, i);
@@ -63,12 +67,17 @@ DriftPass kick_drift_grains(ParticleStore& p, double pending, double h, double d
       p.position[i] += dt * v;
       speed2 = std::max(speed2, norm2(v));
       drift2 = std::max(drift2, norm2(p.position[i] - p.position_at_build[i]));
-      GrainScan g;
       g.look(p, static_cast<std::size_t>(i), travel2);
-      first_fault = std::min(first_fault, g.first_fault);
     }
+    slots[static_cast<std::size_t>(t)].seen = {drift2, speed2, g};
+  });
+  DriftPass all;
+  for (const Slot& s : slots) {
+    all.drift2 = std::max(all.drift2, s.seen.drift2);
+    all.speed2 = std::max(all.speed2, s.seen.speed2);
+    all.scan.first_fault = std::min(all.scan.first_fault, s.seen.scan.first_fault);
   }
-  return {drift2, speed2, GrainScan{first_fault}};
+  return all;
 }
 
 }  // namespace
@@ -83,23 +92,24 @@ void kick_walls(System& sys, double h) {
   }
 }
 
-void kick(System& sys, double h) {
+void kick(System& sys, double h, ThreadTeam* team) {
   auto& p = sys.particles;
   const long n = static_cast<long>(p.owned());
-#pragma omp parallel for schedule(static) if (n >= static_cast<long>(kParallelParticles))
-  for (long i = 0; i < n; ++i) {
-    Vec3 v = p.velocity[i], w = p.angular_velocity[i];
-    GrainKick(p, i).apply(v, w, h);
-    p.velocity[i] = v;
-    p.angular_velocity[i] = w;
-  }
+  fork(team, n >= static_cast<long>(kParallelParticles) ? omp_get_max_threads() : 1, [&](int t, int nt) {
+    for (long i = n * t / nt; i < n * (t + 1) / nt; ++i) {  // equal runs, as schedule(static) gives them
+      Vec3 v = p.velocity[i], w = p.angular_velocity[i];
+      GrainKick(p, i).apply(v, w, h);
+      p.velocity[i] = v;
+      p.angular_velocity[i] = w;
+    }
+  });
   kick_walls(sys, h);
 }
 
 DriftPass kick_drift(System& sys, double pending, double h, double dt, double stage_time, double travel2,
-                     std::span<const std::uint32_t> shares) {
-  const DriftPass pass = pending != 0.0 ? kick_drift_grains<true>(sys.particles, pending, h, dt, travel2, shares)
-                                        : kick_drift_grains<false>(sys.particles, 0.0, h, dt, travel2, shares);
+                     std::span<const std::uint32_t> shares, ThreadTeam* team) {
+  const DriftPass pass = pending != 0.0 ? kick_drift_grains<true>(sys.particles, pending, h, dt, travel2, shares, team)
+                                        : kick_drift_grains<false>(sys.particles, 0.0, h, dt, travel2, shares, team);
   kick_walls(sys, h);
   drift_walls(sys, dt, stage_time);
   return pass;

@@ -2,7 +2,10 @@
 
 #include "sable/sim/forces.hpp"
 #include "sable/sim/integrator.hpp"
+#include "sable/neighbor/colored_traversal.hpp"
 #include "sable/sim/step_guard.hpp"
+
+#include <omp.h>
 
 #include <algorithm>
 #include <chrono>
@@ -34,6 +37,15 @@ double step_travel(const System& sys, double speed2) {
 constexpr std::int64_t kThreadBalanceEvery = 100;  // steps
 constexpr double kThreadBalanceTolerance = 0.04;
 
+// The threads of the plain steps' team, or 1 for none. A team's waiting threads spin between
+// passes: worth it only when each has a core of its own (waiting_patience) and OpenMP was not
+// asked to wait passively (OMP_WAIT_POLICY), as MPI runs that share their cores do.
+int team_threads() {
+  const int threads = omp_get_max_threads();
+  if (threads <= 1 || waiting_patience(threads) != kOwnCorePatience || waits_passively()) return 1;
+  return threads;
+}
+
 }  // namespace
 
 System keep_share(System sys, Distribution d) {
@@ -59,7 +71,9 @@ Simulation::Simulation(System sys, double skin, Distribution d, ParallelSettings
       verdict_(sys_.comm, 2 * sys_.walls.size(), par.node_channels),
       ghost_update_(holds_water(sys_) ? Carry::ghost_update : Carry::ghost_update_dry),
       speed_balance_(par.speed_balance),
-      initial_history_{HistoryArchive(nb_.pairs().width), HistoryArchive(nb_.walls().width)} {}
+      initial_history_{HistoryArchive(nb_.pairs().width), HistoryArchive(nb_.walls().width)},
+      team_(std::make_unique<ThreadTeam>(waiting_patience(omp_get_max_threads()))),
+      team_threads_(par.thread_team ? team_threads() : 1) {}
 
 void Simulation::forces(bool ghosts_in_flight, bool defer_walls) {
   WallResultants walls;
@@ -79,7 +93,7 @@ void Simulation::forces(bool ghosts_in_flight, bool defer_walls) {
                                      },
                                      [this, &timed] { timed([this] { halo_.finish_ghost_update(sys_.particles); }); }};
       try {
-        walls = contact_forces_of_rank(sys_, nb_, PairKernel::automatic, &in_flight);
+        walls = contact_forces_of_rank(sys_, nb_, PairKernel::automatic, &in_flight, team_.get());
       } catch (...) {
         // The update stays consistent for whoever looks next (a diagnostic snapshot syncs the
         // ghosts): the other ranks sent their part at the step's start, so it arrives.
@@ -87,7 +101,7 @@ void Simulation::forces(bool ghosts_in_flight, bool defer_walls) {
         throw;
       }
     } else {
-      walls = contact_forces_of_rank(sys_, nb_);  // zeroes the resultants, adds gravity, then pairs and walls
+      walls = contact_forces_of_rank(sys_, nb_, PairKernel::automatic, nullptr, team_.get());  // zeroes the resultants, adds gravity, then pairs and walls
     }
     finish_contact_counts(sys_);
     apply_water_change(sys_);
@@ -208,13 +222,12 @@ std::int64_t Simulation::advance(std::int64_t count) {
   const bool defer_walls = DeferredWallSum::allowed(sys_);
   double pending = 0.0;
   std::int64_t done = 0;
-  while (done < count) {
-    const bool last = done + 1 == count;
-    const PhaseTimer before = timer_;
-    step_once(pending, defer_walls);
+  PhaseTimer before;
+  // A step's end, once its forces are in; true if it is the last of this call.
+  auto close_step = [&] {
     ++done;
     const double h = 0.5 * sys_.dt;
-    const bool end = last || stop_requested_;
+    const bool end = done == count || stop_requested_;
     if (end) {
       // Whoever looks next sees the walls as a step without deferral leaves them.
       auto t = timer_.time(Phase::exchange);
@@ -223,7 +236,7 @@ std::int64_t Simulation::advance(std::int64_t count) {
     {
       auto t = timer_.time(Phase::integrate);
       if (end) {
-        kick(sys_, h);
+        kick(sys_, h, team_.get());
       } else {
         kick_walls(sys_, h);
       }
@@ -233,15 +246,46 @@ std::int64_t Simulation::advance(std::int64_t count) {
     if (keep_step_times_) step_times_.push_back(spent);
     if (speed_balance_.every > 0 && halo_.active())
       busy_steps_.push_back(spent.seconds(Phase::contact_forces) + spent.seconds(Phase::integrate));
-    if (end) break;
+    return end;
+  };
+  // Plain steps run on the team, whose threads stay in one parallel region between them
+  // (core/thread_team.hpp). A step that rebuilds leaves it before its rebuild, and one that
+  // repartitions the ranks by speed before it starts: their many threaded loops run as always.
+  bool ended = count <= 0;
+  while (!ended) {
+    bool left_to_rebuild = false;
+    team_->run(team_threads_, [&] {
+      while (!ended && !speed_balance_due()) {
+        before = timer_;
+        if (begin_step(pending)) {
+          left_to_rebuild = true;
+          return;
+        }
+        end_step(false, defer_walls);
+        ended = close_step();
+      }
+    });
+    if (ended) break;
+    if (!left_to_rebuild) {
+      before = timer_;
+      left_to_rebuild = begin_step(pending);
+    }
+    end_step(left_to_rebuild, defer_walls);
+    ended = close_step();
   }
   return done;
 }
 
-void Simulation::step_once(double pending, bool defer_walls) {
-  const double dt = sys_.dt;
+bool Simulation::speed_balance_due() const {
   const std::int64_t every = speed_balance_.every;
-  if (halo_.active() && every > 0 && sys_.step > 0 && sys_.step % every == 0) balance_by_speed();
+  return halo_.active() && every > 0 && sys_.step > 0 && sys_.step % every == 0;
+}
+
+void Simulation::step_once(double pending, bool defer_walls) { end_step(begin_step(pending), defer_walls); }
+
+bool Simulation::begin_step(double pending) {
+  const double dt = sys_.dt;
+  if (speed_balance_due()) balance_by_speed();
   if (sys_.step > 0 && sys_.step % kThreadBalanceEvery == 0) {
     auto t = timer_.time(Phase::neighbor);
     nb_.rebalance_threads(kThreadBalanceTolerance);
@@ -252,7 +296,8 @@ void Simulation::step_once(double pending, bool defer_walls) {
     const TraversalPlan& plan = nb_.plan();
     const std::span<const std::uint32_t> shares = plan.split ? std::span<const std::uint32_t>(plan.share_edge)
                                                              : std::span<const std::uint32_t>{};
-    drift = kick_drift(sys_, pending, 0.5 * dt, dt, stage_time(), GrainScan::travel2(sys_.guard, dt), shares);
+    drift = kick_drift(sys_, pending, 0.5 * dt, dt, stage_time(), GrainScan::travel2(sys_.guard, dt), shares,
+                       team_.get());
     // The first half of the walls' work, with the last step's resultants: now if they are known,
     // after the verdict that sums them if they are held.
     if (!wall_sum_.pending()) add_wall_half_step_work(sys_, dt);
@@ -292,7 +337,12 @@ void Simulation::step_once(double pending, bool defer_walls) {
   }
   timer_.shift(Phase::guard, Phase::exchange, verdict_seconds);
   stop_requested_ = (flags & kStop) != 0;
-  const bool due = (flags & kRebuildDue) != 0;
+  step_travel_ = step_travel(sys_, speed2);
+  return (flags & kRebuildDue) != 0;
+}
+
+void Simulation::end_step(bool due, bool defer_walls) {
+  const double dt = sys_.dt;
   HistoryArchives history;
   if (due) {
     auto t = timer_.time(Phase::neighbor);
@@ -306,7 +356,7 @@ void Simulation::step_once(double pending, bool defer_walls) {
     auto t = timer_.time(Phase::exchange);
     halo_.start_ghost_update(sys_.particles, ghost_update_);
   }
-  nb_.near().moved(step_travel(sys_, speed2));
+  nb_.near().moved(step_travel_);
   forces(in_flight, defer_walls);
   if (!defer_walls) {
     auto t = timer_.time(Phase::integrate);

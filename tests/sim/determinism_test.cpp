@@ -28,8 +28,12 @@ struct State {
 // A box of 3000 grains (above the threshold where loops are threaded), or a flat layer of 3000
 // smaller ones over 60 × 60 mm: the layer gets longer traversal blocks, one across its height,
 // so half the colors are empty (sim/neighbor_search.cpp, traversal_block_edges).
+// How the steps are run: one step() call each, or one advance() call for all, with the plain steps'
+// threads on a team (core/thread_team.hpp) or in a region a pass.
+enum class Stepping { one_at_a_time, one_call_team, one_call_regions };
+
 State run(int threads, const std::string& normal, const std::string& tangential, const std::string& cohesion,
-          bool flat = false) {
+          bool flat = false, Stepping stepping = Stepping::one_at_a_time) {
   omp_set_num_threads(threads);
   const double L = flat ? 0.06 : 0.03;
   const double H = flat ? 0.005 : 2 * L;
@@ -51,9 +55,15 @@ State run(int threads, const std::string& normal, const std::string& tangential,
   sys.domain_lo = {-1e-3, -1e-3, -1e-3};
   sys.domain_hi = {L + 1e-3, L + 1e-3, H + 1e-3};
   sys.dt = normal == "hertz" ? 4e-7 : 1e-6;
-  Simulation sim(std::move(sys), 5e-5);  // a thin skin: many rebuilds
+  ParallelSettings par;
+  par.thread_team = stepping != Stepping::one_call_regions;
+  Simulation sim(std::move(sys), 5e-5, Distribution::replicated, par);  // a thin skin: many rebuilds
   sim.setup();
-  for (int s = 0; s < 2500; ++s) sim.step();
+  if (stepping == Stepping::one_at_a_time) {
+    for (int s = 0; s < 2500; ++s) sim.step();
+  } else {
+    EXPECT_EQ(sim.advance(2500), 2500);
+  }
   EXPECT_GE(sim.neighbors().rebuild_count(), 5);
   if (flat) {  // one block across the height (the odd-z colors empty), longer ones along the layer
     const auto& nb = sim.neighbors();
@@ -82,10 +92,7 @@ struct Combo {
 
 class Determinism : public ::testing::TestWithParam<Combo> {};
 
-TEST_P(Determinism, OneAndTwoThreadsGiveIdenticalBits) {
-  const Combo c = GetParam();
-  const State a = run(1, c.normal, c.tangential, c.cohesion, c.flat);
-  const State b = run(2, c.normal, c.tangential, c.cohesion, c.flat);
+void expect_same_motion(const State& a, const State& b) {
   EXPECT_TRUE(same_bits(a.id, b.id));
   EXPECT_TRUE(same_bits(a.x, b.x));
   EXPECT_TRUE(same_bits(a.v, b.v));
@@ -93,7 +100,25 @@ TEST_P(Determinism, OneAndTwoThreadsGiveIdenticalBits) {
   EXPECT_TRUE(same_bits(a.f, b.f));
   EXPECT_TRUE(same_bits(a.history, b.history));
   EXPECT_TRUE(same_bits(a.wall_force, b.wall_force));
+}
+
+TEST_P(Determinism, OneAndTwoThreadsGiveIdenticalBits) {
+  const Combo c = GetParam();
+  const State a = run(1, c.normal, c.tangential, c.cohesion, c.flat);
+  const State b = run(2, c.normal, c.tangential, c.cohesion, c.flat);
+  expect_same_motion(a, b);
   EXPECT_EQ(std::memcmp(&a.energy_balance, &b.energy_balance, sizeof(double)), 0);
+}
+
+// advance() keeps the threads of the steps between rebuilds on one team and runs each rebuilding
+// step's rebuild outside it: the bits of one thread stepping one step at a time, and of a region
+// a pass.
+TEST_P(Determinism, TwoThreadsInOneCallOnATeamOrARegionAPassGiveTheBitsOfOne) {
+  const Combo c = GetParam();
+  const State a = run(1, c.normal, c.tangential, c.cohesion, c.flat);
+  for (Stepping s : {Stepping::one_call_team, Stepping::one_call_regions}) {
+    expect_same_motion(a, run(2, c.normal, c.tangential, c.cohesion, c.flat, s));
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Laws, Determinism,

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "sable/core/parallel.hpp"
+#include "sable/core/thread_team.hpp"
 #include "sable/neighbor/cell_binning.hpp"
 #include "sable/neighbor/near_list.hpp"
 #include "sable/neighbor/verlet_list.hpp"
@@ -254,9 +255,11 @@ void for_each_block_around_ghosts(const CellBinning& bins, const GhostWaits& wai
 // runs): per-particle work that must precede the pairs (zeroing the resultants) needs no parallel
 // region of its own, and leaves the grains in the cache of the thread that works on them next.
 // Returns what each thread did (none when one thread ran them all): what the next plan balances.
+// The threads are the team's when it is running (core/thread_team.hpp), else a region's.
 template <class MakeWorker, class Before>
 std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const TraversalPlan& plan,
-                                               MakeWorker&& make_worker, Before&& before) {
+                                               MakeWorker&& make_worker, Before&& before,
+                                               ThreadTeam* team = nullptr) {
   auto in_order = [&] {
     before(std::uint32_t{0}, plan.particles);
     auto worker = make_worker();
@@ -281,10 +284,8 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
   const auto nt = static_cast<std::size_t>(plan.threads);
   TraversalBoard board(plan);
   std::vector<ThreadLoad> load(nt);
-#pragma omp parallel num_threads(plan.threads)
-  {
-    const int me = omp_get_thread_num();
-    if (omp_get_num_threads() != plan.threads) {
+  fork(team, plan.threads, [&](int me, int team_size) {
+    if (team_size != plan.threads) {
       // The runtime gave fewer threads than asked for (nested or limited): the plan's blocks of
       // the missing threads would never run. One thread runs them all, in order.
       if (me == 0) in_order();
@@ -351,7 +352,7 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
       mine.seconds -= board.waited(t);  // its own blocks' waits and its taken blocks'
       load[t] = mine;
     }
-  }
+  });
   return load;
 }
 

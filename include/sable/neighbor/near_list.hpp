@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "sable/core/thread_team.hpp"
 #include "sable/neighbor/verlet_list.hpp"
 #include "sable/particles/particle_store.hpp"
 
@@ -33,8 +34,9 @@ struct NearRows {
   const NearList& near;
 };
 
-// The entries of `list` whose gap is below `margin` (m), at the particles' current positions.
-NearList filter_near(const PairList& list, const ParticleStore& p, double margin);
+// The entries of `list` whose gap is below `margin` (m), at the particles' current positions; the
+// threads are the team's when it is running (core/thread_team.hpp).
+NearList filter_near(const PairList& list, const ParticleStore& p, double margin, ThreadTeam* team = nullptr);
 
 // A near list and when it may stand in for the whole list: after a filter, for as long as every
 // grain (owned or ghost) has moved less than margin / 2 in all. The stepping loop says how far
@@ -72,9 +74,9 @@ class NearPairs {
   std::int64_t filters() const { return filters_; }
   std::int64_t near_evaluations() const { return near_evaluations_; }
   // The whole list was traversed at the current positions; the near list is made from it.
-  void filter(const PairList& pairs, const ParticleStore& p) {
+  void filter(const PairList& pairs, const ParticleStore& p, ThreadTeam* team = nullptr) {
     margin_ = std::clamp(2.0 * kLastingSteps * last_step_, least_, most_);
-    list_ = filter_near(pairs, p, margin_);
+    list_ = filter_near(pairs, p, margin_, team);
     valid_ = true;
     travel_ = 0.0;
     ++filters_;

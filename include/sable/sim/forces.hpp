@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sable/core/exact_sum.hpp"
+#include "sable/core/thread_team.hpp"
 #include "sable/sim/neighbor_search.hpp"
 #include "sable/sim/system.hpp"
 
@@ -53,8 +54,9 @@ struct GhostsInFlight {
   std::function<bool()> arrived;
   std::function<void()> finish;
 };
+// team: the traversal's threads are its own when it is running (core/thread_team.hpp).
 WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKernel kernel = PairKernel::automatic,
-                                      const GhostsInFlight* in_flight = nullptr);
+                                      const GhostsInFlight* in_flight = nullptr, ThreadTeam* team = nullptr);
 // and those resultants summed over the ranks (exactly: the same bits on every rank) into the walls.
 void sum_wall_resultants(System& sys, WallResultants resultants);
 // Its two halves: the resultants as one vector (every wall's force, then every wall's torque), as

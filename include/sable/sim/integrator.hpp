@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <span>
 
+#include "sable/core/thread_team.hpp"
 #include "sable/sim/step_guard.hpp"
 #include "sable/sim/system.hpp"
 
@@ -18,8 +19,9 @@ struct DriftPass {
   GrainScan scan;       // the guard's per-grain checks (sim/step_guard.hpp) on the moved grains
 };
 
-// v += h F/m and ω += h T/I for every owned grain; walls under load control likewise.
-void kick(System& sys, double h);
+// v += h F/m and ω += h T/I for every owned grain; walls under load control likewise. team: as
+// for kick_drift.
+void kick(System& sys, double h, ThreadTeam* team = nullptr);
 // The same for the walls under load control only (the grains' half kick left to the next pass).
 void kick_walls(System& sys, double h);
 // kick(h), then x += dt v for grains, in one pass over them; walls follow their prescribed velocity
@@ -32,8 +34,9 @@ void kick_walls(System& sys, double h);
 // threads): thread t then moves the owned grains of [shares[t], shares[t + 1]), those whose
 // resultants it zeroed and summed, still in its core's cache, and the pass keeps step with the
 // traversal's balance of the threads. Empty, or not one share per thread: equal runs.
+// team: the threads run on it when it is running (core/thread_team.hpp), else in a region.
 DriftPass kick_drift(System& sys, double pending, double h, double dt, double stage_time, double travel2,
-                     std::span<const std::uint32_t> shares = {});
+                     std::span<const std::uint32_t> shares = {}, ThreadTeam* team = nullptr);
 // The work done on the grains by a wall over half a step, −(force of the grains on the wall) ·
 // v_wall dt / 2: the trapezoid rule over a step takes one half with the force before the move and
 // one with the force after, both with the wall's velocity during the step.

@@ -10,9 +10,11 @@
 
 #include <csignal>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "sable/core/thread_team.hpp"
 #include "sable/parallel/halo.hpp"
 #include "sable/parallel/node_verdict.hpp"
 #include "sable/sim/deferred_wall_sum.hpp"
@@ -35,6 +37,9 @@ struct ParallelSettings {
   SpeedBalanceSettings speed_balance;  // repartitioning by the ranks' measured speeds
   // The every-step ghost update between ranks of one node through shared memory (Halo).
   bool node_channels = true;
+  // The threads of the plain steps kept in one parallel region between their passes, when each
+  // has a core of its own and may spin (core/thread_team.hpp); false: a region per pass.
+  bool thread_team = true;
 };
 
 class Simulation {
@@ -97,6 +102,13 @@ class Simulation {
   // previous one left; it ends after the forces, before its own last half kick. defer_walls: the
   // walls' resultants are summed over the ranks in the next step's verdict (DeferredWallSum).
   void step_once(double pending, bool defer_walls);
+  // Its two halves: the drift and the verdict, which say whether the lists are rebuilt (true), then
+  // the rebuild or the ghosts' update, the forces and the walls' work. The stepping loop runs the
+  // halves of a rebuilding step on either side of leaving the team (advance).
+  bool begin_step(double pending);
+  void end_step(bool due, bool defer_walls);
+  // Whether this step starts with a repartition of the ranks by speed (balance_by_speed).
+  bool speed_balance_due() const;
   // ghosts_in_flight: the ghosts' update was started (Halo::start_ghost_update) and the forces
   // finish it, computing what needs no ghost while it travels. defer_walls: the walls'
   // resultants are held for the next verdict instead of summed over the ranks now.
@@ -125,6 +137,10 @@ class Simulation {
   bool overlap_warned_ = false;
   bool keep_step_times_ = false;
   std::vector<PhaseTimer> step_times_;
+  // The threads of the plain steps (core/thread_team.hpp); held by pointer: a team does not move.
+  std::unique_ptr<ThreadTeam> team_;
+  int team_threads_ = 1;  // 1: no team (team_pays)
+  double step_travel_ = 0.0;  // the step's travel bound for the near list (begin_step to end_step)
 };
 
 // Keeps this rank's share of a replicated particle set (every size()-th particle from rank()).
