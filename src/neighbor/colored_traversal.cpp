@@ -112,6 +112,8 @@ TraversalPlan plan_traversal(const CellBinning& bins, const PairList& pairs, con
       });
     }
   }
+  plan.shared.resize(particles);
+  for (std::uint32_t i = 0; i < particles; ++i) plan.shared[i] = lowest[i] != highest[i] ? 1 : 0;
   plan.steps.assign(nt, {});
   plan.color_start.assign(nt, {});
   for (int color = 0; color < kColors; ++color) {

@@ -112,7 +112,8 @@ struct ContactWorker {
 template <class Rows, class MakePairs, class MakeWalls, class Before>
 std::vector<ThreadLoad> traverse_contacts(NeighborSearch& nb, const TraversalPlan& plan, const Rows& pair_rows,
                                           const PairList& walls, MakePairs&& make_pairs, MakeWalls&& make_walls,
-                                          Before&& before, const GhostsInFlight* in_flight, ThreadTeam* team) {
+                                          Before&& before, const GhostsInFlight* in_flight, ThreadTeam* team,
+                                          const ThreadTail* tail) {
   const CellBinning& bins = nb.bins();
   auto make_worker = [&] {
     using Worker = ContactWorker<Rows, decltype(make_pairs()), decltype(make_walls())>;
@@ -134,7 +135,7 @@ std::vector<ThreadLoad> traverse_contacts(NeighborSearch& nb, const TraversalPla
     }
     return load;
   }
-  return for_each_block_colored(bins, plan, make_worker, before, team);
+  return for_each_block_colored(bins, plan, make_worker, before, team, tail);
 }
 
 }  // namespace
@@ -156,7 +157,8 @@ void compute_contact_forces(System& sys, NeighborSearch& nb, PairKernel kernel) 
 }
 
 WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKernel kernel, const GhostsInFlight* in_flight,
-                                      ThreadTeam* team) {
+                                      ThreadTeam* team, const ThreadTail* tail, bool* tail_ran) {
+  if (tail_ran != nullptr) *tail_ran = false;
   auto& p = sys.particles;
   PairList& pairs = nb.pairs();
   PairList& wall_list = nb.walls();
@@ -183,19 +185,23 @@ WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKerne
     // Called by each thread in the traversal's parallel region: the thread's own sums.
     auto thread_reactions = [&reactions]() -> WallReactions& { return reactions[static_cast<std::size_t>(omp_get_thread_num())]; };
     auto thread_deepest = [&deepest]() -> DeepestOverlap& { return deepest[static_cast<std::size_t>(omp_get_thread_num())].value; };
-    auto with_walls = [&](const auto& rows, auto&& make_pairs) {
+    // The tail runs inside the traversal only where nothing after it reads the grains' positions
+    // (a near list's filter does) and one region runs every block (no ghosts in flight).
+    auto with_walls = [&](const auto& rows, auto&& make_pairs, bool tail_allowed = true) {
+      const ThreadTail* t = tail_allowed && in_flight == nullptr && plan.split ? tail : nullptr;
+      if (tail_ran != nullptr) *tail_ran = t != nullptr;
       if (batched) {
         load = traverse_contacts(nb, plan, rows, wall_list, make_pairs, [&] {
           WallReactions& r = thread_reactions();
           return WallBatch<Law>(law, p, wall_list, sys.walls, r.force, r.torque, thread_deepest(), energy);
-        }, clear, in_flight, team);
+        }, clear, in_flight, team, t);
       } else {
         load = traverse_contacts(nb, plan, rows, wall_list, make_pairs,
                                  [&] {
                                    return WallsOneAtATime<Law>{law, p, wall_list, sys.walls, thread_reactions(),
                                                                thread_deepest(), energy};
                                  },
-                                 clear, in_flight, team);
+                                 clear, in_flight, team, t);
       }
     };
     if constexpr (!Law::cohesive) {
@@ -208,7 +214,7 @@ WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKerne
         if (with_near) {
           with_walls(NearRows{pairs, near.list()}, make_pairs);
         } else {
-          with_walls(pairs, make_pairs);
+          with_walls(pairs, make_pairs, !near.enabled());
           if (near.enabled()) near.filter(pairs, p, team);
         }
         near.evaluated(with_near);

@@ -32,6 +32,22 @@ void drift_walls(System& sys, double dt, double stage_time) {
   }
 }
 
+// One grain of the pass: the same operations as kick then drift, each velocity read once; what
+// the pass measures added to `seen`.
+template <bool Pending>
+inline void drift_grain(ParticleStore& p, long i, double pending, double h, double dt, double travel2, DriftPass& seen) {
+  const GrainKick kick(p, i);
+  Vec3 v = p.velocity[i], w = p.angular_velocity[i];
+  if constexpr (Pending) kick.apply(v, w, pending);
+  kick.apply(v, w, h);
+  p.velocity[i] = v;
+  p.angular_velocity[i] = w;
+  p.position[i] += dt * v;
+  seen.speed2 = std::max(seen.speed2, norm2(v));
+  seen.drift2 = std::max(seen.drift2, norm2(p.position[i] - p.position_at_build[i]));
+  seen.scan.look(p, static_cast<std::size_t>(i), travel2);
+}
+
 // The pass of kick_drift; with Pending, each grain first gets the half kick `pending` that the
 // previous step left to it (Simulation::advance).
 template <bool Pending>
@@ -42,8 +58,7 @@ DriftPass kick_drift_grains(ParticleStore& p, double pending, double h, double d
   // Shares that do not cover the owned grains (a plan older than the particles) are not used.
   const bool by_shares = shares.size() == static_cast<std::size_t>(threads) + 1 && shares.front() == 0 &&
                          static_cast<long>(shares.back()) >= n;
-  // Each thread's largest drift and speed and first fault, a cache line apart; their maxima and
-  // minimum are order-free, so any split of the grains gives the same.
+  // Each thread's largest drift and speed and first fault, a cache line apart (DriftPass::merge).
   struct alignas(64) Slot {
     DriftPass seen;
   };
@@ -54,29 +69,12 @@ DriftPass kick_drift_grains(ParticleStore& p, double pending, double h, double d
       first = std::min<long>(shares[static_cast<std::size_t>(t)], n);
       last = std::min<long>(shares[static_cast<std::size_t>(t) + 1], n);
     }
-    double drift2 = 0.0, speed2 = 0.0;
-    GrainScan g;
-    // One pass: the same operations as kick then drift, each velocity read once.
-    for (long i = first; i < last; ++i) {
-      const GrainKick kick(p, i);
-      Vec3 v = p.velocity[i], w = p.angular_velocity[i];
-      if constexpr (Pending) kick.apply(v, w, pending);
-      kick.apply(v, w, h);
-      p.velocity[i] = v;
-      p.angular_velocity[i] = w;
-      p.position[i] += dt * v;
-      speed2 = std::max(speed2, norm2(v));
-      drift2 = std::max(drift2, norm2(p.position[i] - p.position_at_build[i]));
-      g.look(p, static_cast<std::size_t>(i), travel2);
-    }
-    slots[static_cast<std::size_t>(t)].seen = {drift2, speed2, g};
+    DriftPass seen;
+    for (long i = first; i < last; ++i) drift_grain<Pending>(p, i, pending, h, dt, travel2, seen);
+    slots[static_cast<std::size_t>(t)].seen = seen;
   });
   DriftPass all;
-  for (const Slot& s : slots) {
-    all.drift2 = std::max(all.drift2, s.seen.drift2);
-    all.speed2 = std::max(all.speed2, s.seen.speed2);
-    all.scan.first_fault = std::min(all.scan.first_fault, s.seen.scan.first_fault);
-  }
+  for (const Slot& s : slots) all.merge(s.seen);
   return all;
 }
 
@@ -104,6 +102,28 @@ void kick(System& sys, double h, ThreadTeam* team) {
     }
   });
   kick_walls(sys, h);
+}
+
+DriftPass kick_drift_share(ParticleStore& p, double pending, double h, double dt, double travel2, std::uint32_t first,
+                           std::uint32_t last, std::span<const std::uint8_t> shared_flags, bool shared) {
+  DriftPass seen;
+  last = std::min<std::uint32_t>(last, static_cast<std::uint32_t>(p.owned()));
+  const bool all = shared_flags.empty();
+  if (all && shared) return seen;
+  for (std::uint32_t i = first; i < last; ++i) {
+    if (!all && (shared_flags[i] != 0) != shared) continue;
+    if (pending != 0.0) {
+      drift_grain<true>(p, i, pending, h, dt, travel2, seen);
+    } else {
+      drift_grain<false>(p, i, 0.0, h, dt, travel2, seen);
+    }
+  }
+  return seen;
+}
+
+void kick_drift_walls(System& sys, double h, double dt, double stage_time) {
+  kick_walls(sys, h);
+  drift_walls(sys, dt, stage_time);
 }
 
 DriftPass kick_drift(System& sys, double pending, double h, double dt, double stage_time, double travel2,

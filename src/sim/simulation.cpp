@@ -75,7 +75,7 @@ Simulation::Simulation(System sys, double skin, Distribution d, ParallelSettings
       team_(std::make_unique<ThreadTeam>(waiting_patience(omp_get_max_threads()))),
       team_threads_(par.thread_team ? team_threads() : 1) {}
 
-void Simulation::forces(bool ghosts_in_flight, bool defer_walls) {
+void Simulation::forces(bool ghosts_in_flight, bool defer_walls, const ThreadTail* tail, bool* tail_ran) {
   WallResultants walls;
   double in_flight_seconds = 0.0;  // the ghosts' update, inside the contacts' scope: exchange
   {
@@ -101,7 +101,7 @@ void Simulation::forces(bool ghosts_in_flight, bool defer_walls) {
         throw;
       }
     } else {
-      walls = contact_forces_of_rank(sys_, nb_, PairKernel::automatic, nullptr, team_.get());  // zeroes the resultants, adds gravity, then pairs and walls
+      walls = contact_forces_of_rank(sys_, nb_, PairKernel::automatic, nullptr, team_.get(), tail, tail_ran);  // zeroes the resultants, adds gravity, then pairs and walls
     }
     finish_contact_counts(sys_);
     apply_water_change(sys_);
@@ -261,7 +261,7 @@ std::int64_t Simulation::advance(std::int64_t count) {
           left_to_rebuild = true;
           return;
         }
-        end_step(false, defer_walls);
+        end_step(false, defer_walls, done + 1 < count && !stop_requested_);
         ended = close_step();
       }
     });
@@ -296,8 +296,16 @@ bool Simulation::begin_step(double pending) {
     const TraversalPlan& plan = nb_.plan();
     const std::span<const std::uint32_t> shares = plan.split ? std::span<const std::uint32_t>(plan.share_edge)
                                                              : std::span<const std::uint32_t>{};
-    drift = kick_drift(sys_, pending, 0.5 * dt, dt, stage_time(), GrainScan::travel2(sys_.guard, dt), shares,
-                       team_.get());
+    if (drift_ready_) {
+      // The grains' part ran in the last step's traversal, each thread on its share once its
+      // forces were final (end_step): the walls' part is left.
+      drift = ready_drift_;
+      drift_ready_ = false;
+      kick_drift_walls(sys_, 0.5 * dt, dt, stage_time());
+    } else {
+      drift = kick_drift(sys_, pending, 0.5 * dt, dt, stage_time(), GrainScan::travel2(sys_.guard, dt), shares,
+                         team_.get());
+    }
     // The first half of the walls' work, with the last step's resultants: now if they are known,
     // after the verdict that sums them if they are held.
     if (!wall_sum_.pending()) add_wall_half_step_work(sys_, dt);
@@ -341,7 +349,7 @@ bool Simulation::begin_step(double pending) {
   return (flags & kRebuildDue) != 0;
 }
 
-void Simulation::end_step(bool due, bool defer_walls) {
+void Simulation::end_step(bool due, bool defer_walls, bool next_follows) {
   const double dt = sys_.dt;
   HistoryArchives history;
   if (due) {
@@ -357,7 +365,32 @@ void Simulation::end_step(bool due, bool defer_walls) {
     halo_.start_ghost_update(sys_.particles, ghost_update_);
   }
   nb_.near().moved(step_travel_);
-  forces(in_flight, defer_walls);
+  if (next_follows && team_->running() && !halo_.active()) {
+    // The next step's kick and drift (with the half kick this step leaves to it) inside this
+    // step's traversal: each thread moves the grains only its blocks write as soon as it has
+    // finished its colors, while the others finish theirs, then the rest once all have
+    // (ThreadTail). One meeting a step fewer, and the idle end of the traversal put to use:
+    // 0.94–0.98 of the step's time on the weak 2-thread case (docs/performance.md, session 28).
+    const double h = 0.5 * dt, travel2 = GrainScan::travel2(sys_.guard, dt);
+    struct alignas(64) Slot {
+      DriftPass seen;
+    };
+    std::vector<Slot> slots(static_cast<std::size_t>(omp_get_max_threads()));
+    ParticleStore& p = sys_.particles;
+    const ThreadTail tail = [&](std::uint32_t first, std::uint32_t last, std::span<const std::uint8_t> flags, bool shared) {
+      slots[static_cast<std::size_t>(omp_get_thread_num())].seen.merge(
+          kick_drift_share(p, h, h, dt, travel2, first, last, flags, shared));
+    };
+    bool ran = false;
+    forces(in_flight, defer_walls, &tail, &ran);
+    if (ran) {
+      ready_drift_ = DriftPass{};
+      for (const Slot& sl : slots) ready_drift_.merge(sl.seen);
+      drift_ready_ = true;
+    }
+  } else {
+    forces(in_flight, defer_walls);
+  }
   if (!defer_walls) {
     auto t = timer_.time(Phase::integrate);
     add_wall_half_step_work(sys_, dt);

@@ -232,6 +232,45 @@ TEST_P(TraversalWithSlowThread, EachParticleIsWrittenInTheOrderOfOneThread) {
   }
 }
 
+// The tail (the next step's kick-drift) sees each grain of a share once, after the last of its
+// writers, with one thread slow or none: a grain only its thread's blocks write as soon as that
+// thread is done, the others once every thread is. Under TSan a tail racing a writer is reported.
+TEST_P(TraversalWithSlowThread, TheTailSeesEachGrainOnceAfterEveryOneOfItsWriters) {
+  const Scene s;
+  const int slow = GetParam();
+  for (int threads : {2, 3, 4}) {
+    const TraversalPlan plan = plan_traversal(s.c.bins, s.pairs, s.walls, s.particles(), threads);
+    ASSERT_TRUE(plan.split);
+    std::vector<int> owner(s.c.bins.cells.size(), 0);
+    for (std::size_t t = 0; t < plan.steps.size(); ++t)
+      for (int color = 0; color < kColors; ++color)
+        for (std::uint32_t k = plan.color_start[t][static_cast<std::size_t>(color)];
+             k < plan.color_start[t][static_cast<std::size_t>(color) + 1]; ++k)
+          owner[s.c.bins.blocks_of_color[static_cast<std::size_t>(color)][plan.steps[t][k].block].first] = static_cast<int>(t);
+    std::vector<std::vector<std::uint32_t>> log(s.particles());
+    std::vector<int> tails(s.particles(), 0);
+    std::vector<std::size_t> writes_seen(s.particles(), 0);
+    const ThreadTail tail = [&](std::uint32_t first, std::uint32_t last, std::span<const std::uint8_t> flags, bool shared) {
+      for (std::uint32_t i = first; i < last; ++i) {
+        if ((flags[i] != 0) != shared) continue;
+        ++tails[i];
+        writes_seen[i] = log[i].size();
+      }
+    };
+    for_each_block_colored(
+        s.c.bins, plan, [&] { return Recorder{s, log, owner, slow}; }, [](std::uint32_t, std::uint32_t) {}, nullptr,
+        &tail);
+    std::size_t shared = 0;
+    for (std::uint32_t i = 0; i < s.particles(); ++i) {
+      ASSERT_EQ(tails[i], 1) << "particle " << i << ", " << threads << " threads";
+      ASSERT_EQ(writes_seen[i], log[i].size()) << "particle " << i << ": a writer came after the tail";
+      shared += plan.shared[i];
+    }
+    EXPECT_GT(shared, 0u) << "the shares border each other";
+    EXPECT_LT(shared, s.particles()) << "most grains are their thread's alone";
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(SlowThread, TraversalWithSlowThread, ::testing::Values(-1, 0, 1));
 
 // A rank computing while its ghosts travel (the particles from first_ghost on stand for them): the

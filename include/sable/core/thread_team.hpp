@@ -6,9 +6,10 @@
 // a pass asked of another thread count than the team's runs as pass(0, 1).
 // fork is called by the program's thread only (or by a pass, whose fork then runs alone).
 //
-// Why: libgomp's fork and join of a region cost 2–4 µs each when the two cores are far apart on
-// this host (a cache line's round trip 350–480 ns), and a step has two regions. A fork here is
-// one cache line to each worker and one back (docs/performance.md, session 28).
+// Why: a step had two regions, and libgomp's fork and join of one cost 0.6–1.4 µs empty on this
+// host and 2–4 µs inside the step with the two cores far apart (a cache line's round trip
+// 350–520 ns). A fork here is one cache line to each worker and one back: 0.12–0.6 µs empty, the
+// step ~1 % faster on the weak 2-thread case (docs/performance.md, session 28).
 //
 // The program runs on the thread that called run(), the initial thread under MPI's funneled
 // threading. Parallel regions the program opens itself run on that thread alone (OpenMP does not
@@ -46,8 +47,9 @@ class ThreadTeam {
   static void in_region(int threads, Pass&& pass);
 
  private:
-  // A waiting thread spins, then yields its core, then sleeps until woken: a worker may wait
-  // through a rebuild or an output of the program (milliseconds), on cores it may share.
+  // A waiting thread spins, then yields its core; a worker then sleeps until woken, since it may
+  // wait through a long serial stretch of the program (a load-controlled lid's reduction over
+  // ranks, a thread re-plan), on cores it may share.
   void pause(int& spins) const;
   void serve(int me, std::uint64_t start);
   std::exception_ptr join(std::uint64_t generation);

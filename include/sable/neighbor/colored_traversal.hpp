@@ -13,6 +13,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -67,6 +68,9 @@ struct TraversalPlan {
   bool every_block = true;      // false: only the blocks of `steps` (ghost_phase_plan)
   std::vector<std::uint32_t> share_edge;  // threads + 1 entries
   std::vector<std::uint64_t> share_work;  // per thread: the work of its share
+  // Per particle: 1 if blocks of more than one thread write it (its forces are final only once
+  // every thread has finished), 0 if only its own thread's blocks do.
+  std::vector<std::uint8_t> shared;
   // Per thread: its blocks, color after color, interior ones first; color c's are
   // steps[t][color_start[t][c], color_start[t][c + 1]).
   std::vector<std::vector<Step>> steps;
@@ -256,10 +260,16 @@ void for_each_block_around_ghosts(const CellBinning& bins, const GhostWaits& wai
 // region of its own, and leaves the grains in the cache of the thread that works on them next.
 // Returns what each thread did (none when one thread ran them all): what the next plan balances.
 // The threads are the team's when it is running (core/thread_team.hpp), else a region's.
+// What a thread does with its share [first, last) once its forces are final (the next step's kick
+// and drift): tail(first, last, flags, false) once the thread has finished its colors, for the
+// grains of its share that only its blocks write; tail(first, last, flags, true) once every
+// thread has, for the others (flags: TraversalPlan::shared).
+using ThreadTail = std::function<void(std::uint32_t first, std::uint32_t last, std::span<const std::uint8_t> flags, bool shared)>;
+
 template <class MakeWorker, class Before>
 std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const TraversalPlan& plan,
                                                MakeWorker&& make_worker, Before&& before,
-                                               ThreadTeam* team = nullptr) {
+                                               ThreadTeam* team = nullptr, const ThreadTail* tail = nullptr) {
   auto in_order = [&] {
     before(std::uint32_t{0}, plan.particles);
     auto worker = make_worker();
@@ -288,7 +298,14 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
     if (team_size != plan.threads) {
       // The runtime gave fewer threads than asked for (nested or limited): the plan's blocks of
       // the missing threads would never run. One thread runs them all, in order.
-      if (me == 0) in_order();
+      if (me == 0) {
+        in_order();
+        if (tail != nullptr)
+          for (std::size_t u = 0; u < nt; ++u) {
+            (*tail)(plan.share_edge[u], plan.share_edge[u + 1], plan.shared, false);
+            (*tail)(plan.share_edge[u], plan.share_edge[u + 1], plan.shared, true);
+          }
+      }
     } else {
       const double start_time = omp_get_wtime();
       const auto t = static_cast<std::size_t>(me);
@@ -315,6 +332,7 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
         board.publish(t, color + 2);
       }
       mine.seconds = omp_get_wtime() - start_time;
+      if (tail != nullptr) (*tail)(plan.share_edge[t], plan.share_edge[t + 1], plan.shared, false);
       // Then the blocks left in the others' current colors, the partner first (its far end
       // borders this thread's region), until none is left anywhere, or none could be taken for
       // the plan's patience: the thread then goes to the region's end. Yielding here instead gave
@@ -351,6 +369,11 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
       }
       mine.seconds -= board.waited(t);  // its own blocks' waits and its taken blocks'
       load[t] = mine;
+      if (tail != nullptr) {
+        for (std::size_t u = 0; u < nt; ++u)
+          if (u != t) board.wait_until_reached(t, u, kColors + 1);
+        (*tail)(plan.share_edge[t], plan.share_edge[t + 1], plan.shared, true);
+      }
     }
   });
   return load;

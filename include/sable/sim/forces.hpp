@@ -54,9 +54,13 @@ struct GhostsInFlight {
   std::function<bool()> arrived;
   std::function<void()> finish;
 };
-// team: the traversal's threads are its own when it is running (core/thread_team.hpp).
+// team: the traversal's threads are its own when it is running (core/thread_team.hpp). tail:
+// what each thread does with its share once its forces are final (ThreadTail), run where the
+// traversal allows it (several threads, no ghosts in flight, no near list's filter after it);
+// *tail_ran says whether it did.
 WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKernel kernel = PairKernel::automatic,
-                                      const GhostsInFlight* in_flight = nullptr, ThreadTeam* team = nullptr);
+                                      const GhostsInFlight* in_flight = nullptr, ThreadTeam* team = nullptr,
+                                      const ThreadTail* tail = nullptr, bool* tail_ran = nullptr);
 // and those resultants summed over the ranks (exactly: the same bits on every rank) into the walls.
 void sum_wall_resultants(System& sys, WallResultants resultants);
 // Its two halves: the resultants as one vector (every wall's force, then every wall's torque), as

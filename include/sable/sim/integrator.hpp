@@ -3,6 +3,7 @@
 // as in LAMMPS' fix nve/sphere. Second order for smooth forces.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 
@@ -17,6 +18,12 @@ struct DriftPass {
   double drift2 = 0.0;  // largest |x − x_at_build|² (m²), for the neighbor search's rebuild check
   double speed2 = 0.0;  // largest |v|² (m²/s²) of the drift, for the near list (neighbor/near_list.hpp)
   GrainScan scan;       // the guard's per-grain checks (sim/step_guard.hpp) on the moved grains
+  // What a pass over more grains saw: order-free, so any split of the grains gives the same.
+  void merge(const DriftPass& o) {
+    drift2 = std::max(drift2, o.drift2);
+    speed2 = std::max(speed2, o.speed2);
+    scan.first_fault = std::min(scan.first_fault, o.scan.first_fault);
+  }
 };
 
 // v += h F/m and ω += h T/I for every owned grain; walls under load control likewise. team: as
@@ -37,6 +44,14 @@ void kick_walls(System& sys, double h);
 // team: the threads run on it when it is running (core/thread_team.hpp), else in a region.
 DriftPass kick_drift(System& sys, double pending, double h, double dt, double stage_time, double travel2,
                      std::span<const std::uint32_t> shares = {}, ThreadTeam* team = nullptr);
+// The grains' part of kick_drift on the owned grains of [first, last) whose flag in shared_flags
+// (TraversalPlan::shared) equals `shared`, all of them for no flags: what a thread of a traversal
+// does with its share once their forces are final (ThreadTail), the next step's pass moved
+// forward into this one's region. The same operations on each grain, so the same bits.
+DriftPass kick_drift_share(ParticleStore& p, double pending, double h, double dt, double travel2, std::uint32_t first,
+                           std::uint32_t last, std::span<const std::uint8_t> shared_flags, bool shared);
+// The walls' part of kick_drift.
+void kick_drift_walls(System& sys, double h, double dt, double stage_time);
 // The work done on the grains by a wall over half a step, −(force of the grains on the wall) ·
 // v_wall dt / 2: the trapezoid rule over a step takes one half with the force before the move and
 // one with the force after, both with the wall's velocity during the step.

@@ -18,6 +18,7 @@
 #include "sable/parallel/halo.hpp"
 #include "sable/parallel/node_verdict.hpp"
 #include "sable/sim/deferred_wall_sum.hpp"
+#include "sable/sim/integrator.hpp"
 #include "sable/sim/neighbor_search.hpp"
 #include "sable/sim/phase_timer.hpp"
 #include "sable/sim/speed_balance.hpp"
@@ -106,13 +107,15 @@ class Simulation {
   // the rebuild or the ghosts' update, the forces and the walls' work. The stepping loop runs the
   // halves of a rebuilding step on either side of leaving the team (advance).
   bool begin_step(double pending);
-  void end_step(bool due, bool defer_walls);
+  // next_follows: another step of the same advance() call follows this one.
+  void end_step(bool due, bool defer_walls, bool next_follows = false);
   // Whether this step starts with a repartition of the ranks by speed (balance_by_speed).
   bool speed_balance_due() const;
   // ghosts_in_flight: the ghosts' update was started (Halo::start_ghost_update) and the forces
   // finish it, computing what needs no ghost while it travels. defer_walls: the walls'
   // resultants are held for the next verdict instead of summed over the ranks now.
-  void forces(bool ghosts_in_flight = false, bool defer_walls = false);
+  void forces(bool ghosts_in_flight = false, bool defer_walls = false, const ThreadTail* tail = nullptr,
+              bool* tail_ran = nullptr);
   void rebuild(HistoryArchives history, bool at_build_positions = false);
   // Every speed_balance.every steps: the ranks' paces (median busy seconds a step) and work since
   // the last look, and a repartition by their speeds if judge_speeds says so.
@@ -140,7 +143,9 @@ class Simulation {
   // The threads of the plain steps (core/thread_team.hpp); held by pointer: a team does not move.
   std::unique_ptr<ThreadTeam> team_;
   int team_threads_ = 1;  // 1: no team (team_pays)
-  double step_travel_ = 0.0;  // the step's travel bound for the near list (begin_step to end_step)
+  double step_travel_ = 0.0;
+  bool drift_ready_ = false;  // the next step's grains' kick and drift ran in this step's traversal
+  DriftPass ready_drift_;  // the step's travel bound for the near list (begin_step to end_step)
 };
 
 // Keeps this rank's share of a replicated particle set (every size()-th particle from rank()).
