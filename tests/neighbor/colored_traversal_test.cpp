@@ -183,6 +183,17 @@ struct Recorder {
   void color_done() {}
 };
 
+// Per block, by its first cell: the thread whose steps hold it.
+std::vector<int> block_owners(const Scene& s, const TraversalPlan& plan) {
+  std::vector<int> owner(s.c.bins.cells.size(), 0);
+  for (std::size_t t = 0; t < plan.steps.size(); ++t)
+    for (int color = 0; color < kColors; ++color)
+      for (std::uint32_t k = plan.color_start[t][static_cast<std::size_t>(color)];
+           k < plan.color_start[t][static_cast<std::size_t>(color) + 1]; ++k)
+        owner[s.c.bins.blocks_of_color[static_cast<std::size_t>(color)][plan.steps[t][k].block].first] = static_cast<int>(t);
+  return owner;
+}
+
 // Two to four threads on any machine (the plan asks for them), one of them slow or none: each
 // particle's writers come in the order one thread gives them, and before() covers each particle
 // once. Run under TSan, a write by two threads at once would be reported here.
@@ -193,12 +204,7 @@ TEST_P(TraversalWithSlowThread, EachParticleIsWrittenInTheOrderOfOneThread) {
   const int slow = GetParam();
   auto run = [&](int threads, std::vector<int>& zeroed, std::vector<ThreadLoad>& load) {
     const TraversalPlan plan = plan_traversal(s.c.bins, s.pairs, s.walls, s.particles(), threads);
-    std::vector<int> owner(s.c.bins.cells.size(), 0);
-    for (std::size_t t = 0; t < plan.steps.size(); ++t)
-      for (int color = 0; color < kColors; ++color)
-        for (std::uint32_t k = plan.color_start[t][static_cast<std::size_t>(color)];
-             k < plan.color_start[t][static_cast<std::size_t>(color) + 1]; ++k)
-          owner[s.c.bins.blocks_of_color[static_cast<std::size_t>(color)][plan.steps[t][k].block].first] = static_cast<int>(t);
+    const std::vector<int> owner = block_owners(s, plan);
     std::vector<std::vector<std::uint32_t>> log(s.particles());
     zeroed.assign(s.particles(), 0);
     load = for_each_block_colored(
@@ -241,12 +247,7 @@ TEST_P(TraversalWithSlowThread, TheTailSeesEachGrainOnceAfterEveryOneOfItsWriter
   for (int threads : {2, 3, 4}) {
     const TraversalPlan plan = plan_traversal(s.c.bins, s.pairs, s.walls, s.particles(), threads);
     ASSERT_TRUE(plan.split);
-    std::vector<int> owner(s.c.bins.cells.size(), 0);
-    for (std::size_t t = 0; t < plan.steps.size(); ++t)
-      for (int color = 0; color < kColors; ++color)
-        for (std::uint32_t k = plan.color_start[t][static_cast<std::size_t>(color)];
-             k < plan.color_start[t][static_cast<std::size_t>(color) + 1]; ++k)
-          owner[s.c.bins.blocks_of_color[static_cast<std::size_t>(color)][plan.steps[t][k].block].first] = static_cast<int>(t);
+    const std::vector<int> owner = block_owners(s, plan);
     std::vector<std::vector<std::uint32_t>> log(s.particles());
     std::vector<int> tails(s.particles(), 0);
     std::vector<std::size_t> writes_seen(s.particles(), 0);
