@@ -58,11 +58,8 @@ DriftPass kick_drift_grains(ParticleStore& p, double pending, double h, double d
   // Shares that do not cover the owned grains (a plan older than the particles) are not used.
   const bool by_shares = shares.size() == static_cast<std::size_t>(threads) + 1 && shares.front() == 0 &&
                          static_cast<long>(shares.back()) >= n;
-  // Each thread's largest drift and speed and first fault, a cache line apart (DriftPass::merge).
-  struct alignas(64) Slot {
-    DriftPass seen;
-  };
-  std::vector<Slot> slots(static_cast<std::size_t>(threads));
+  // Each thread's largest drift and speed and first fault (DriftPass::merge).
+  std::vector<DriftSlot> slots(static_cast<std::size_t>(threads));
   fork(team, threads, [&](int t, int nt) {
     long first = n * t / nt, last = n * (t + 1) / nt;  // equal runs, as schedule(static) gives them
     if (by_shares && nt == threads) {
@@ -73,9 +70,17 @@ DriftPass kick_drift_grains(ParticleStore& p, double pending, double h, double d
     for (long i = first; i < last; ++i) drift_grain<Pending>(p, i, pending, h, dt, travel2, seen);
     slots[static_cast<std::size_t>(t)].seen = seen;
   });
-  DriftPass all;
-  for (const Slot& s : slots) all.merge(s.seen);
-  return all;
+  return merged(slots);
+}
+
+// kick_drift_share's pass over the grains of [first, last) with the given flag.
+template <bool Pending>
+DriftPass drift_flagged(ParticleStore& p, double pending, double h, double dt, double travel2, std::uint32_t first,
+                        std::uint32_t last, std::span<const std::uint8_t> flags, bool shared) {
+  DriftPass seen;
+  for (std::uint32_t i = first; i < last; ++i)
+    if ((flags[i] != 0) == shared) drift_grain<Pending>(p, i, pending, h, dt, travel2, seen);
+  return seen;
 }
 
 }  // namespace
@@ -106,19 +111,9 @@ void kick(System& sys, double h, ThreadTeam* team) {
 
 DriftPass kick_drift_share(ParticleStore& p, double pending, double h, double dt, double travel2, std::uint32_t first,
                            std::uint32_t last, std::span<const std::uint8_t> shared_flags, bool shared) {
-  DriftPass seen;
   last = std::min<std::uint32_t>(last, static_cast<std::uint32_t>(p.owned()));
-  const bool all = shared_flags.empty();
-  if (all && shared) return seen;
-  for (std::uint32_t i = first; i < last; ++i) {
-    if (!all && (shared_flags[i] != 0) != shared) continue;
-    if (pending != 0.0) {
-      drift_grain<true>(p, i, pending, h, dt, travel2, seen);
-    } else {
-      drift_grain<false>(p, i, 0.0, h, dt, travel2, seen);
-    }
-  }
-  return seen;
+  return pending != 0.0 ? drift_flagged<true>(p, pending, h, dt, travel2, first, last, shared_flags, shared)
+                        : drift_flagged<false>(p, 0.0, h, dt, travel2, first, last, shared_flags, shared);
 }
 
 void kick_drift_walls(System& sys, double h, double dt, double stage_time) {
@@ -130,8 +125,7 @@ DriftPass kick_drift(System& sys, double pending, double h, double dt, double st
                      std::span<const std::uint32_t> shares, ThreadTeam* team) {
   const DriftPass pass = pending != 0.0 ? kick_drift_grains<true>(sys.particles, pending, h, dt, travel2, shares, team)
                                         : kick_drift_grains<false>(sys.particles, 0.0, h, dt, travel2, shares, team);
-  kick_walls(sys, h);
-  drift_walls(sys, dt, stage_time);
+  kick_drift_walls(sys, h, dt, stage_time);
   return pass;
 }
 

@@ -1,8 +1,8 @@
 #include "sable/sim/simulation.hpp"
 
+#include "sable/neighbor/colored_traversal.hpp"
 #include "sable/sim/forces.hpp"
 #include "sable/sim/integrator.hpp"
-#include "sable/neighbor/colored_traversal.hpp"
 #include "sable/sim/step_guard.hpp"
 
 #include <omp.h>
@@ -281,8 +281,6 @@ bool Simulation::speed_balance_due() const {
   return halo_.active() && every > 0 && sys_.step > 0 && sys_.step % every == 0;
 }
 
-void Simulation::step_once(double pending, bool defer_walls) { end_step(begin_step(pending), defer_walls); }
-
 bool Simulation::begin_step(double pending) {
   const double dt = sys_.dt;
   if (speed_balance_due()) balance_by_speed();
@@ -372,10 +370,7 @@ void Simulation::end_step(bool due, bool defer_walls, bool next_follows) {
     // (ThreadTail). One meeting a step fewer, and the idle end of the traversal put to use:
     // 0.94–0.98 of the step's time on the weak 2-thread case (docs/performance.md, session 28).
     const double h = 0.5 * dt, travel2 = GrainScan::travel2(sys_.guard, dt);
-    struct alignas(64) Slot {
-      DriftPass seen;
-    };
-    std::vector<Slot> slots(static_cast<std::size_t>(omp_get_max_threads()));
+    std::vector<DriftSlot> slots(static_cast<std::size_t>(omp_get_max_threads()));
     ParticleStore& p = sys_.particles;
     const ThreadTail tail = [&](std::uint32_t first, std::uint32_t last, std::span<const std::uint8_t> flags, bool shared) {
       slots[static_cast<std::size_t>(omp_get_thread_num())].seen.merge(
@@ -384,8 +379,7 @@ void Simulation::end_step(bool due, bool defer_walls, bool next_follows) {
     bool ran = false;
     forces(in_flight, defer_walls, &tail, &ran);
     if (ran) {
-      ready_drift_ = DriftPass{};
-      for (const Slot& sl : slots) ready_drift_.merge(sl.seen);
+      ready_drift_ = merged(slots);
       drift_ready_ = true;
     }
   } else {

@@ -249,6 +249,12 @@ void for_each_block_around_ghosts(const CellBinning& bins, const GhostWaits& wai
   }
 }
 
+// What a thread does with its share [first, last) once its forces are final (the next step's kick
+// and drift): tail(first, last, flags, false) once the thread has finished its colors, for the
+// grains of its share that only its blocks write; tail(first, last, flags, true) once every
+// thread has, for the others (flags: TraversalPlan::shared).
+using ThreadTail = std::function<void(std::uint32_t first, std::uint32_t last, std::span<const std::uint8_t> flags, bool shared)>;
+
 // Every block, color after color; the blocks of one color run in parallel (plan =
 // plan_traversal(..., omp_get_max_threads())). make_worker() is called once by each thread; its
 // worker gets worker.block(b) for each block the thread runs and worker.color_done() after the
@@ -259,13 +265,8 @@ void for_each_block_around_ghosts(const CellBinning& bins, const GhostWaits& wai
 // runs): per-particle work that must precede the pairs (zeroing the resultants) needs no parallel
 // region of its own, and leaves the grains in the cache of the thread that works on them next.
 // Returns what each thread did (none when one thread ran them all): what the next plan balances.
-// The threads are the team's when it is running (core/thread_team.hpp), else a region's.
-// What a thread does with its share [first, last) once its forces are final (the next step's kick
-// and drift): tail(first, last, flags, false) once the thread has finished its colors, for the
-// grains of its share that only its blocks write; tail(first, last, flags, true) once every
-// thread has, for the others (flags: TraversalPlan::shared).
-using ThreadTail = std::function<void(std::uint32_t first, std::uint32_t last, std::span<const std::uint8_t> flags, bool shared)>;
-
+// The threads are the team's when it is running (core/thread_team.hpp), else a region's; tail,
+// if given, runs on each thread's share as ThreadTail says.
 template <class MakeWorker, class Before>
 std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const TraversalPlan& plan,
                                                MakeWorker&& make_worker, Before&& before,

@@ -25,6 +25,15 @@ struct DriftPass {
     scan.first_fault = std::min(scan.first_fault, o.scan.first_fault);
   }
 };
+// One thread's part of a pass, a cache line from the others'; merged: what the whole pass saw.
+struct alignas(64) DriftSlot {
+  DriftPass seen;
+};
+inline DriftPass merged(std::span<const DriftSlot> slots) {
+  DriftPass all;
+  for (const DriftSlot& s : slots) all.merge(s.seen);
+  return all;
+}
 
 // v += h F/m and ω += h T/I for every owned grain; walls under load control likewise. team: as
 // for kick_drift.
@@ -45,7 +54,7 @@ void kick_walls(System& sys, double h);
 DriftPass kick_drift(System& sys, double pending, double h, double dt, double stage_time, double travel2,
                      std::span<const std::uint32_t> shares = {}, ThreadTeam* team = nullptr);
 // The grains' part of kick_drift on the owned grains of [first, last) whose flag in shared_flags
-// (TraversalPlan::shared) equals `shared`, all of them for no flags: what a thread of a traversal
+// (TraversalPlan::shared, one per particle) equals `shared`: what a thread of a traversal
 // does with its share once their forces are final (ThreadTail), the next step's pass moved
 // forward into this one's region. The same operations on each grain, so the same bits.
 DriftPass kick_drift_share(ParticleStore& p, double pending, double h, double dt, double travel2, std::uint32_t first,

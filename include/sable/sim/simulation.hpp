@@ -99,15 +99,14 @@ class Simulation {
   void resume(HistoryArchives history);
 
  private:
-  // A step whose first pass also gives the grains the half kick `pending` (0: none) that the
-  // previous one left; it ends after the forces, before its own last half kick. defer_walls: the
-  // walls' resultants are summed over the ranks in the next step's verdict (DeferredWallSum).
-  void step_once(double pending, bool defer_walls);
-  // Its two halves: the drift and the verdict, which say whether the lists are rebuilt (true), then
-  // the rebuild or the ghosts' update, the forces and the walls' work. The stepping loop runs the
-  // halves of a rebuilding step on either side of leaving the team (advance).
+  // A step in two halves; it ends after the forces, before its own last half kick. begin_step:
+  // the drift, whose first pass also gives the grains the half kick `pending` (0: none) that the
+  // previous step left, and the verdict, which says whether the lists are rebuilt (true).
+  // end_step: the rebuild or the ghosts' update, the forces and the walls' work; defer_walls: the
+  // walls' resultants are summed over the ranks in the next step's verdict (DeferredWallSum);
+  // next_follows: another step of the same advance() call follows this one. The stepping loop
+  // runs the halves of a rebuilding step on either side of leaving the team (advance).
   bool begin_step(double pending);
-  // next_follows: another step of the same advance() call follows this one.
   void end_step(bool due, bool defer_walls, bool next_follows = false);
   // Whether this step starts with a repartition of the ranks by speed (balance_by_speed).
   bool speed_balance_due() const;
@@ -142,10 +141,10 @@ class Simulation {
   std::vector<PhaseTimer> step_times_;
   // The threads of the plain steps (core/thread_team.hpp); held by pointer: a team does not move.
   std::unique_ptr<ThreadTeam> team_;
-  int team_threads_ = 1;  // 1: no team (team_pays)
-  double step_travel_ = 0.0;
+  int team_threads_ = 1;      // 1: no team (team_threads in simulation.cpp)
+  double step_travel_ = 0.0;  // the step's travel bound for the near list (begin_step to end_step)
   bool drift_ready_ = false;  // the next step's grains' kick and drift ran in this step's traversal
-  DriftPass ready_drift_;  // the step's travel bound for the near list (begin_step to end_step)
+  DriftPass ready_drift_;     // what that pass saw, for the next begin_step
 };
 
 // Keeps this rank's share of a replicated particle set (every size()-th particle from rank()).
