@@ -185,20 +185,40 @@ TraversalPlan ghost_phase_plan(const TraversalPlan& plan, const GhostWaits& wait
   return out;
 }
 
-std::vector<double> median_speed_fractions(std::span<const std::vector<double>> speeds) {
+std::vector<double> median_speeds(std::span<const std::vector<double>> speeds) {
   std::vector<double> median(speeds.size());
-  double sum = 0.0;
   for (std::size_t t = 0; t < speeds.size(); ++t) {
     if (speeds[t].empty()) return {};
     std::vector<double> s = speeds[t];
     const auto mid = s.begin() + static_cast<std::ptrdiff_t>(s.size() / 2);
     std::nth_element(s.begin(), mid, s.end());
     median[t] = *mid;
-    sum += median[t];
   }
-  if (!(sum > 0.0)) return {};
-  for (double& m : median) m /= sum;
   return median;
+}
+
+std::vector<double> fractions_of(std::span<const double> speeds) {
+  double sum = 0.0;
+  for (const double s : speeds) sum += s;
+  if (!(sum > 0.0)) return {};
+  std::vector<double> f(speeds.begin(), speeds.end());
+  for (double& x : f) x /= sum;
+  return f;
+}
+
+std::vector<double> median_speed_fractions(std::span<const std::vector<double>> speeds) {
+  return fractions_of(median_speeds(speeds));
+}
+
+double traversal_saving(std::span<const double> speeds, std::span<const double> from, std::span<const double> to,
+                        double work) {
+  if (speeds.size() != from.size() || speeds.size() != to.size()) throw std::invalid_argument("traversal_saving: one speed and two fractions per thread expected");
+  auto slowest = [&](std::span<const double> fractions) {
+    double t = 0.0;
+    for (std::size_t u = 0; u < speeds.size(); ++u) t = std::max(t, work * fractions[u] / speeds[u]);
+    return t;
+  };
+  return slowest(from) - slowest(to);
 }
 
 std::vector<double> next_share_fractions(std::span<const double> aim, std::span<const double> speed) {

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <span>
@@ -139,11 +140,13 @@ void NeighborSearch::make_plan(int threads) {
 }
 
 void NeighborSearch::make_plan(int threads, const std::vector<double>& fractions) {
+  const auto start = std::chrono::steady_clock::now();
   plan_ = plan_traversal(bins_, pairs_, walls_, plan_.particles, threads, fractions);
   plan_aim_ = fractions.size() == static_cast<std::size_t>(plan_.threads)
                   ? fractions
                   : std::vector<double>(static_cast<std::size_t>(plan_.threads), 1.0 / plan_.threads);
   plan_.patience = waiting_patience(plan_.threads);
+  plan_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   traversal_speeds_.assign(static_cast<std::size_t>(plan_.threads), {});
   ghost_phases_valid_ = false;
 }
@@ -161,17 +164,19 @@ const TraversalPlan& NeighborSearch::plan(int threads) {
   return plan_;
 }
 
-bool NeighborSearch::rebalance_threads(double tolerance) {
+bool NeighborSearch::rebalance_threads(double traversals) {
   if (!plan_.split) return false;
-  const std::vector<double> speed = median_speed_fractions(traversal_speeds_);
-  if (speed.size() != plan_aim_.size()) return false;  // some thread has not measured anything yet
-  bool off = false;
-  for (std::size_t t = 0; t < speed.size(); ++t) off = off || std::abs(speed[t] - plan_aim_[t]) > tolerance;
-  if (!off) {
+  const std::vector<double> speeds = median_speeds(traversal_speeds_);
+  const std::vector<double> fractions = fractions_of(speeds);
+  if (fractions.size() != plan_aim_.size()) return false;  // some thread has not measured anything yet
+  const std::vector<double> next = next_share_fractions(plan_aim_, fractions);
+  double work = 0.0;
+  for (const std::uint64_t w : plan_.share_work) work += static_cast<double>(w);
+  if (!(traversals * traversal_saving(speeds, plan_aim_, next, work) > plan_seconds_)) {
     for (auto& s : traversal_speeds_) s.clear();  // the next look measures afresh
     return false;
   }
-  make_plan(plan_.threads, next_share_fractions(plan_aim_, speed));
+  make_plan(plan_.threads, next);
   return true;
 }
 

@@ -28,14 +28,12 @@ double step_travel(const System& sys, double speed2) {
   return sys.dt * std::sqrt(speed2) + 8.0 * std::numeric_limits<double>::epsilon() * extent;
 }
 
-// How often the threads' speeds are looked at between rebuilds, and how far from the plan's aim
-// they must call for a new plan (a fraction of the work). A look costs a few divisions; a plan,
-// made again only when called for, 0.3 ms for 7200 grains. Measured on the weak 1 × 2 case: on a
-// quiet host the speeds call for 0.49–0.52 of the work for the first thread, scatter a new plan
-// would not follow; with the second core 1.45× slower than the first for minutes, 0.59
-// (docs/performance.md, session 26).
+// How often the threads' speeds are looked at between rebuilds. A look costs a few divisions; a
+// new plan is made when it would save, until the next look, more than the last one took to make
+// (NeighborSearch::rebalance_threads; 0.3 ms for 7200 grains). A fixed tolerance of 0.04 of the
+// work, as before, left a core 17 % slower than the other with its half: ~22 µs of a 215 µs step
+// waited at the end of each traversal on the weak 1 × 2 case (docs/performance.md, session 29).
 constexpr std::int64_t kThreadBalanceEvery = 100;  // steps
-constexpr double kThreadBalanceTolerance = 0.04;
 
 // The threads of the plain steps' team, or 1 for none. A team's waiting threads spin between
 // passes: worth it only when each has a core of its own (waiting_patience) and OpenMP was not
@@ -286,7 +284,7 @@ bool Simulation::begin_step(double pending) {
   if (speed_balance_due()) balance_by_speed();
   if (sys_.step > 0 && sys_.step % kThreadBalanceEvery == 0) {
     auto t = timer_.time(Phase::neighbor);
-    nb_.rebalance_threads(kThreadBalanceTolerance);
+    nb_.rebalance_threads(static_cast<double>(kThreadBalanceEvery));
   }
   DriftPass drift;
   {

@@ -152,6 +152,21 @@ TEST(NextShareFractions, AThreadTwiceAsFastMovesHalfwayToTwiceTheWork) {
   EXPECT_EQ(next_share_fractions(lopsided, median_speed_fractions(std::vector<std::vector<double>>{{1.0}, {}})), lopsided);
 }
 
+TEST(TraversalSaving, TheLastThreadToFinishSetsTheTraversalsTime) {
+  // 12 units of work on threads of 2 and 1 units per second: halves end at 3 s and 6 s; shares
+  // of 2/3 and 1/3 end together at 4 s, 2 s sooner.
+  const std::vector<double> speeds{2.0, 1.0}, halves{0.5, 0.5}, even{2.0 / 3.0, 1.0 / 3.0};
+  EXPECT_DOUBLE_EQ(traversal_saving(speeds, halves, even, 12.0), 2.0);
+  EXPECT_DOUBLE_EQ(traversal_saving(speeds, even, halves, 12.0), -2.0);
+  EXPECT_DOUBLE_EQ(traversal_saving(speeds, halves, halves, 12.0), 0.0);
+  // Three threads: the slowest end moves from thread 2's 0.4 × 30 / 1 = 12 s to thread 0's
+  // 0.5 × 30 / 2 = 7.5 s.
+  EXPECT_DOUBLE_EQ(traversal_saving(std::vector<double>{2.0, 2.0, 1.0}, std::vector<double>{0.3, 0.3, 0.4},
+                                    std::vector<double>{0.5, 0.3, 0.2}, 30.0),
+                   4.5);
+  EXPECT_THROW(traversal_saving(speeds, std::vector<double>{1.0}, halves, 1.0), std::invalid_argument);
+}
+
 TEST(MedianSpeedFractions, EachThreadCountsWithItsMedianTraversal) {
   // Thread 0 at 2 units per second in most traversals; thread 1 at 1, with one traversal 50×
   // slower (its core lent to another program) and one 3× faster.

@@ -121,7 +121,7 @@ TEST_F(ThreadBalance, ASlowerThreadGetsLessWorkWithoutNewListsAndTheForcesKeepTh
   const std::int64_t rebuilds = nb.rebuild_count();
   // Thread 1 ran at 1/1.45 of thread 0's speed, as a core the host shares with another guest.
   nb.add_load(loads_at(before, {1.45e9, 1.0e9}));
-  ASSERT_TRUE(nb.rebalance_threads(0.02));
+  ASSERT_TRUE(nb.rebalance_threads(1e6));  // a saving worth the plan over a million traversals
   const TraversalPlan& after = nb.plan();
   // Halfway from equal shares to the speeds' 0.59, to within a block's work.
   const double speeds_call_for = 1.45 / 2.45, halfway = 0.5 * 0.5 + 0.5 * speeds_call_for;
@@ -146,11 +146,11 @@ TEST_F(ThreadBalance, AThreadThatLosesSomeTraversalsToTheHostKeepsItsShare) {
   // (1/20 of the speed), in the others it runs as fast as thread 0. Its total speed is 0.45 of
   // the two threads' (it would get less work); its median speed is thread 0's.
   for (int k = 0; k < 100; ++k) nb.add_load(loads_at(before, {1.0e9, k % 5 == 0 ? 0.05e9 : 1.0e9}));
-  EXPECT_FALSE(nb.rebalance_threads(0.04));
+  EXPECT_FALSE(nb.rebalance_threads(1e6));  // nothing to save, however long
   EXPECT_EQ(nb.plan().share_edge, before.share_edge);
   // The same core slower at every traversal gets less work.
   for (int k = 0; k < 100; ++k) nb.add_load(loads_at(before, {1.0e9, 0.7e9}));
-  EXPECT_TRUE(nb.rebalance_threads(0.04));
+  EXPECT_TRUE(nb.rebalance_threads(1e6));
   EXPECT_GT(nb.plan().share_edge[1], before.share_edge[1]);
 }
 
@@ -180,28 +180,36 @@ TEST_F(ThreadBalance, ThreadsOfOneSpeedOrUnmeasuredKeepTheirShares) {
   NeighborSearch nb = with_equal_shares(sim);
   const TraversalPlan before = nb.plan();
   ASSERT_TRUE(before.split);
-  EXPECT_FALSE(nb.rebalance_threads(0.0));  // nothing measured since the plan
-  nb.add_load(loads_at(before, {1.0e9, 1.01e9}));  // within the tolerance
-  EXPECT_FALSE(nb.rebalance_threads(0.02));
+  EXPECT_FALSE(nb.rebalance_threads(1e6));  // nothing measured since the plan
+  ASSERT_GT(nb.plan_seconds(), 0.0);
+  // Speeds 1 % apart: over one traversal the next plan would save ~0.03 µs, less than any plan
+  // costs; over a million, far more.
+  nb.add_load(loads_at(before, {1.0e9, 1.01e9}));
+  EXPECT_FALSE(nb.rebalance_threads(1.0));
   EXPECT_EQ(nb.plan().share_edge, before.share_edge);
-  // A steady speed ratio calls for plans only until the aim has come within the tolerance,
-  // whatever the shares whole blocks allow.
-  int plans = 0;
-  for (int look = 0; look < 20; ++look) {
+  nb.add_load(loads_at(before, {1.0e9, 1.01e9}));
+  EXPECT_TRUE(nb.rebalance_threads(1e6));
+  // A steady speed ratio calls for plans only until halving the gap to its shares no longer pays
+  // for a plan, whatever the shares whole blocks allow.
+  nb = with_equal_shares(sim);
+  int plans = 0, late_plans = 0;
+  for (int look = 0; look < 40; ++look) {
     nb.add_load(loads_at(nb.plan(), {1.3e9, 1.0e9}));
-    plans += nb.rebalance_threads(0.02) ? 1 : 0;
+    const bool planned = nb.rebalance_threads(1e5);
+    plans += planned ? 1 : 0;
+    late_plans += planned && look >= 30 ? 1 : 0;
   }
-  EXPECT_GE(plans, 1);
-  EXPECT_LE(plans, 3);
-  EXPECT_GT(first_fraction(nb.plan()), 0.53);
+  EXPECT_GE(plans, 2);
+  EXPECT_EQ(late_plans, 0) << plans << " plans";
+  EXPECT_NEAR(first_fraction(nb.plan()), 1.3 / 2.3, 0.01);
   nb = with_equal_shares(sim);
   EXPECT_EQ(nb.plan().share_edge, before.share_edge);
-  // Each look measures afresh: a slow interval already looked at (here with a wide tolerance)
-  // does not count again; summed with the next, equal one it would call for 0.54.
+  // Each look measures afresh: a slow interval already looked at (here with nothing ahead to
+  // save for) does not count again; with the next, equal one it would call for 0.54.
   nb.add_load(loads_at(before, {1.45e9, 1.0e9}));
-  EXPECT_FALSE(nb.rebalance_threads(0.5));
+  EXPECT_FALSE(nb.rebalance_threads(0.0));
   nb.add_load(loads_at(before, {1.0e9, 1.0e9}));
-  EXPECT_FALSE(nb.rebalance_threads(0.01));
+  EXPECT_FALSE(nb.rebalance_threads(1e6));
   EXPECT_EQ(nb.plan().share_edge, before.share_edge);
 }
 

@@ -92,8 +92,9 @@ int waiting_patience(int threads);
 TraversalPlan plan_traversal(const CellBinning& bins, const PairList& pairs, const PairList& walls,
                              std::uint32_t particles, int threads, std::span<const double> fractions = {});
 
-// What one thread did in a traversal: the seconds it spent on blocks, not counting its waits for
-// the others (a speed, not a share of the region), and their work.
+// What one thread did in a traversal: the seconds it spent on blocks and on its tail (ThreadTail),
+// not counting its waits for the others (a speed, not a share of the region), and the blocks'
+// work.
 struct ThreadLoad {
   double seconds = 0.0;
   std::uint64_t work = 0;
@@ -105,6 +106,16 @@ struct ThreadLoad {
 // full speed and a few not at all, and giving it less work would only idle it in the others; a
 // core slower at every traversal moves the median. Empty when some thread has no traversal.
 std::vector<double> median_speed_fractions(std::span<const std::vector<double>> speeds);
+// The medians themselves (work per second); empty when some thread has no traversal.
+std::vector<double> median_speeds(std::span<const std::vector<double>> speeds);
+// Speeds as fractions of their sum; empty when they are none or sum to nothing.
+std::vector<double> fractions_of(std::span<const double> speeds);
+
+// The seconds a traversal of `work` saves on threads of the given speeds (work per second) when
+// their shares of it go from the fractions `from` to `to`: the last thread to finish, at
+// work × fraction / speed, sets a traversal's time.
+double traversal_saving(std::span<const double> speeds, std::span<const double> from, std::span<const double> to,
+                        double work);
 
 // The fractions of the work for the next plan, from those the last one aimed at and the shares
 // the threads' speeds call for (median_speed_fractions): halfway from one to the other, so that
@@ -332,8 +343,10 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
         board.wait_until_done(t, t, color);  // blocks taken by others
         board.publish(t, color + 2);
       }
-      mine.seconds = omp_get_wtime() - start_time;
       if (tail != nullptr) (*tail)(plan.share_edge[t], plan.share_edge[t + 1], plan.shared, false);
+      // The tail's seconds count with the blocks' (each grain is a unit of their work): a core
+      // the host slows may lose more at the tail than at the pairs, and the shares balance both.
+      mine.seconds = omp_get_wtime() - start_time;
       // Then the blocks left in the others' current colors, the partner first (its far end
       // borders this thread's region), until none is left anywhere, or none could be taken for
       // the plan's patience: the thread then goes to the region's end. Yielding here instead gave
@@ -368,13 +381,15 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
           board.pause(spins);
         }
       }
-      mine.seconds -= board.waited(t);  // its own blocks' waits and its taken blocks'
-      load[t] = mine;
       if (tail != nullptr) {
         for (std::size_t u = 0; u < nt; ++u)
           if (u != t) board.wait_until_reached(t, u, kColors + 1);
+        const double shared_at = omp_get_wtime();
         (*tail)(plan.share_edge[t], plan.share_edge[t + 1], plan.shared, true);
+        mine.seconds += omp_get_wtime() - shared_at;
       }
+      mine.seconds -= board.waited(t);  // its blocks' waits, its taken blocks' and the tail's
+      load[t] = mine;
     }
   });
   return load;

@@ -80,15 +80,18 @@ class NeighborSearch {
   // speed in it. The next plan, at a look (rebalance_threads) or a rebuild, gives the threads
   // shares halfway from the last aim to their median speeds (next_share_fractions).
   void add_load(std::span<const ThreadLoad> load);
-  // A look at the threads' speeds since the last look or plan. If the shares their median speeds
+  // A look at the threads' speeds since the last look or plan. The shares their median speeds
   // call for (median_speed_fractions: a core shared in time slices does not move them, a slower
-  // one does) are more than `tolerance` of the work away from those the plan was made for,
-  // the plan is made again for the same lists, halfway to them, and true returned; no bit of any
-  // result depends on the shares. Between rebuilds, which a slow flow may not see for thousands
-  // of steps, this is how the threads' shares follow a core that the host made slower. Compared
-  // with the plan's aims rather than the shares it reached (whole blocks), steady speeds stop
-  // calling for plans.
-  bool rebalance_threads(double tolerance);
+  // one does) give the next plan's, halfway from the last aim (next_share_fractions). If that
+  // plan would save, over the `traversals` to come, more time than the last plan took to make
+  // (traversal_saving, with the aims for the shares), it is made for the same lists and true
+  // returned; no bit of any result depends on the shares. Between rebuilds, which a slow flow may
+  // not see for thousands of steps, this is how the threads' shares follow a core that the host
+  // made slower. Measured from the plan's aims rather than the shares it reached (whole
+  // blocks), steady speeds stop calling for plans once halving the gap no longer pays.
+  bool rebalance_threads(double traversals);
+  // The seconds the last plan took to make.
+  double plan_seconds() const { return plan_seconds_; }
   // Which blocks need the ghosts' update, for a rank that computes while it travels; made with the
   // lists (no block waits when there are no ghosts).
   const GhostWaits& ghost_waits() const { return ghost_waits_; }
@@ -128,6 +131,7 @@ class NeighborSearch {
   PairList pairs_;
   PairList walls_;
   NearPairs near_;
+  double plan_seconds_ = 0.0;  // what the last make_plan took
   double skin_ = 0.0;
   double reach_ = 0.0;  // largest interaction gap + skin
   SearchRange range_;
