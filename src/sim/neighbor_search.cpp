@@ -180,7 +180,15 @@ bool NeighborSearch::rebalance_threads(double traversals) {
   return true;
 }
 
+std::vector<double> NeighborSearch::take_thread_seconds() {
+  std::vector<double> out;
+  out.swap(thread_seconds_);
+  return out;
+}
+
 void NeighborSearch::add_load(std::span<const ThreadLoad> load) {
+  if (thread_seconds_.size() < load.size()) thread_seconds_.resize(load.size(), 0.0);
+  for (std::size_t t = 0; t < load.size(); ++t) thread_seconds_[t] += load[t].seconds;
   if (load.size() != traversal_speeds_.size()) return;
   // A window of traversals between looks; a caller that never looks keeps only the first ones.
   constexpr std::size_t kMaxTraversals = 4096;

@@ -220,6 +220,7 @@ std::int64_t Simulation::advance(std::int64_t count) {
   const bool defer_walls = DeferredWallSum::allowed(sys_);
   double pending = 0.0;
   std::int64_t done = 0;
+  if (keep_step_times_) nb_.take_thread_seconds();  // traversals between calls are no step's
   PhaseTimer before;
   // A step's end, once its forces are in; true if it is the last of this call.
   auto close_step = [&] {
@@ -241,7 +242,10 @@ std::int64_t Simulation::advance(std::int64_t count) {
     }
     pending = end ? 0.0 : h;
     const PhaseTimer spent = timer_.since(before);
-    if (keep_step_times_) step_times_.push_back(spent);
+    if (keep_step_times_) {
+      step_times_.push_back(spent);
+      thread_seconds_.push_back(nb_.take_thread_seconds());
+    }
     if (speed_balance_.every > 0 && halo_.active())
       busy_steps_.push_back(spent.seconds(Phase::contact_forces) + spent.seconds(Phase::integrate));
     return end;

@@ -213,5 +213,28 @@ TEST_F(ThreadBalance, ThreadsOfOneSpeedOrUnmeasuredKeepTheirShares) {
   EXPECT_EQ(nb.plan().share_edge, before.share_edge);
 }
 
+// The step times' per-thread seconds (sable run --step-times): one entry per thread for each step
+// of an advance, each thread's work inside the step's contact phase, none for the steps before
+// the times were asked for.
+TEST_F(ThreadBalance, EachThreadsSecondsOfWorkFitInsideItsStepsContactPhase) {
+  Simulation sim = jostled_lattice();
+  ASSERT_TRUE(sim.neighbors().plan().split);
+  sim.keep_step_times(true);
+  constexpr int kSteps = 30;
+  ASSERT_EQ(sim.advance(kSteps), kSteps);
+  const auto& steps = sim.step_times();
+  const auto& threads = sim.thread_seconds();
+  ASSERT_EQ(steps.size(), static_cast<std::size_t>(kSteps));
+  ASSERT_EQ(threads.size(), steps.size());
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    ASSERT_EQ(threads[k].size(), 2u) << "step " << k;
+    const double contact = steps[k].seconds(Phase::contact_forces);
+    for (const double t : threads[k]) {
+      EXPECT_GT(t, 0.0) << "step " << k;
+      EXPECT_LE(t, contact + 1e-6) << "step " << k;  // two clocks, each to a microsecond or better
+    }
+  }
+}
+
 }  // namespace
 }  // namespace sable

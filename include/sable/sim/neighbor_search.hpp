@@ -80,6 +80,10 @@ class NeighborSearch {
   // speed in it. The next plan, at a look (rebalance_threads) or a rebuild, gives the threads
   // shares halfway from the last aim to their median speeds (next_share_fractions).
   void add_load(std::span<const ThreadLoad> load);
+  // Each thread's seconds of work (ThreadLoad::seconds) in the traversals since the last call,
+  // then zero: what a step's threads each worked, against its contact phase (sable run
+  // --step-times). Empty while one thread runs every block.
+  std::vector<double> take_thread_seconds();
   // A look at the threads' speeds since the last look or plan. The shares their median speeds
   // call for (median_speed_fractions: a core shared in time slices does not move them, a slower
   // one does) give the next plan's, halfway from the last aim (next_share_fractions). If that
@@ -132,6 +136,7 @@ class NeighborSearch {
   PairList walls_;
   NearPairs near_;
   double plan_seconds_ = 0.0;  // what the last make_plan took
+  std::vector<double> thread_seconds_;  // per thread, since take_thread_seconds
   double skin_ = 0.0;
   double reach_ = 0.0;  // largest interaction gap + skin
   SearchRange range_;
