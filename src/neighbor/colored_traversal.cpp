@@ -49,30 +49,34 @@ struct Work {
 };
 
 // Edges splitting [0, particles) into runs with the given fractions of the work, and their works.
-void split_work(const Work& work, std::uint32_t particles, std::span<const double> fractions, TraversalPlan& plan) {
+// Each edge is the first particle of a block (`starts`, ascending), the one whose work before it
+// is nearest the edge's aim: a block then lies in one share, and a thread's blocks carry its
+// share's work. An edge inside a block gave the whole block to the lower thread, up to a block's
+// work (~1.2 % of it on the weak 7200-grain case) more than its aim, on one side only.
+void split_work(const Work& work, std::uint32_t particles, std::span<const double> fractions,
+                std::span<const std::uint32_t> starts, TraversalPlan& plan) {
   const auto nt = static_cast<std::size_t>(plan.threads);
-  std::uint64_t total = 0;
-  for (std::uint32_t i = 0; i < particles; ++i) total += work(i);
-  // Where each edge falls, in work: the running sum of the fractions.
-  std::vector<double> target(nt + 1, 0.0);
+  std::vector<std::uint64_t> before(static_cast<std::size_t>(particles) + 1, 0);  // work of [0, i)
+  for (std::uint32_t i = 0; i < particles; ++i) before[i + 1] = before[i] + work(i);
+  const auto total = static_cast<double>(before[particles]);
   double sum = 0.0;
   for (std::size_t t = 0; t < nt; ++t) sum += fractions.size() == nt ? fractions[t] : 1.0;
-  double run = 0.0;
-  for (std::size_t t = 0; t < nt; ++t) {
-    run += fractions.size() == nt ? fractions[t] : 1.0;
-    target[t + 1] = static_cast<double>(total) * run / sum;
-  }
   plan.share_edge.assign(nt + 1, particles);
   plan.share_edge[0] = 0;
-  std::uint64_t before = 0;  // work of [0, i)
-  std::size_t t = 1;
-  for (std::uint32_t i = 0; i < particles && t < nt; ++i) {
-    while (t < nt && static_cast<double>(before) >= target[t]) plan.share_edge[t++] = i;
-    before += work(i);
+  double run = 0.0;
+  for (std::size_t t = 1; t < nt; ++t) {
+    run += fractions.size() == nt ? fractions[t - 1] : 1.0;
+    const double aim = total * run / sum;  // the work before edge t
+    auto work_before = [&](std::uint32_t i) { return static_cast<double>(before[i]); };
+    // The first start with at least the aim's work before it, and the start before that.
+    const auto at = std::lower_bound(starts.begin(), starts.end(), aim,
+                                     [&](std::uint32_t i, double a) { return work_before(i) < a; });
+    std::uint32_t edge = at == starts.end() ? particles : *at;
+    if (at != starts.begin() && aim - work_before(*(at - 1)) < work_before(edge) - aim) edge = *(at - 1);
+    plan.share_edge[t] = std::max(edge, plan.share_edge[t - 1]);
   }
   plan.share_work.assign(nt, 0);
-  for (std::size_t u = 0; u < nt; ++u)
-    for (std::uint32_t i = plan.share_edge[u]; i < plan.share_edge[u + 1]; ++i) plan.share_work[u] += work(i);
+  for (std::size_t u = 0; u < nt; ++u) plan.share_work[u] = before[plan.share_edge[u + 1]] - before[plan.share_edge[u]];
 }
 
 }  // namespace
@@ -87,7 +91,11 @@ TraversalPlan plan_traversal(const CellBinning& bins, const PairList& pairs, con
   const auto nt = static_cast<std::size_t>(plan.threads);
   const auto wall_rows = walls.row_start.empty() ? 0u : static_cast<std::uint32_t>(walls.row_start.size() - 1);
   const Work work{pairs, wall_rows, walls};
-  split_work(work, particles, fractions, plan);
+  std::vector<std::uint32_t> starts;  // each block's first particle, ascending
+  for (const auto& blocks : bins.blocks_of_color)
+    for (const auto& block : blocks) starts.push_back(std::min(first_particle(bins, block, particles), particles));
+  std::sort(starts.begin(), starts.end());
+  split_work(work, particles, fractions, starts, plan);
   auto thread_of = [&plan](std::uint32_t i) {
     return static_cast<std::uint32_t>(std::upper_bound(plan.share_edge.begin(), plan.share_edge.end(), i) -
                                       plan.share_edge.begin() - 1);

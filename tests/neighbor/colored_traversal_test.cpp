@@ -135,6 +135,34 @@ TEST(PlanTraversal, SharesFollowTheGivenFractionsOfTheWork) {
   EXPECT_EQ(plan.share_edge.back(), s.particles());
 }
 
+// A share's edges fall between blocks: each thread's blocks carry exactly its share's work, and
+// the share is within half a block's work of its aim.
+TEST(PlanTraversal, EachThreadsBlocksCarryItsSharesWork) {
+  const Scene s;
+  std::uint64_t total = 0, largest_block = 0;
+  for (std::uint32_t i = 0; i < s.particles(); ++i) total += 1 + s.pairs.row_start[i + 1] - s.pairs.row_start[i];
+  for (int threads : {2, 3, 4}) {
+    std::vector<double> fractions(static_cast<std::size_t>(threads), 1.0);
+    fractions[0] = 2.5;
+    const TraversalPlan plan = plan_traversal(s.c.bins, s.pairs, s.walls, s.particles(), threads, fractions);
+    ASSERT_TRUE(plan.split);
+    double sum = 0.0;
+    for (const double f : fractions) sum += f;
+    for (std::size_t t = 0; t < plan.steps.size(); ++t) {
+      std::uint64_t blocks_work = 0;
+      for (const TraversalPlan::Step& step : plan.steps[t]) {
+        blocks_work += step.work;
+        largest_block = std::max<std::uint64_t>(largest_block, step.work);
+      }
+      EXPECT_EQ(blocks_work, plan.share_work[t]) << "thread " << t << " of " << threads;
+    }
+    EXPECT_NEAR(static_cast<double>(plan.share_work[0]), static_cast<double>(total) * fractions[0] / sum,
+                0.5 * static_cast<double>(largest_block))
+        << threads << " threads";
+  }
+  EXPECT_GT(largest_block, 8u) << "blocks of several grains, or the test says nothing";
+}
+
 TEST(NextShareFractions, AThreadTwiceAsFastMovesHalfwayToTwiceTheWork) {
   // The last plan aimed at halves; thread 0 then ran at 2 units per second, thread 1 at 1.
   const std::vector<double> aim{0.5, 0.5};

@@ -38,8 +38,9 @@ inline constexpr int kOwnCorePatience = 1 << 11;
 
 // How threads share the blocks: thread t zeroes the particles [share_edge[t], share_edge[t+1]) and
 // runs the blocks whose first particle lies there, the same region of space through all colors and
-// phases, so that its grains stay in its core's cache. The edges give each thread its fraction of
-// the work (a grain, its pair entries and its wall entries count one each): equal at first, then
+// phases, so that its grains stay in its core's cache. Each edge is a block's first particle, so
+// a thread's blocks carry its share's work. The edges give each thread its fraction of the work
+// (to within half a block's; a grain, its pair entries and its wall entries count one each): equal at first, then
 // in proportion to the median speed each thread showed on its share (next_share_fractions), since
 // neither the count nor the cores are exact measures (on a shared host one core can be 1.45× the
 // other for minutes).
@@ -381,14 +382,14 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
           board.pause(spins);
         }
       }
+      mine.seconds -= board.waited(t);  // its own blocks' waits and its taken blocks'
       if (tail != nullptr) {
         for (std::size_t u = 0; u < nt; ++u)
           if (u != t) board.wait_until_reached(t, u, kColors + 1);
-        const double shared_at = omp_get_wtime();
+        const double shared_at = omp_get_wtime();  // after the waits, which no span above holds
         (*tail)(plan.share_edge[t], plan.share_edge[t + 1], plan.shared, true);
         mine.seconds += omp_get_wtime() - shared_at;
       }
-      mine.seconds -= board.waited(t);  // its blocks' waits, its taken blocks' and the tail's
       load[t] = mine;
     }
   });

@@ -91,8 +91,9 @@ class NeighborSearch {
   // (traversal_saving, with the aims for the shares), it is made for the same lists and true
   // returned; no bit of any result depends on the shares. Between rebuilds, which a slow flow may
   // not see for thousands of steps, this is how the threads' shares follow a core that the host
-  // made slower. Measured from the plan's aims rather than the shares it reached (whole
-  // blocks), steady speeds stop calling for plans once halving the gap no longer pays.
+  // made slower. Measured from the plan's aims (which its shares reach to within half a block's
+  // work, plan_traversal), steady speeds stop calling for plans once halving the gap no longer
+  // pays.
   bool rebalance_threads(double traversals);
   // The seconds the last plan took to make.
   double plan_seconds() const { return plan_seconds_; }
