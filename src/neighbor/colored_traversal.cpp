@@ -220,7 +220,8 @@ std::vector<double> median_speed_fractions(std::span<const std::vector<double>> 
 
 double traversal_saving(std::span<const double> speeds, std::span<const double> from, std::span<const double> to,
                         double work) {
-  if (speeds.size() != from.size() || speeds.size() != to.size()) throw std::invalid_argument("traversal_saving: one speed and two fractions per thread expected");
+  if (speeds.size() != from.size() || speeds.size() != to.size())
+    throw std::invalid_argument("traversal_saving: one speed and two fractions per thread expected");
   auto slowest = [&](std::span<const double> fractions) {
     double t = 0.0;
     for (std::size_t u = 0; u < speeds.size(); ++u) t = std::max(t, work * fractions[u] / speeds[u]);

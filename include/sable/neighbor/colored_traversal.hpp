@@ -40,10 +40,10 @@ inline constexpr int kOwnCorePatience = 1 << 11;
 // runs the blocks whose first particle lies there, the same region of space through all colors and
 // phases, so that its grains stay in its core's cache. Each edge is a block's first particle, so
 // a thread's blocks carry its share's work. The edges give each thread its fraction of the work
-// (to within half a block's; a grain, its pair entries and its wall entries count one each): equal at first, then
-// in proportion to the median speed each thread showed on its share (next_share_fractions), since
-// neither the count nor the cores are exact measures (on a shared host one core can be 1.45× the
-// other for minutes).
+// to within half a block's (a grain, its pair entries and its wall entries count one each):
+// equal at first, then in proportion to the median speed each thread showed on its share
+// (next_share_fractions), since neither the count nor the cores are exact measures (on a shared
+// host one core can be 1.45× the other for minutes).
 //
 // The threads never meet between colors. A block whose particles no other thread writes (an
 // interior block) runs when its thread gets to it; a block that shares a particle with another
