@@ -91,9 +91,14 @@ TraversalPlan plan_traversal(const CellBinning& bins, const PairList& pairs, con
   const auto nt = static_cast<std::size_t>(plan.threads);
   const auto wall_rows = walls.row_start.empty() ? 0u : static_cast<std::uint32_t>(walls.row_start.size() - 1);
   const Work work{pairs, wall_rows, walls};
-  std::vector<std::uint32_t> starts;  // each block's first particle, ascending
-  for (const auto& blocks : bins.blocks_of_color)
-    for (const auto& block : blocks) starts.push_back(std::min(first_particle(bins, block, particles), particles));
+  std::array<std::vector<std::uint32_t>, kColors> first;  // per color, per block: its first particle
+  std::vector<std::uint32_t> starts;                        // all of them, ascending
+  for (int color = 0; color < kColors; ++color) {
+    const auto& blocks = bins.blocks_of_color[static_cast<std::size_t>(color)];
+    auto& f = first[static_cast<std::size_t>(color)];
+    for (const auto& block : blocks) f.push_back(first_particle(bins, block, particles));
+    starts.insert(starts.end(), f.begin(), f.end());
+  }
   std::sort(starts.begin(), starts.end());
   split_work(work, particles, fractions, starts, plan);
   auto thread_of = [&plan](std::uint32_t i) {
@@ -112,7 +117,7 @@ TraversalPlan plan_traversal(const CellBinning& bins, const PairList& pairs, con
     auto& r = runner[static_cast<std::size_t>(color)];
     r.resize(blocks.size());
     for (std::size_t b = 0; b < blocks.size(); ++b) {
-      const std::uint32_t t = thread_of(std::min(first_particle(bins, blocks[b], particles), particles - 1));
+      const std::uint32_t t = thread_of(std::min(first[static_cast<std::size_t>(color)][b], particles - 1));
       r[b] = t;
       for_each_written(bins, pairs, blocks[b], [&](std::uint32_t i) {
         lowest[i] = std::min(lowest[i], t);
