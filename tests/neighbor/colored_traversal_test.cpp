@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <numeric>
 #include <stdexcept>
@@ -312,6 +313,61 @@ TEST_P(TraversalWithSlowThread, TheTailSeesEachGrainOnceAfterEveryOneOfItsWriter
     }
     EXPECT_GT(shared, 0u) << "the shares border each other";
     EXPECT_LT(shared, s.particles()) << "most grains are their thread's alone";
+  }
+}
+
+// Per thread, the blocks it took from another. The slow thread's blocks of its last color each
+// wait (up to 2 s) until the other thread has either taken a block or begun its own tail, so that
+// the order of the two, not the host's scheduling, decides what the other thread does first.
+struct TakenBlocks {
+  const std::vector<int>& owner;       // per block's first cell: the thread that owns it
+  const std::vector<std::uint8_t>& held;  // per block's first cell: 1 for the slow thread's last color
+  int slow;
+  std::array<std::atomic<int>, 2>& taken;
+  std::atomic<bool>& moved_on;  // the other thread took a block or began its own tail
+  void block(const CellBinning::Block& b) {
+    const int me = omp_get_thread_num();
+    if (me != owner[b.first]) {
+      taken[static_cast<std::size_t>(me)].fetch_add(1);
+      moved_on = true;
+    } else if (me == slow && held[b.first] != 0) {
+      for (const double until = omp_get_wtime() + 2.0; !moved_on && omp_get_wtime() < until;) {
+      }
+    }
+  }
+  void color_done() {}
+};
+
+// A thread that finishes its colors first takes the slow thread's blocks before it moves its own
+// grains (its tail): the tail is work no other thread can take, and run first it would leave the
+// slow thread's last color to the slow thread alone.
+TEST(TraversalTakingBlocks, TheFastThreadTakesTheSlowOnesBlocksBeforeItsOwnTail) {
+  const Scene s;
+  for (int slow : {0, 1}) {
+    TraversalPlan plan = plan_traversal(s.c.bins, s.pairs, s.walls, s.particles(), 2);
+    ASSERT_TRUE(plan.split);
+    plan.patience = 1 << 20;  // a thread looking for blocks to take waits out the other's block
+    const std::vector<int> owner = block_owners(s, plan);
+    const auto sl = static_cast<std::size_t>(slow);
+    const auto fast = static_cast<std::size_t>(1 - slow);
+    std::vector<std::uint8_t> held(s.c.bins.cells.size(), 0);
+    const std::size_t last = kColors - 1;
+    for (std::uint32_t k = plan.color_start[sl][last]; k < plan.color_start[sl][last + 1]; ++k)
+      held[s.c.bins.blocks_of_color[last][plan.steps[sl][k].block].first] = 1;
+    ASSERT_GE(plan.color_start[sl][last + 1] - plan.color_start[sl][last], 2u) << "blocks to take in the last color";
+    std::array<std::atomic<int>, 2> taken{};
+    std::atomic<bool> moved_on{false};
+    int taken_before_tail = -1;
+    const ThreadTail tail = [&](std::uint32_t, std::uint32_t, std::span<const std::uint8_t>, bool shared) {
+      if (shared || static_cast<std::size_t>(omp_get_thread_num()) != fast) return;
+      taken_before_tail = taken[fast].load();
+      moved_on = true;
+    };
+    for_each_block_colored(
+        s.c.bins, plan, [&] { return TakenBlocks{owner, held, slow, taken, moved_on}; },
+        [](std::uint32_t, std::uint32_t) {}, nullptr, &tail);
+    EXPECT_GT(taken_before_tail, 0) << "the fast thread moved its grains while the slow thread " << slow
+                                    << " had blocks left";
   }
 }
 

@@ -262,8 +262,9 @@ void for_each_block_around_ghosts(const CellBinning& bins, const GhostWaits& wai
 }
 
 // What a thread does with its share [first, last) once its forces are final (the next step's kick
-// and drift): tail(first, last, flags, false) once the thread has finished its colors, for the
-// grains of its share that only its blocks write; tail(first, last, flags, true) once every
+// and drift): tail(first, last, flags, false) once the thread has finished its colors and taken
+// what it could of the others' blocks, for the grains of its share that only its blocks write
+// (all its blocks, taken ones included, are then done); tail(first, last, flags, true) once every
 // thread has, for the others (flags: TraversalPlan::shared).
 using ThreadTail = std::function<void(std::uint32_t first, std::uint32_t last, std::span<const std::uint8_t> flags, bool shared)>;
 
@@ -344,44 +345,57 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
         board.wait_until_done(t, t, color);  // blocks taken by others
         board.publish(t, color + 2);
       }
+      // Then the blocks left in the others' colors, the partner first (its far end borders this
+      // thread's region), until none is left anywhere, or none could be taken for the plan's
+      // patience: the thread then goes on. Returns the seconds its blocks took. Yielding here
+      // instead gave a program sharing the core the rest of its time slice each step, and the
+      // region's end waited for it: 4 ms a step (docs/performance.md, session 25).
+      auto steal = [&] {
+        double ran = 0.0;
+        int spins = 0;
+        for (bool left = true; left;) {
+          left = false;
+          bool took = false;
+          for (std::size_t v = 0; v < nt; ++v) {
+            const std::size_t victim = v == 0 ? (t ^ 1) : (v == (t ^ 1) ? t : v);
+            if (victim == t || victim >= nt) continue;
+            int color = 0;
+            while (color < kColors && board.run(victim, color).empty()) ++color;
+            if (color == kColors) continue;
+            left = true;
+            // The victim's own colors below must be done: its blocks of one color are interior
+            // to each other only.
+            std::uint32_t s = 0;
+            if (!board.reached(victim, color + 1) || !board.run(victim, color).take(false, s)) continue;
+            const double taken_at = omp_get_wtime();
+            run_step(victim, color, s);
+            worker.color_done();
+            board.done(victim, color, 1);
+            ran += omp_get_wtime() - taken_at;
+            took = true;
+            spins = 0;
+            break;
+          }
+          if (left && !took) {
+            if (spins >= board.patience()) break;
+            board.pause(spins);
+          }
+        }
+        return ran;
+      };
+      // The others' blocks before this thread's own tail: the tail (~10 % of the step) is work no
+      // other thread can take without pulling the grains into its cache (session 29), so it goes
+      // last, and a thread that finished its colors first evens out the colors' ends instead
+      // (they ended a median 22 µs apart on a slow host, and the own tail hid every block left).
+      const double colors_end = omp_get_wtime();
+      const double stolen = steal();
+      const double tail_at = omp_get_wtime();
       if (tail != nullptr) (*tail)(plan.share_edge[t], plan.share_edge[t + 1], plan.shared, false);
       // The tail's seconds count with the blocks' (each grain is a unit of their work): a core
       // the host slows may lose more at the tail than at the pairs, and the shares balance both.
-      mine.seconds = omp_get_wtime() - start_time;
-      // Then the blocks left in the others' current colors, the partner first (its far end
-      // borders this thread's region), until none is left anywhere, or none could be taken for
-      // the plan's patience: the thread then goes to the region's end. Yielding here instead gave
-      // a program sharing the core the rest of its time slice each step, and the region's end
-      // waited for it: 4 ms a step (docs/performance.md, session 25).
-      int spins = 0;
-      for (bool left = true; left;) {
-        left = false;
-        bool took = false;
-        for (std::size_t v = 0; v < nt; ++v) {
-          const std::size_t victim = v == 0 ? (t ^ 1) : (v == (t ^ 1) ? t : v);
-          if (victim == t || victim >= nt) continue;
-          int color = 0;
-          while (color < kColors && board.run(victim, color).empty()) ++color;
-          if (color == kColors) continue;
-          left = true;
-          // The victim's own colors below must be done: its blocks of one color are interior to
-          // each other only.
-          std::uint32_t s = 0;
-          if (!board.reached(victim, color + 1) || !board.run(victim, color).take(false, s)) continue;
-          const double taken_at = omp_get_wtime();
-          run_step(victim, color, s);
-          worker.color_done();
-          board.done(victim, color, 1);
-          mine.seconds += omp_get_wtime() - taken_at;
-          took = true;
-          spins = 0;
-          break;
-        }
-        if (left && !took) {
-          if (spins >= board.patience()) break;
-          board.pause(spins);
-        }
-      }
+      mine.seconds = (colors_end - start_time) + stolen + (omp_get_wtime() - tail_at);
+      // Blocks that became free to take during the tail (a victim's next color).
+      mine.seconds += steal();
       mine.seconds -= board.waited(t);  // its own blocks' waits and its taken blocks'
       if (tail != nullptr) {
         for (std::size_t u = 0; u < nt; ++u)
