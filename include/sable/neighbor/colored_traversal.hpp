@@ -386,7 +386,8 @@ std::vector<ThreadLoad> for_each_block_colored(const CellBinning& bins, const Tr
       // The others' blocks before this thread's own tail: the tail (~10 % of the step) is work no
       // other thread can take without pulling the grains into its cache (session 29), so it goes
       // last, and a thread that finished its colors first evens out the colors' ends instead
-      // (they ended a median 22 µs apart on a slow host, and the own tail hid every block left).
+      // (they ended a median 22 µs apart on a slow host, and a tail run first outlasted every
+      // block left to take: docs/performance.md, session 30).
       const double colors_end = omp_get_wtime();
       const double stolen = steal();
       const double tail_at = omp_get_wtime();
