@@ -29,19 +29,18 @@ target_compile_definitions(shear_tests PRIVATE SABLE_SOURCE_DIR="${PROJECT_SOURC
 target_compile_definitions(scene_tests PRIVATE SABLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SABLE_BINARY="$<TARGET_FILE:sable>")
 add_dependencies(scene_tests sable)
 
-# Tests whose point is threading: also run in the TSan build, and at 1 and 2 threads.
-foreach(threads 1 2)
-  add_test(NAME threaded.neighbor.omp${threads} COMMAND neighbor_tests)
-  set_tests_properties(threaded.neighbor.omp${threads} PROPERTIES LABELS "threaded" ENVIRONMENT "OMP_NUM_THREADS=${threads}")
-  add_test(NAME threaded.determinism.omp${threads} COMMAND sim_tests --gtest_filter=*Determinism*)
-  set_tests_properties(threaded.determinism.omp${threads} PROPERTIES LABELS "threaded" ENVIRONMENT "OMP_NUM_THREADS=${threads}")
-endforeach()
-# The team of threads the plain steps run on (the tests ask for two threads themselves).
+# Tests whose point is threading: also run in the TSan build, which runs no unit tests.
+# The neighbor tests that follow the default thread count run again at two threads in every build.
+add_test(NAME threaded.neighbor.omp2 COMMAND neighbor_tests)
+set_tests_properties(threaded.neighbor.omp2 PROPERTIES LABELS "threaded" ENVIRONMENT "OMP_NUM_THREADS=2")
+# Label "rerun": the unit runs of the neighbor tests and of the tests that set their thread counts
+# themselves, once more for TSan only (the Release and ASan presets leave them out: same runs).
+add_test(NAME threaded.neighbor.omp1 COMMAND neighbor_tests)
+add_test(NAME threaded.determinism COMMAND sim_tests --gtest_filter=*Determinism*)
 add_test(NAME threaded.thread_team COMMAND core_tests --gtest_filter=ThreadTeam.*)
-set_tests_properties(threaded.thread_team PROPERTIES LABELS "threaded")
-# The threads' shares re-planned between rebuilds (the tests set two threads themselves).
 add_test(NAME threaded.thread_balance COMMAND sim_tests --gtest_filter=ThreadBalance.*)
-set_tests_properties(threaded.thread_balance PROPERTIES LABELS "threaded")
+set_tests_properties(threaded.neighbor.omp1 threaded.determinism threaded.thread_team threaded.thread_balance
+                     PROPERTIES LABELS "threaded;rerun" ENVIRONMENT "OMP_NUM_THREADS=1")
 
 # Ranks × threads: the same bits on any decomposition (the 2-core CI smoke test of the MPI design).
 # More than two ranks oversubscribe this machine, for correctness only.
@@ -50,13 +49,17 @@ add_executable(parallel_tests ${PARALLEL_TESTS})
 target_link_libraries(parallel_tests PRIVATE sable_test_main)
 target_include_directories(parallel_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 set(SABLE_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+# COST (a guess at the seconds, more ranks longer) starts the long runs first on a clean clone,
+# which has no timings of its own yet, so that short unit tests fill the other core beside them.
 foreach(ranks 1 2 3 4)
   foreach(threads 1 2)
+    math(EXPR cost "10 * ${ranks} * ${threads}")
     add_test(NAME mpi.np${ranks}.omp${threads}
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe --bind-to none
                      -x OMP_NUM_THREADS=${threads} -x OMP_WAIT_POLICY=passive $<TARGET_FILE:parallel_tests>)
     set_tests_properties(mpi.np${ranks}.omp${threads} PROPERTIES LABELS "mpi" TIMEOUT 900
-                         ENVIRONMENT "${SABLE_MPI_ENV};OMP_NUM_THREADS=${threads}" PROCESSORS ${ranks})
+                         ENVIRONMENT "${SABLE_MPI_ENV};OMP_NUM_THREADS=${threads}" PROCESSORS ${ranks}
+                         COST ${cost})
   endforeach()
 endforeach()
 foreach(ranks 2 3)
@@ -69,7 +72,7 @@ endforeach()
 add_test(NAME mpi.direct_shear.np2
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shear/mpi_direct_shear_test.sh $<TARGET_FILE:sable> ${MPIEXEC_EXECUTABLE}
                  ${PROJECT_SOURCE_DIR}/scenes/casagrande-coh1.yaml 2)
-set_tests_properties(mpi.direct_shear.np2 PROPERTIES LABELS "mpi" TIMEOUT 900 PROCESSORS 2
+set_tests_properties(mpi.direct_shear.np2 PROPERTIES LABELS "mpi" TIMEOUT 900 PROCESSORS 2 COST 30
                      ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 
 # A benchmark's bad flags: a clear error and exit code 2, nothing measured.
@@ -82,7 +85,7 @@ endif()
 # Signals during a run (SIGTERM, SIGINT: checkpoint and clean exit; SIGKILL: snapshots stay valid).
 add_test(NAME app.signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/signal_test.sh $<TARGET_FILE:sable>
                                   ${CMAKE_CURRENT_SOURCE_DIR}/data/two_stages.yaml)
-set_tests_properties(app.signals PROPERTIES LABELS "unit" TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1")
+set_tests_properties(app.signals PROPERTIES LABELS "unit" TIMEOUT 600 COST 40 ENVIRONMENT "OMP_NUM_THREADS=1")
 
 # The scene parser's fuzz target: replayed on the kept inputs in every build; with libFuzzer in
 # the `fuzz` preset (scripts/fuzz.sh).
