@@ -31,7 +31,7 @@ parallel runs in a neighbour's burst, or the reverse.
 
 Usage: /usr/bin/python3 bench/scaling.py [--configs 1x1,1x2,2x1,2x2,4x1] [--steps 400] [--particle-steps 1e7]
        [--repeat 3] [--copies 1] [--strong-tiles 3x3] [--weak-tiles 1x1]
-       [--out build/scaling] [--plot docs/figures/scaling.png]
+       [--out build/scaling] [--plot OUT/scaling.png]
 """
 import argparse
 import concurrent.futures
@@ -60,8 +60,11 @@ def main():
     ap.add_argument("--copies", type=int, default=1, help="1: also measure two independent 1 x 1 runs side by side")
     ap.add_argument("--build", default=os.path.join(peers.ROOT, "build", "release"))
     ap.add_argument("--out", default=os.path.join(peers.ROOT, "build", "scaling"))
-    ap.add_argument("--plot", default=os.path.join(peers.ROOT, "docs", "figures", "scaling.png"))
+    ap.add_argument("--plot", default=None,
+                    help="the figure (default: scaling.png in --out; a run never replaces the one in docs/ unless asked)")
     args = ap.parse_args()
+    if args.plot is None:
+        args.plot = os.path.join(args.out, "scaling.png")
     for flag, value, least in (("--steps", args.steps, 1), ("--particle-steps", args.particle_steps, 1),
                                ("--repeat", args.repeat, 1)):
         if not value >= least:
