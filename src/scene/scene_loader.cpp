@@ -355,10 +355,23 @@ bool scene_has_key(const std::string& path, const std::string& key) {
 
 namespace {
 
+Scene read_tree(YAML::Node tree, const std::string& file, const SceneSection* section);
+
 Scene read_scene(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
                  const SceneSection* section) {
   YAML::Node tree = parse_yaml(text, file);
-  for (const auto& o : overrides) apply_override(tree, o, file);
+  std::string added;  // the keys --set added to the file's, named in any error of the scene
+  for (const auto& o : overrides)
+    if (apply_override(tree, o, file)) added += (added.empty() ? "" : ", ") + o.substr(0, o.find('='));
+  if (added.empty()) return read_tree(tree, file, section);
+  try {
+    return read_tree(tree, file, section);
+  } catch (const InputError& e) {
+    throw InputError(std::string(e.what()) + " [--set added " + added + ", absent from " + file + "]");
+  }
+}
+
+Scene read_tree(YAML::Node tree, const std::string& file, const SceneSection* section) {
   Scene scene;
   scene.file = file;
   {

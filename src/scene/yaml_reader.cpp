@@ -191,7 +191,7 @@ YAML::Node parse_value(const std::string& value, const std::string& path) {
 
 }  // namespace
 
-void apply_override(YAML::Node& root, const std::string& assignment, const std::string& file) {
+bool apply_override(YAML::Node& root, const std::string& assignment, const std::string& file) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError("--set '" + assignment + "': expected key.path=value");
@@ -202,6 +202,7 @@ void apply_override(YAML::Node& root, const std::string& assignment, const std::
   for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
   YAML::Node node = root;
   std::string walked;
+  bool added = false;
   for (std::size_t k = 0; k < parts.size(); ++k) {
     const bool last = k + 1 == parts.size();
     const std::string& key = parts[k];
@@ -217,20 +218,20 @@ void apply_override(YAML::Node& root, const std::string& assignment, const std::
                          " entries; index " + key + " does not exist");
       if (last) {
         node[idx] = parse_value(value, path);
-        return;
+        return added;
       }
       node.reset(node[idx]);
     } else if (node.IsMap()) {
+      // A key the file leaves at its default is added (a mapping on the way); the scene's reader
+      // then checks it like any key of the file, so that a misspelt one is refused by name.
       if (!node[key].IsDefined()) {
-        std::vector<std::string> keys;
-        for (const auto& kv : node) keys.push_back(kv.first.Scalar());
-        std::string hint = keys.empty() ? "" : " (did you mean '" + nearest(key, keys) + "'?)";
-        throw InputError("--set " + path + ": key '" + (walked.empty() ? key : walked + "." + key) +
-                         "' does not exist in " + file + hint);
+        if (key.empty()) throw InputError("--set " + path + ": an empty key (two dots, or a dot at an end)");
+        added = true;
+        if (!last) node[key] = YAML::Node(YAML::NodeType::Map);
       }
       if (last) {
         node[key] = parse_value(value, path);
-        return;
+        return added;
       }
       node.reset(node[key]);
     } else {
@@ -238,6 +239,7 @@ void apply_override(YAML::Node& root, const std::string& assignment, const std::
     }
     walked = walked.empty() ? key : walked + "." + key;
   }
+  return added;  // not reached: a path has at least one part, and the last one returns
 }
 
 }  // namespace sable

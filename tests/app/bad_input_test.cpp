@@ -82,7 +82,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"EmptySample", "count: 300", "count: 0", "", {"bad.yaml:", "count", "allowed"}},
         BadInput{"UnknownLaw", "normal: linear", "normal: lineal", "", {"bad.yaml:", "unknown law 'lineal'", "linear, hertz"}},
         BadInput{"GuardOutOfRange", "output:", "guard: {max_travel: 2}\noutput:", "", {"bad.yaml:", "max_travel", "allowed"}},
-        BadInput{"SetOnAMissingKey", "", "", "--set time_stepp=1e-7", {"--set", "did you mean 'time_step'"}},
+        BadInput{"SetOfAMisspeltKey", "", "", "--set time_stepp=1e-7", {"--set", "did you mean 'time_step'"}},
         BadInput{"SetOutOfRange", "", "", "--set stages.0.duration=-1", {"duration", "allowed"}}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return std::string(info.param.label); });
 

@@ -47,7 +47,7 @@ TEST(Cli, MissingSceneFileIsNamed) {
   EXPECT_NE(o.output.find("/nonexistent/scene.yaml"), std::string::npos) << o.output;
 }
 
-TEST(Cli, SetOnAKeyThatDoesNotExistIsRefused) {
+TEST(Cli, SetOfAKeyNoSceneHasIsRefusedByName) {
   const auto o = sable("check " + kDemo + " --set stages.0.duraton=1");
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.output.find("did you mean 'duration'"), std::string::npos) << o.output;

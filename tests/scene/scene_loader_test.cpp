@@ -219,12 +219,32 @@ TEST(SceneLoaderErrors, TooManyGrainsForTheRegionSaysHowManyFit) {
   EXPECT_NE(e.find("could place only"), std::string::npos) << e;
 }
 
-TEST(SceneLoaderErrors, SetOnAMissingKeyIsRefused) {
+TEST(SceneLoaderErrors, SetOfAMisspeltKeyIsRefusedByNameAndAnAbsentIndexToo) {
   const auto e = error_of(kMinimal, {"time_stepp=1e-7"});
-  EXPECT_NE(e.find("--set"), std::string::npos) << e;
+  EXPECT_NE(e.find("--set added time_stepp"), std::string::npos) << e;
   EXPECT_NE(e.find("did you mean 'time_step'"), std::string::npos) << e;
-  const auto e2 = error_of(kMinimal, {"stages.7.duration=1"});
-  EXPECT_NE(e2.find("index 7 does not exist"), std::string::npos) << e2;
+  const auto e2 = error_of(kMinimal, {"parallel.rebalance_treshold=1.1"});
+  EXPECT_NE(e2.find("key 'parallel.rebalance_treshold'"), std::string::npos) << e2;
+  EXPECT_NE(e2.find("did you mean 'rebalance_threshold'"), std::string::npos) << e2;
+  const auto e3 = error_of(kMinimal, {"stages.7.duration=1"});
+  EXPECT_NE(e3.find("index 7 does not exist"), std::string::npos) << e3;
+  const auto e4 = error_of(kMinimal, {"parallel.rebalance_threshold=0.5"});  // below its range [1, inf)
+  EXPECT_NE(e4.find("rebalance_threshold"), std::string::npos) << e4;
+  EXPECT_NE(e4.find("--set added parallel.rebalance_threshold"), std::string::npos) << e4;
+  EXPECT_NE(error_of(kMinimal, {"parallel..block_edge=2"}).find("empty key"), std::string::npos);
+}
+
+TEST(SceneLoader, SetGivesAKeyTheFileLeavesAtItsDefaultAValueAndTheSavedSceneHoldsIt) {
+  const Scene plain = load_scene_text(kMinimal, "tiny.yaml");
+  const Scene set = load_scene_text(kMinimal, "tiny.yaml", {"parallel.rebalance_threshold=1.02", "skin=2.5e-4"});
+  EXPECT_NE(plain.parallel.rebalance_threshold, 1.02);
+  EXPECT_EQ(set.parallel.rebalance_threshold, 1.02);
+  EXPECT_EQ(set.skin, 2.5e-4);
+  EXPECT_NE(set.text.find("rebalance_threshold: 1.02"), std::string::npos) << set.text;
+  // The saved scene reads back to the same values with no --set.
+  const Scene again = load_scene_text(set.text, "again.yaml");
+  EXPECT_EQ(again.parallel.rebalance_threshold, 1.02);
+  EXPECT_EQ(again.skin, 2.5e-4);
 }
 
 TEST(SceneLoaderErrors, UnknownWallInAStageIsRefused) {

@@ -86,7 +86,8 @@ class YamlNode {
 // Parses YAML text; syntax errors become InputError with file and line.
 YAML::Node parse_yaml(const std::string& text, const std::string& file);
 
-// Applies `key.path=value` overrides to a tree; the parent of the key must exist.
-void apply_override(YAML::Node& root, const std::string& assignment, const std::string& file);
+// Applies a `key.path=value` override to a tree. A key absent from the file is added (and
+// mappings on its way); returns whether it was. Lists are never extended: an index must exist.
+bool apply_override(YAML::Node& root, const std::string& assignment, const std::string& file);
 
 }  // namespace sable
