@@ -355,22 +355,6 @@ bool scene_has_key(const std::string& path, const std::string& key) {
 
 namespace {
 
-Scene read_tree(YAML::Node tree, const std::string& file, const SceneSection* section);
-
-Scene read_scene(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
-                 const SceneSection* section) {
-  YAML::Node tree = parse_yaml(text, file);
-  std::string added;  // the keys --set added to the file's, named in any error of the scene
-  for (const auto& o : overrides)
-    if (apply_override(tree, o, file)) added += (added.empty() ? "" : ", ") + o.substr(0, o.find('='));
-  if (added.empty()) return read_tree(tree, file, section);
-  try {
-    return read_tree(tree, file, section);
-  } catch (const InputError& e) {
-    throw InputError(std::string(e.what()) + " [--set added " + added + ", absent from " + file + "]");
-  }
-}
-
 Scene read_tree(YAML::Node tree, const std::string& file, const SceneSection* section) {
   Scene scene;
   scene.file = file;
@@ -522,6 +506,20 @@ Scene read_tree(YAML::Node tree, const std::string& file, const SceneSection* se
     scene.output.snapshot_every = out->integer("snapshot_every", scene.output.snapshot_every, 0, std::int64_t{1} << 40);
   }
   return scene;
+}
+
+Scene read_scene(const std::string& text, const std::string& file, const std::vector<std::string>& overrides,
+                 const SceneSection* section) {
+  YAML::Node tree = parse_yaml(text, file);
+  std::string added;  // the keys --set added to the file's, named in any error of the scene
+  for (const auto& o : overrides)
+    if (apply_override(tree, o, file)) added += (added.empty() ? "" : ", ") + o.substr(0, o.find('='));
+  try {
+    return read_tree(tree, file, section);
+  } catch (const InputError& e) {
+    if (added.empty()) throw;
+    throw InputError(std::string(e.what()) + " [--set added " + added + ", absent from " + file + "]");
+  }
 }
 
 }  // namespace

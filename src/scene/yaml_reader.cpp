@@ -197,6 +197,8 @@ bool apply_override(YAML::Node& root, const std::string& assignment, const std::
     throw InputError("--set '" + assignment + "': expected key.path=value");
   const std::string path = assignment.substr(0, eq);
   const std::string value = assignment.substr(eq + 1);
+  if (path.front() == '.' || path.back() == '.' || path.find("..") != std::string::npos)
+    throw InputError("--set " + path + ": an empty key (two dots, or a dot at an end)");
   std::vector<std::string> parts;
   std::stringstream ss(path);
   for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
@@ -225,7 +227,6 @@ bool apply_override(YAML::Node& root, const std::string& assignment, const std::
       // A key the file leaves at its default is added (a mapping on the way); the scene's reader
       // then checks it like any key of the file, so that a misspelt one is refused by name.
       if (!node[key].IsDefined()) {
-        if (key.empty()) throw InputError("--set " + path + ": an empty key (two dots, or a dot at an end)");
         added = true;
         if (!last) node[key] = YAML::Node(YAML::NodeType::Map);
       }

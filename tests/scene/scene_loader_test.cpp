@@ -232,6 +232,8 @@ TEST(SceneLoaderErrors, SetOfAMisspeltKeyIsRefusedByNameAndAnAbsentIndexToo) {
   EXPECT_NE(e4.find("rebalance_threshold"), std::string::npos) << e4;
   EXPECT_NE(e4.find("--set added parallel.rebalance_threshold"), std::string::npos) << e4;
   EXPECT_NE(error_of(kMinimal, {"parallel..block_edge=2"}).find("empty key"), std::string::npos);
+  EXPECT_NE(error_of(kMinimal, {"parallel.=2"}).find("empty key"), std::string::npos);
+  EXPECT_NE(error_of(kMinimal, {".skin=2e-4"}).find("empty key"), std::string::npos);
 }
 
 TEST(SceneLoader, SetGivesAKeyTheFileLeavesAtItsDefaultAValueAndTheSavedSceneHoldsIt) {
