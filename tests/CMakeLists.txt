@@ -54,9 +54,15 @@ set(SABLE_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP
 foreach(ranks 1 2 3 4)
   foreach(threads 1 2)
     math(EXPR cost "10 * ${ranks} * ${threads}")
+    # The law grid (law_grid_test.cpp) checks bits, which the sanitizer builds need not repeat on
+    # every decomposition: there it runs on one and two ranks.
+    set(filter "")
+    if(SABLE_SANITIZE AND ranks GREATER 2)
+      set(filter "--gtest_filter=-*LawGrid*")
+    endif()
     add_test(NAME mpi.np${ranks}.omp${threads}
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe --bind-to none
-                     -x OMP_NUM_THREADS=${threads} -x OMP_WAIT_POLICY=passive $<TARGET_FILE:parallel_tests>)
+                     -x OMP_NUM_THREADS=${threads} -x OMP_WAIT_POLICY=passive $<TARGET_FILE:parallel_tests> ${filter})
     set_tests_properties(mpi.np${ranks}.omp${threads} PROPERTIES LABELS "mpi" TIMEOUT 900
                          ENVIRONMENT "${SABLE_MPI_ENV};OMP_NUM_THREADS=${threads}" PROCESSORS ${ranks}
                          COST ${cost})
@@ -69,6 +75,13 @@ foreach(ranks 2 3)
   set_tests_properties(mpi.cli.np${ranks} PROPERTIES LABELS "mpi" TIMEOUT 600 PROCESSORS 2
                        ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 endforeach()
+# scenes/settle.yaml as shipped (the README's example) on 2 and 3 ranks: the bits of one rank.
+# Label "long": about 1.5 min in Release, left out of the sanitizer builds.
+add_test(NAME mpi.settle_scene
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/settle_ranks_test.sh $<TARGET_FILE:sable> ${MPIEXEC_EXECUTABLE}
+                 ${PROJECT_SOURCE_DIR}/scenes/settle.yaml 2 3)
+set_tests_properties(mpi.settle_scene PROPERTIES LABELS "mpi;long" TIMEOUT 900 PROCESSORS 2 COST 60
+                     ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 add_test(NAME mpi.direct_shear.np2
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shear/mpi_direct_shear_test.sh $<TARGET_FILE:sable> ${MPIEXEC_EXECUTABLE}
                  ${PROJECT_SOURCE_DIR}/scenes/casagrande-coh1.yaml 2)

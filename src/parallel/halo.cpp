@@ -227,9 +227,9 @@ void Halo::build_ghosts(System& sys, const CellGrid& traversal) {
 
 std::int64_t Halo::fit_channels(const ParticleStore& p) {
   if (!use_channels_) return 0;
-  // Sized for the larger update (with water), half as much again, so that the ghost layer's
+  // Sized for the largest update (every every_step field), half as much again, so that the ghost layer's
   // growth between rebuilds seldom sets up new channels (a collective call over the node).
-  const std::size_t per = packed_bytes(p, Carry::ghost_update);
+  const std::size_t per = packed_bytes(p, Carry::ghost_update(FieldSet::all()));
   const auto nr = static_cast<std::size_t>(comm_.size());
   std::vector<std::size_t> need(nr);
   for (std::size_t r = 0; r < nr; ++r) need[r] = send_[r].size() * per;
@@ -246,15 +246,15 @@ std::int64_t Halo::fit_channels(const ParticleStore& p) {
 }
 
 void Halo::update_ghosts(ParticleStore& p) {
-  start_ghost_update(p);
+  start_ghost_update(p, Carry::ghost_update(FieldSet::all()));
   finish_ghost_update(p);
 }
 
 void Halo::start_ghost_update(ParticleStore& p, Carry what) {
   if (!active()) return;
   if (update_started_) throw std::logic_error("Halo::start_ghost_update: the last update is not finished");
-  if (what != Carry::ghost_update && what != Carry::ghost_update_dry)
-    throw std::logic_error("Halo::start_ghost_update: a ghost update carries ghost_update or ghost_update_dry");
+  if (what.kind != Carry::Kind::ghost_update)
+    throw std::logic_error("Halo::start_ghost_update: a ghost update carries every_step fields only");
   update_carry_ = what;
   update_.wait();  // the last update's sends, whose buffers are packed again
   const auto nr = static_cast<std::size_t>(comm_.size());

@@ -272,6 +272,10 @@ bool holds_water(const System& sys) {
   return with_interaction(sys.laws, sys.dt, [](const auto& law) { return holds_water_v<decltype(law)>; });
 }
 
+FieldSet ghost_fields(const System& sys) {
+  return with_interaction(sys.laws, sys.dt, [](const auto& law) { return std::decay_t<decltype(law)>::partner_fields; });
+}
+
 void apply_water_change(System& sys) {
   if (!holds_water(sys)) return;
   auto& p = sys.particles;

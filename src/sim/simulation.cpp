@@ -67,7 +67,6 @@ Simulation::Simulation(System sys, double skin, Distribution d, ParallelSettings
       halo_(sys_.comm, nb_.grid(), nb_.range(), par.rebalance_threshold, par.block_edge, par.node_channels),
       // The walls' forces and torques, held for the verdict (DeferredWallSum).
       verdict_(sys_.comm, 2 * sys_.walls.size(), par.node_channels),
-      ghost_update_(holds_water(sys_) ? Carry::ghost_update : Carry::ghost_update_dry),
       speed_balance_(par.speed_balance),
       initial_history_{HistoryArchive(nb_.pairs().width), HistoryArchive(nb_.walls().width)},
       team_(std::make_unique<ThreadTeam>(waiting_patience(omp_get_max_threads()))),
@@ -362,7 +361,7 @@ void Simulation::end_step(bool due, bool defer_walls, bool next_follows) {
     rebuild(std::move(history));
   } else if (in_flight) {
     auto t = timer_.time(Phase::exchange);
-    halo_.start_ghost_update(sys_.particles, ghost_update_);
+    halo_.start_ghost_update(sys_.particles, Carry::ghost_update(ghost_fields(sys_)));
   }
   nb_.near().moved(step_travel_);
   if (next_follows && team_->running() && !halo_.active()) {

@@ -28,15 +28,33 @@ bool same_bits(const T& a, const T& b) {
   return std::memcmp(&a, &b, sizeof(T)) == 0;
 }
 
+const Carry kEveryField = Carry::ghost_update(FieldSet::all());
+
+// Each every-step field of the store is one StepField, and each StepField one field: a law's
+// partner_fields name exactly the storage the ghost update carries.
+TEST(ParticlePacking, EveryStepFieldOfTheStoreIsNamedByExactlyOneStepField) {
+  const ParticleStore p;
+  int every_step = 0;
+  FieldSet named;
+  p.for_each_field([&](const FieldInfo& f, const auto&) {
+    if (f.ghost != GhostCarry::every_step) return;
+    ++every_step;
+    EXPECT_FALSE(named.contains(f.step)) << f.name << " names a StepField another field names";
+    named = named | FieldSet{f.step};
+  });
+  EXPECT_EQ(named, FieldSet::all());
+  EXPECT_EQ(every_step, 5);
+}
+
 TEST(ParticlePacking, TheEveryStepFieldsOfTheSentGrainsLandInTheirSlotsBitForBit) {
   ParticleStore from = grains(10, 0.5);
   ParticleStore to = grains(6, 100.0);
   const std::vector<std::uint32_t> which{7, 2, 9}, slots{4, 0, 5};
   std::vector<std::byte> bytes;
-  pack_fields(from, which, Carry::ghost_update, bytes);
-  EXPECT_EQ(bytes.size(), which.size() * packed_bytes(from, Carry::ghost_update));
+  pack_fields(from, which, kEveryField, bytes);
+  EXPECT_EQ(bytes.size(), which.size() * packed_bytes(from, kEveryField));
   const ParticleStore before = to;
-  unpack_fields(to, slots, Carry::ghost_update, bytes);
+  unpack_fields(to, slots, kEveryField, bytes);
   for (std::size_t k = 0; k < which.size(); ++k) {
     const auto i = which[k], s = slots[k];
     EXPECT_TRUE(same_bits(to.position[s], from.position[i]));
@@ -55,18 +73,20 @@ TEST(ParticlePacking, TheEveryStepFieldsOfTheSentGrainsLandInTheirSlotsBitForBit
   }
 }
 
-TEST(ParticlePacking, ADryUpdateCarriesTheMotionAndLeavesTheGhostsWaterAndContactCounts) {
+TEST(ParticlePacking, AnUpdateOfTheKinematicsCarriesTheMotionAndLeavesTheGhostsWaterAndContactCounts) {
   ParticleStore from = grains(10, 0.5);
   ParticleStore to = grains(6, 100.0);
   const std::vector<std::uint32_t> which{3, 8}, slots{5, 1};
   std::vector<std::byte> bytes;
-  pack_fields(from, which, Carry::ghost_update_dry, bytes);
+  const Carry motion = Carry::ghost_update({StepField::position, StepField::velocity, StepField::angular_velocity});
+  pack_fields(from, which, motion, bytes);
   // Position, velocity and spin: 72 bytes a grain, the water (8) and the contact count (4) left out.
-  EXPECT_EQ(packed_bytes(from, Carry::ghost_update_dry), 9 * sizeof(double));
-  EXPECT_EQ(packed_bytes(from, Carry::ghost_update), 10 * sizeof(double) + sizeof(std::int32_t));
-  EXPECT_EQ(bytes.size(), which.size() * packed_bytes(from, Carry::ghost_update_dry));
+  EXPECT_EQ(packed_bytes(from, motion), 9 * sizeof(double));
+  EXPECT_EQ(packed_bytes(from, kEveryField), 10 * sizeof(double) + sizeof(std::int32_t));
+  EXPECT_EQ(packed_bytes(from, Carry::ghost_update({StepField::contact_count})), sizeof(std::int32_t));
+  EXPECT_EQ(bytes.size(), which.size() * packed_bytes(from, motion));
   const ParticleStore before = to;
-  unpack_fields(to, slots, Carry::ghost_update_dry, bytes);
+  unpack_fields(to, slots, motion, bytes);
   for (std::size_t k = 0; k < which.size(); ++k) {
     const auto i = which[k], s = slots[k];
     EXPECT_TRUE(same_bits(to.position[s], from.position[i]));
@@ -81,10 +101,10 @@ TEST(ParticlePacking, AnUpdateOfTheWrongSizeIsRefused) {
   ParticleStore from = grains(4, 0.0);
   ParticleStore to = grains(4, 0.0);
   std::vector<std::byte> bytes;
-  pack_fields(from, std::vector<std::uint32_t>{0, 1}, Carry::ghost_update, bytes);
-  EXPECT_THROW(unpack_fields(to, std::vector<std::uint32_t>{0, 1, 2}, Carry::ghost_update, bytes), RunError);
+  pack_fields(from, std::vector<std::uint32_t>{0, 1}, kEveryField, bytes);
+  EXPECT_THROW(unpack_fields(to, std::vector<std::uint32_t>{0, 1, 2}, kEveryField, bytes), RunError);
   bytes.pop_back();
-  EXPECT_THROW(unpack_fields(to, std::vector<std::uint32_t>{0, 1}, Carry::ghost_update, bytes), RunError);
+  EXPECT_THROW(unpack_fields(to, std::vector<std::uint32_t>{0, 1}, kEveryField, bytes), RunError);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "sable/core/step_fields.hpp"
 #include "sable/laws/contact_geometry.hpp"
 #include "sable/laws/pair_properties.hpp"
 
@@ -24,6 +25,8 @@ namespace sable {
 struct CapillaryBridge {
   static constexpr const char* name = "capillary";
   static constexpr int state_size = 1;
+  // A new bridge takes the water each grain offers: its free water shared among its contacts.
+  static constexpr FieldSet partner_fields{StepField::water, StepField::contact_count};
 
   struct Pair {
     double gamma = 0.0;   // N/m

@@ -14,6 +14,7 @@
 
 #include <cmath>
 
+#include "sable/core/step_fields.hpp"
 #include "sable/laws/contact_geometry.hpp"
 #include "sable/laws/pair_properties.hpp"
 
@@ -23,6 +24,8 @@ struct RegularizedCoulomb {
   static constexpr const char* name = "regularized";
   static constexpr int state_size = 0;
   static constexpr bool needs_tangential_mass = true;  // the implicit viscous branch reads 1/m_t
+  // 1/m_t weights each body's mobility by its contact count, the partner's included.
+  static constexpr FieldSet partner_fields{StepField::contact_count};
   struct Pair {
     double mu = 0.0;        // -
     double viscosity = 0.0; // K_t, N s/m

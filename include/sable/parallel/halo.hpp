@@ -64,17 +64,17 @@ class Halo {
   // ghosts from one sender are a run of slots (all of them, with two ranks) gets their updates
   // straight into those slots.
   void build_ghosts(System& sys, const CellGrid& traversal);
-  // Refreshes the ghosts' every-step fields (positions, velocities, spins, contact counts, water).
+  // Refreshes every every_step field of the ghosts (positions, velocities, spins, contact
+  // counts, water): what probes read.
   void update_ghosts(ParticleStore& p);
-  // The same in two parts, so that a rank computes what needs no ghost while the update travels:
+  // An update in two parts, so that a rank computes what needs no ghost while the update travels:
   // start packs and sends the owned grains' fields; ghosts_arrived() lets the messages progress
   // and says whether the ghosts' fields are all in; finish writes them into the ghosts (waiting for them
   // if need be). Between start and finish the ghosts' updated fields are undefined: a message
   // whose ghosts are consecutive slots in its order lands in them as it arrives, inside any MPI
-  // call of this thread (the others are unpacked by finish). `what`: all those fields
-  // (ghost_update) or, for a scene whose law holds no water, those its pair forces read
-  // (ghost_update_dry: positions, velocities, spins; 72 bytes a ghost instead of 84).
-  void start_ghost_update(ParticleStore& p, Carry what = Carry::ghost_update);
+  // call of this thread (the others are unpacked by finish). `what`: a ghost_update of the
+  // fields the step's laws read of a partner (ghost_fields in sim/forces.hpp).
+  void start_ghost_update(ParticleStore& p, Carry what);
   bool ghosts_arrived();
   void finish_ghost_update(ParticleStore& p);
 
@@ -110,7 +110,7 @@ class Halo {
   // The update's channels to the ranks of this node, grown at a ghost build when a message outgrows them.
   bool use_channels_ = true;
   NodeChannels channels_;
-  Carry update_carry_ = Carry::ghost_update;
+  Carry update_carry_ = Carry::ghost_update(FieldSet::all());
   bool update_started_ = false;
 };
 

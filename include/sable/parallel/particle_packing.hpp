@@ -57,19 +57,29 @@ class ByteReader {
 };
 
 // Which fields a message carries.
-enum class Carry {
-  all,          // migration: the particle changes owner with its whole state
-  ghost_build,       // a new ghost: every field a ghost keeps (on_rebuild and every_step*)
-  ghost_update,      // every step: the every_step and every_step_wet fields
-  ghost_update_dry,  // every step of a scene whose law holds no water: the every_step fields
-};
+struct Carry {
+  enum class Kind : std::uint8_t {
+    all,           // migration: the particle changes owner with its whole state
+    ghost_build,   // a new ghost: every field a ghost keeps (on_rebuild and every_step)
+    ghost_update,  // a ghost's every_step fields of `fields`
+  };
+  Kind kind = Kind::all;
+  FieldSet fields;
 
-inline bool carried(GhostCarry g, Carry c) {
-  switch (c) {
-    case Carry::all: return true;
-    case Carry::ghost_build: return g != GhostCarry::never;
-    case Carry::ghost_update: return g == GhostCarry::every_step || g == GhostCarry::every_step_wet;
-    case Carry::ghost_update_dry: return g == GhostCarry::every_step;
+  static const Carry all;
+  static const Carry ghost_build;
+  // The update of the fields `f` (the scene's laws' partner fields every step; all of them
+  // before probes read the ghosts).
+  static constexpr Carry ghost_update(FieldSet f) { return {Kind::ghost_update, f}; }
+};
+inline constexpr Carry Carry::all{Carry::Kind::all, {}};
+inline constexpr Carry Carry::ghost_build{Carry::Kind::ghost_build, {}};
+
+inline bool carried(const FieldInfo& f, Carry c) {
+  switch (c.kind) {
+    case Carry::Kind::all: return true;
+    case Carry::Kind::ghost_build: return f.ghost != GhostCarry::never;
+    case Carry::Kind::ghost_update: return f.ghost == GhostCarry::every_step && c.fields.contains(f.step);
   }
   return false;
 }
@@ -78,14 +88,14 @@ inline bool carried(GhostCarry g, Carry c) {
 inline std::size_t packed_bytes(const ParticleStore& p, Carry c) {
   std::size_t b = 0;
   p.for_each_field([&](const FieldInfo& f, const auto& field) {
-    if (carried(f.ghost, c)) b += sizeof(typename std::decay_t<decltype(field)>::value_type);
+    if (carried(f, c)) b += sizeof(typename std::decay_t<decltype(field)>::value_type);
   });
   return b;
 }
 
 inline void pack_particle(ParticleStore& p, std::size_t i, Carry c, ByteWriter& out) {
   p.for_each_field([&](const FieldInfo& f, auto& field) {
-    if (carried(f.ghost, c)) out.put(field[i]);
+    if (carried(f, c)) out.put(field[i]);
   });
 }
 
@@ -93,7 +103,7 @@ inline void pack_particle(ParticleStore& p, std::size_t i, Carry c, ByteWriter& 
 inline void unpack_particle(ParticleStore& p, std::size_t i, Carry c, ByteReader& in) {
   p.for_each_field([&](const FieldInfo& f, auto& field) {
     using T = typename std::decay_t<decltype(field)>::value_type;
-    if (carried(f.ghost, c)) field[i] = in.get<T>();
+    if (carried(f, c)) field[i] = in.get<T>();
   });
 }
 
@@ -105,7 +115,7 @@ inline void pack_fields(const ParticleStore& p, std::span<const std::uint32_t> w
   std::byte* at = out.data();
   p.for_each_field([&](const FieldInfo& f, const auto& field) {
     using T = typename std::decay_t<decltype(field)>::value_type;
-    if (!carried(f.ghost, c)) return;
+    if (!carried(f, c)) return;
     for (const auto i : which) {
       std::memcpy(at, &field[i], sizeof(T));
       at += sizeof(T);
@@ -120,7 +130,7 @@ template <class Byte>
 void packed_segments(const ParticleStore& p, Carry c, std::size_t count, Byte* packed, std::vector<std::span<Byte>>& out) {
   out.clear();
   p.for_each_field([&](const FieldInfo& f, const auto& field) {
-    if (!carried(f.ghost, c)) return;
+    if (!carried(f, c)) return;
     const std::size_t bytes = count * sizeof(typename std::decay_t<decltype(field)>::value_type);
     out.emplace_back(packed, bytes);
     packed += bytes;
@@ -133,7 +143,7 @@ inline void field_segments(ParticleStore& p, Carry c, std::size_t first, std::si
                            std::vector<std::span<std::byte>>& out) {
   out.clear();
   p.for_each_field([&](const FieldInfo& f, auto& field) {
-    if (carried(f.ghost, c)) out.push_back(std::as_writable_bytes(std::span(field.data() + first, count)));
+    if (carried(f, c)) out.push_back(std::as_writable_bytes(std::span(field.data() + first, count)));
   });
 }
 
@@ -143,7 +153,7 @@ inline void unpack_fields(ParticleStore& p, std::span<const std::uint32_t> slots
   const std::byte* at = in.data();
   p.for_each_field([&](const FieldInfo& f, auto& field) {
     using T = typename std::decay_t<decltype(field)>::value_type;
-    if (!carried(f.ghost, c)) return;
+    if (!carried(f, c)) return;
     for (const auto s : slots) {
       std::memcpy(&field[s], at, sizeof(T));
       at += sizeof(T);

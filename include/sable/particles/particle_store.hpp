@@ -10,14 +10,14 @@
 #include <string_view>
 #include <vector>
 
+#include "sable/core/step_fields.hpp"
 #include "sable/core/vec3.hpp"
 
 namespace sable {
 
 // How a ghost copy of a particle keeps a field up to date.
 enum class GhostCarry {
-  every_step,      // changes every step and is read by pair forces (position, velocity)
-  every_step_wet,  // the same, but read only by the laws that hold water (a bridge's share of a grain's water)
+  every_step,  // changes every step: carried each step when a law of the scene reads it of a partner
   on_rebuild,  // constant between neighbor rebuilds (radius, mass, id, material)
   never,       // owner-only state (forces, accumulated energies)
 };
@@ -26,7 +26,18 @@ struct FieldInfo {
   std::string_view name;
   std::string_view unit;
   GhostCarry ghost;
+  StepField step{};   // every_step fields: which one
   bool saved = true;  // part of the state a snapshot keeps (false: scratch of one force evaluation)
+
+  static constexpr FieldInfo each_step(std::string_view name, std::string_view unit, StepField f) {
+    return {name, unit, GhostCarry::every_step, f};
+  }
+  static constexpr FieldInfo constant(std::string_view name, std::string_view unit) {
+    return {name, unit, GhostCarry::on_rebuild};
+  }
+  static constexpr FieldInfo owner_only(std::string_view name, std::string_view unit, bool saved = true) {
+    return {name, unit, GhostCarry::never, {}, saved};
+  }
 };
 
 class ParticleStore {
@@ -69,25 +80,25 @@ class ParticleStore {
   }
   template <class F>
   void for_each_field(F&& f) {
-    f(FieldInfo{"id", "-", GhostCarry::on_rebuild}, id);
-    f(FieldInfo{"material", "-", GhostCarry::on_rebuild}, material);
-    f(FieldInfo{"radius", "m", GhostCarry::on_rebuild}, radius);
-    f(FieldInfo{"inv_mass", "1/kg", GhostCarry::on_rebuild}, inv_mass);
-    f(FieldInfo{"inv_inertia", "1/(kg m2)", GhostCarry::on_rebuild}, inv_inertia);
-    f(FieldInfo{"position", "m", GhostCarry::every_step}, position);
-    f(FieldInfo{"velocity", "m/s", GhostCarry::every_step}, velocity);
-    f(FieldInfo{"angular_velocity", "rad/s", GhostCarry::every_step}, angular_velocity);
-    f(FieldInfo{"force", "N", GhostCarry::never}, force);
-    f(FieldInfo{"torque", "N m", GhostCarry::never}, torque);
-    f(FieldInfo{"position_at_build", "m", GhostCarry::on_rebuild}, position_at_build);
-    f(FieldInfo{"dissipated_damping", "J", GhostCarry::never}, dissipated_damping);
-    f(FieldInfo{"work_tangential", "J", GhostCarry::never}, work_tangential);
-    f(FieldInfo{"work_cohesion", "J", GhostCarry::never}, work_cohesion);
-    f(FieldInfo{"water", "m3", GhostCarry::every_step_wet}, water);
-    f(FieldInfo{"water_change", "m3", GhostCarry::never, false}, water_change);
-    f(FieldInfo{"water_created", "m3", GhostCarry::never}, water_created);
-    f(FieldInfo{"contact_count", "-", GhostCarry::every_step_wet}, contact_count);
-    f(FieldInfo{"contact_count_next", "-", GhostCarry::never, false}, contact_count_next);
+    f(FieldInfo::constant("id", "-"), id);
+    f(FieldInfo::constant("material", "-"), material);
+    f(FieldInfo::constant("radius", "m"), radius);
+    f(FieldInfo::constant("inv_mass", "1/kg"), inv_mass);
+    f(FieldInfo::constant("inv_inertia", "1/(kg m2)"), inv_inertia);
+    f(FieldInfo::each_step("position", "m", StepField::position), position);
+    f(FieldInfo::each_step("velocity", "m/s", StepField::velocity), velocity);
+    f(FieldInfo::each_step("angular_velocity", "rad/s", StepField::angular_velocity), angular_velocity);
+    f(FieldInfo::owner_only("force", "N"), force);
+    f(FieldInfo::owner_only("torque", "N m"), torque);
+    f(FieldInfo::constant("position_at_build", "m"), position_at_build);
+    f(FieldInfo::owner_only("dissipated_damping", "J"), dissipated_damping);
+    f(FieldInfo::owner_only("work_tangential", "J"), work_tangential);
+    f(FieldInfo::owner_only("work_cohesion", "J"), work_cohesion);
+    f(FieldInfo::each_step("water", "m3", StepField::water), water);
+    f(FieldInfo::owner_only("water_change", "m3", false), water_change);
+    f(FieldInfo::owner_only("water_created", "m3"), water_created);
+    f(FieldInfo::each_step("contact_count", "-", StepField::contact_count), contact_count);
+    f(FieldInfo::owner_only("contact_count_next", "-", false), contact_count_next);
   }
 
   std::size_t size() const { return id.size(); }  // owned + ghosts

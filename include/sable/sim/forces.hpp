@@ -71,8 +71,10 @@ void set_wall_resultants(System& sys, std::span<const ExactSum3> forces_then_tor
 void finish_contact_counts(System& sys);
 // Adds the water the bridges took and returned in this evaluation to the owned grains.
 void apply_water_change(System& sys);
-// Whether the scene's law holds water: its pair forces read the grains' water and contact counts
-// (the bridges' shares), which ghosts then carry every step.
+// Whether the scene's law holds water (its bridges take and return the grains' water).
 bool holds_water(const System& sys);
+// The every-step fields that the scene's laws read of a contact's other body: what every step's
+// ghost update carries (Interaction::partner_fields).
+FieldSet ghost_fields(const System& sys);
 
 }  // namespace sable

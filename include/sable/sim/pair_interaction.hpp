@@ -143,12 +143,38 @@ concept HoldsWater = requires(double* s) {
 template <class T>
 concept NeedsTangentialMass = T::needs_tangential_mass;
 
+// The per-step fields a law reads of a contact's other body beyond its kinematics (none unless
+// the law names them).
+template <class Law>
+constexpr FieldSet partner_fields_of() {
+  if constexpr (requires { Law::partner_fields; }) {
+    return Law::partner_fields;
+  } else {
+    return {};
+  }
+}
+
+// What every contact's geometry reads of both bodies (grain_geometry).
+inline constexpr FieldSet kKinematicFields{StepField::position, StepField::velocity, StepField::angular_velocity};
+// What the helpers below read of both bodies: tangential_mobility, water_offer.
+inline constexpr FieldSet kMobilityFields{StepField::contact_count};
+inline constexpr FieldSet kWaterOfferFields{StepField::water, StepField::contact_count};
+
 template <class N, class T, class C>
 struct Interaction {
+  // The every-step fields this combination reads of a grain's partner: on several ranks, what
+  // every step's ghost update carries (Simulation; ghost_fields in sim/forces.hpp).
+  static constexpr FieldSet partner_fields =
+      kKinematicFields | partner_fields_of<N>() | partner_fields_of<T>() | partner_fields_of<C>();
   static constexpr bool holds_water = HoldsWater<C>;
   static constexpr bool cohesive = !std::is_same_v<C, NoCohesion>;
   static constexpr int tangential_state_size = T::state_size;
   static constexpr bool needs_tangential_mass = NeedsTangentialMass<T>;
+  // A law that asks for a quantity made of its partner's fields names those fields.
+  static_assert(!needs_tangential_mass || partner_fields_of<T>().contains(kMobilityFields),
+                "a tangential law reading 1/m_t names the fields tangential_mobility reads in its partner_fields");
+  static_assert(!holds_water || partner_fields_of<C>().contains(kWaterOfferFields),
+                "a cohesion law holding water names the fields water_offer reads in its partner_fields");
   const Bound<N>& normal;
   const Bound<T>& tangential;
   const Bound<C>& cohesion;

@@ -128,7 +128,6 @@ class Simulation {
   NeighborSearch nb_;
   Halo halo_;
   NodeVerdict verdict_;  // the step's verdict over the ranks (through the node's memory if they share one)
-  Carry ghost_update_;  // what the step's ghost update carries: a dry scene's leaves out the water
   SpeedBalanceSettings speed_balance_;
   PhaseTimer timer_;
   DeferredWallSum wall_sum_;
