@@ -51,8 +51,7 @@ def read_steps(path):
     with open(path) as f:
         rows = csv.DictReader(line for line in f if not line.startswith("#"))
         for row in rows:
-            # The phases only: the thread_<t> columns (threaded ranks) are seconds inside contact_forces.
-            seconds = {k: float(v) for k, v in row.items() if k != "step" and not k.startswith("thread_")}
+            seconds = {k: float(v) for k, v in row.items() if k != "step"}
             exchange.append(seconds["exchange"])
             work.append(sum(seconds.values()) - seconds["exchange"])
     return work, exchange

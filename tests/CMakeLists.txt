@@ -38,8 +38,8 @@ set_tests_properties(threaded.neighbor.omp2 PROPERTIES LABELS "threaded" ENVIRON
 add_test(NAME threaded.neighbor.omp1 COMMAND neighbor_tests)
 add_test(NAME threaded.determinism COMMAND sim_tests --gtest_filter=*Determinism*)
 add_test(NAME threaded.thread_team COMMAND core_tests --gtest_filter=ThreadTeam.*)
-add_test(NAME threaded.thread_balance COMMAND sim_tests --gtest_filter=ThreadBalance.*)
-set_tests_properties(threaded.neighbor.omp1 threaded.determinism threaded.thread_team threaded.thread_balance
+add_test(NAME threaded.kick_drift_shares COMMAND sim_tests --gtest_filter=KickDriftShares.*)
+set_tests_properties(threaded.neighbor.omp1 threaded.determinism threaded.thread_team threaded.kick_drift_shares
                      PROPERTIES LABELS "threaded;rerun" ENVIRONMENT "OMP_NUM_THREADS=1")
 
 # Ranks × threads: the same bits on any decomposition (the 2-core CI smoke test of the MPI design).

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "sable/app/progress.hpp"
+#include "sable/io/progress.hpp"
 #include "sable/core/error.hpp"
 #include "sable/io/checkpoint.hpp"
 #include "sable/io/output_dir.hpp"
@@ -103,22 +103,14 @@ void snapshot(const std::string& dir, const Scene& scene, Simulation& sim, const
   if (sys.comm.root()) write_xdmf(dir, log.files, log.times, log.grains);
 }
 
-// One row per step of this run, its phase seconds, then (when the rank's threads split its
-// traversals) each thread's seconds of work in it (thread_<t>, empty for a step one thread ran);
-// one file per rank.
-void write_step_times(const std::string& dir, const Comm& comm, const std::vector<PhaseTimer>& steps,
-                      const std::vector<std::vector<double>>& thread_seconds) {
-  std::size_t threads = 0;
-  for (const auto& t : thread_seconds) threads = std::max(threads, t.size());
+// One row per step of this run, its phase seconds; one file per rank.
+void write_step_times(const std::string& dir, const Comm& comm, const std::vector<PhaseTimer>& steps) {
   std::string text = "# sable run --step-times: each step's seconds in each phase on rank " + std::to_string(comm.rank()) +
-                     " of " + std::to_string(comm.size()) +
-                     (threads > 0 ? ", then each thread's seconds of work in the step's traversal of the pairs" : "") +
-                     "\nstep";
+                     " of " + std::to_string(comm.size()) + "\nstep";
   for (const auto name : kPhaseNames) {
     text += ',';
     text += name;
   }
-  for (std::size_t t = 0; t < threads; ++t) text += ",thread_" + std::to_string(t);
   text += "\n";
   char cell[32];
   for (std::size_t k = 0; k < steps.size(); ++k) {
@@ -126,15 +118,6 @@ void write_step_times(const std::string& dir, const Comm& comm, const std::vecto
     for (std::size_t q = 0; q < kPhaseNames.size(); ++q) {
       std::snprintf(cell, sizeof cell, ",%.9g", steps[k].seconds(static_cast<Phase>(q)));
       text += cell;
-    }
-    const std::vector<double>* mine = k < thread_seconds.size() ? &thread_seconds[k] : nullptr;
-    for (std::size_t t = 0; t < threads; ++t) {
-      if (mine != nullptr && t < mine->size()) {
-        std::snprintf(cell, sizeof cell, ",%.9g", (*mine)[t]);
-        text += cell;
-      } else {
-        text += ',';
-      }
     }
     text += "\n";
   }
@@ -292,7 +275,7 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
       static_cast<double>(grains) * static_cast<double>(done) / (summary.loop_seconds > 0.0 ? summary.loop_seconds : summary.wall_seconds);
   sim.sync_ghosts();
   summary.final_state = measure(sys, sim.neighbors());
-  if (opt.step_times && opt.write_outputs) write_step_times(summary.out_dir, comm, sim.step_times(), sim.thread_seconds());
+  if (opt.step_times && opt.write_outputs) write_step_times(summary.out_dir, comm, sim.step_times());
   return summary;
 }
 

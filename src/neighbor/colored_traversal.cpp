@@ -48,25 +48,20 @@ struct Work {
   }
 };
 
-// Edges splitting [0, particles) into runs with the given fractions of the work, and their works.
-// Each edge is the first particle of a block (`starts`, ascending), the one whose work before it
-// is nearest the edge's aim: a block then lies in one share, and a thread's blocks carry its
-// share's work. An edge inside a block gave the whole block to the lower thread, up to a block's
-// work (~1.2 % of it on the weak 7200-grain case) more than its aim, on one side only.
-void split_work(const Work& work, std::uint32_t particles, std::span<const double> fractions,
-                std::span<const std::uint32_t> starts, TraversalPlan& plan) {
+// Edges splitting [0, particles) into runs of equal work. Each edge is the first particle of a
+// block (`starts`, ascending), the one whose work before it is nearest the edge's aim: a block then
+// lies in one share, and a thread's blocks carry its share's work. An edge inside a block gave the
+// whole block to the lower thread, up to a block's work (~1.2 % of it on the weak 7200-grain case)
+// more than its aim, on one side only.
+void split_work(const Work& work, std::uint32_t particles, std::span<const std::uint32_t> starts, TraversalPlan& plan) {
   const auto nt = static_cast<std::size_t>(plan.threads);
   std::vector<std::uint64_t> before(static_cast<std::size_t>(particles) + 1, 0);  // work of [0, i)
   for (std::uint32_t i = 0; i < particles; ++i) before[i + 1] = before[i] + work(i);
   const auto total = static_cast<double>(before[particles]);
-  double sum = 0.0;
-  for (std::size_t t = 0; t < nt; ++t) sum += fractions.size() == nt ? fractions[t] : 1.0;
   plan.share_edge.assign(nt + 1, particles);
   plan.share_edge[0] = 0;
-  double run = 0.0;
   for (std::size_t t = 1; t < nt; ++t) {
-    run += fractions.size() == nt ? fractions[t - 1] : 1.0;
-    const double aim = total * run / sum;  // the work before edge t
+    const double aim = total * static_cast<double>(t) / static_cast<double>(nt);  // the work before edge t
     auto work_before = [&](std::uint32_t i) { return static_cast<double>(before[i]); };
     // The first start with at least the aim's work before it, and the start before that.
     const auto at = std::lower_bound(starts.begin(), starts.end(), aim,
@@ -75,14 +70,12 @@ void split_work(const Work& work, std::uint32_t particles, std::span<const doubl
     if (at != starts.begin() && aim - work_before(*(at - 1)) < work_before(edge) - aim) edge = *(at - 1);
     plan.share_edge[t] = std::max(edge, plan.share_edge[t - 1]);
   }
-  plan.share_work.assign(nt, 0);
-  for (std::size_t u = 0; u < nt; ++u) plan.share_work[u] = before[plan.share_edge[u + 1]] - before[plan.share_edge[u]];
 }
 
 }  // namespace
 
 TraversalPlan plan_traversal(const CellBinning& bins, const PairList& pairs, const PairList& walls,
-                             std::uint32_t particles, int threads, std::span<const double> fractions) {
+                             std::uint32_t particles, int threads) {
   TraversalPlan plan;
   plan.particles = particles;
   plan.threads = std::max(threads, 1);
@@ -100,7 +93,7 @@ TraversalPlan plan_traversal(const CellBinning& bins, const PairList& pairs, con
     starts.insert(starts.end(), f.begin(), f.end());
   }
   std::sort(starts.begin(), starts.end());
-  split_work(work, particles, fractions, starts, plan);
+  split_work(work, particles, starts, plan);
   auto thread_of = [&plan](std::uint32_t i) {
     return static_cast<std::uint32_t>(std::upper_bound(plan.share_edge.begin(), plan.share_edge.end(), i) -
                                       plan.share_edge.begin() - 1);
@@ -141,9 +134,7 @@ TraversalPlan plan_traversal(const CellBinning& bins, const PairList& pairs, con
         lo = std::min(lo, lowest[i]);
         hi = std::max(hi, highest[i]);
       });
-      std::uint64_t block_work = 0;
-      for_each_grain(bins, blocks[b], [&](std::uint32_t i) { block_work += work(i); });
-      const TraversalPlan::Step step{b, lo, lo == hi ? lo : hi + 1, static_cast<std::uint32_t>(block_work)};
+      const TraversalPlan::Step step{b, lo, lo == hi ? lo : hi + 1};
       (lo == hi ? plan.steps[t] : late[t]).push_back(step);
     }
     for (std::uint32_t t = 0; t < nt; ++t) plan.steps[t].insert(plan.steps[t].end(), late[t].begin(), late[t].end());
@@ -198,74 +189,8 @@ TraversalPlan ghost_phase_plan(const TraversalPlan& plan, const GhostWaits& wait
   return out;
 }
 
-std::vector<double> median_speeds(std::span<const std::vector<double>> speeds) {
-  std::vector<double> median(speeds.size());
-  for (std::size_t t = 0; t < speeds.size(); ++t) {
-    if (speeds[t].empty()) return {};
-    std::vector<double> s = speeds[t];
-    const auto mid = s.begin() + static_cast<std::ptrdiff_t>(s.size() / 2);
-    std::nth_element(s.begin(), mid, s.end());
-    median[t] = *mid;
-  }
-  return median;
-}
-
-std::vector<double> fractions_of(std::span<const double> speeds) {
-  double sum = 0.0;
-  for (const double s : speeds) sum += s;
-  if (!(sum > 0.0)) return {};
-  std::vector<double> f(speeds.begin(), speeds.end());
-  for (double& x : f) x /= sum;
-  return f;
-}
-
-std::vector<double> median_speed_fractions(std::span<const std::vector<double>> speeds) {
-  return fractions_of(median_speeds(speeds));
-}
-
-double traversal_saving(std::span<const double> speeds, std::span<const double> from, std::span<const double> to,
-                        double work) {
-  if (speeds.size() != from.size() || speeds.size() != to.size())
-    throw std::invalid_argument("traversal_saving: one speed and two fractions per thread expected");
-  auto slowest = [&](std::span<const double> fractions) {
-    double t = 0.0;
-    for (std::size_t u = 0; u < speeds.size(); ++u) t = std::max(t, work * fractions[u] / speeds[u]);
-    return t;
-  };
-  return slowest(from) - slowest(to);
-}
-
-std::vector<double> next_share_fractions(std::span<const double> aim, std::span<const double> speed) {
-  std::vector<double> fraction(aim.begin(), aim.end());
-  if (speed.size() != fraction.size()) return fraction;  // nothing measured: the aim stays
-  for (std::size_t t = 0; t < fraction.size(); ++t) fraction[t] = 0.5 * fraction[t] + 0.5 * speed[t];
-  return fraction;
-}
-
-bool BlockRun::take(bool low, std::uint32_t& position) {
-  std::uint64_t w = word_.load(std::memory_order_relaxed);
-  for (;;) {
-    const auto begin = static_cast<std::uint32_t>(w >> 32);
-    const auto end = static_cast<std::uint32_t>(w);
-    if (begin >= end) return false;
-    const std::uint64_t next = low ? pack(begin + 1, end) : pack(begin, end - 1);
-    if (word_.compare_exchange_weak(w, next, std::memory_order_relaxed)) {
-      position = low ? begin : end - 1;
-      return true;
-    }
-  }
-}
-
 TraversalBoard::TraversalBoard(const TraversalPlan& plan)
-    : threads_(static_cast<std::size_t>(plan.threads)), patience_(plan.patience) {
-  for (std::size_t t = 0; t < threads_.size(); ++t)
-    for (int color = 0; color < kColors; ++color) {
-      const auto c = static_cast<std::size_t>(color);
-      const std::uint32_t begin = plan.color_start[t][c], end = plan.color_start[t][c + 1];
-      threads_[t].runs[c].assign(begin, end);
-      threads_[t].left[c].value.store(end - begin, std::memory_order_relaxed);
-    }
-}
+    : threads_(static_cast<std::size_t>(plan.threads)), patience_(plan.patience) {}
 
 int waiting_patience(int threads, int cpus, int places, bool bound) {
   const bool own_cores = bound ? places >= threads : cpus >= threads;
@@ -281,22 +206,9 @@ int waiting_patience(int threads) {
   return waiting_patience(threads, cpus, omp_get_num_places(), bound);
 }
 
-void TraversalBoard::pause(int& spins) const {
+void TraversalBoard::wait_until_reached(std::size_t t, int progress) const {
   // The awaited thread is normally a block or two away; past the patience, give the core away.
-  spin_or_yield(spins, patience_);
-}
-
-double TraversalBoard::wait_for_progress(std::size_t t, int progress) const {
-  const double start = omp_get_wtime();
-  for (int spins = 0; !reached(t, progress);) pause(spins);
-  return omp_get_wtime() - start;
-}
-
-double TraversalBoard::wait_for_blocks(std::size_t t, int color) const {
-  const auto& left = threads_[t].left[static_cast<std::size_t>(color)].value;
-  const double start = omp_get_wtime();
-  for (int spins = 0; left.load(std::memory_order_acquire) != 0;) pause(spins);
-  return omp_get_wtime() - start;
+  for (int spins = 0; !reached(t, progress);) spin_or_yield(spins, patience_);
 }
 
 }  // namespace sable

@@ -7,7 +7,6 @@
 #include <string>
 
 #include "sable/core/error.hpp"
-#include "sable/parallel/balance_polish.hpp"
 
 namespace sable {
 
@@ -139,10 +138,9 @@ std::vector<int> partition_blocks(const std::array<int, 3>& bd, const std::array
   const int rc = METIS_PartGraphKway(&nv, &ncon, xadj.data(), adjncy.data(), vwgt.data(), nullptr, adjwgt.data(), &np,
                                      targets.empty() ? nullptr : targets.data(), nullptr, options, &objval, part.data());
   if (rc != METIS_OK) throw RunError("METIS_PartGraphKway failed with code " + std::to_string(rc));
-  // METIS stops within its tolerance (3 %); the polish takes the parts to within a block of
-  // their shares (parallel/balance_polish.hpp).
-  const std::vector<double> fractions = normalized_shares(shares, parts);
-  return polish_balance(bd, block_work, fractions, std::vector<int>(part.begin(), part.end()));
+  // METIS stops once every part is within its tolerance (3 %): a polish that took the parts to
+  // within a block of their shares gained nothing measurable (docs/performance.md, "Tuning").
+  return std::vector<int>(part.begin(), part.end());
 }
 
 }  // namespace sable

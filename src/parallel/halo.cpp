@@ -49,11 +49,10 @@ void Halo::drop_ghosts(ParticleStore& p) {
   p.resize(p.owned());
 }
 
-std::vector<std::int64_t> Halo::block_work(const System& sys) const {
+std::vector<std::int64_t> Halo::block_work(const ParticleStore& p) const {
   // Work of a grain: itself plus its contacts (each contact counted at both grains, as the force
   // loop of either rank evaluates it).
   std::vector<std::int64_t> work(decomp_.blocks(), 0);
-  const auto& p = sys.particles;
   for (std::size_t i = 0; i < p.owned(); ++i)
     work[static_cast<std::size_t>(decomp_.block_of_cell(grid_.index(p.position[i])))] += 1 + p.contact_count[i];
   comm_.sum(std::span<std::int64_t>(work));
@@ -65,11 +64,10 @@ void Halo::repartition_with_shares(std::vector<double> shares) {
   asked_shares_ = normalized_shares(shares, comm_.size());
 }
 
-void Halo::migrate(System& sys, HistoryArchives& history) {
+void Halo::migrate(ParticleStore& p, HistoryArchives& history) {
   if (!active()) return;
-  auto& p = sys.particles;
   const int nr = comm_.size(), me = comm_.rank();
-  const auto work = block_work(sys);
+  const auto work = block_work(p);
   stats_.imbalance = decomp_.partitioned() ? decomp_.imbalance(work) : 0.0;
   // Repartition above the threshold, unless the last partition was no better than this (METIS
   // cannot always reach the threshold, and repartitioning at every rebuild would thrash).
@@ -150,9 +148,8 @@ void Halo::migrate(System& sys, HistoryArchives& history) {
   stats_.migrated += comm_.sum(left);
 }
 
-void Halo::build_ghosts(System& sys, const CellGrid& traversal) {
+void Halo::build_ghosts(ParticleStore& p, const CellGrid& traversal) {
   if (!active()) return;
-  auto& p = sys.particles;
   const int nr = comm_.size(), me = comm_.rank();
   const std::size_t n = p.owned();
   send_.assign(static_cast<std::size_t>(nr), {});

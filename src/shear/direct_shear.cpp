@@ -9,9 +9,8 @@
 #include <memory>
 #include <numbers>
 
-#include "sable/app/progress.hpp"
-#include "sable/app/runner.hpp"
 #include "sable/io/output_dir.hpp"
+#include "sable/io/progress.hpp"
 #include "sable/io/series_writer.hpp"
 #include "sable/io/snapshot.hpp"
 #include "sable/shear/sample_file.hpp"
@@ -394,10 +393,10 @@ PreparedSample prepare_sample(const DirectShearScene& ds, const DirectShearOptio
   return out;
 }
 
-// The shear's own time step against the packing's stable limit (the scene's step is checked by
-// check_time_step): before the preparation, so that a bad value costs nothing.
+// The scene's time step and the shear's own against the packing's stable limit: before the
+// preparation, so that a bad value costs nothing.
 DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShearOptions& opt) {
-  check_time_step(ds.scene, false);
+  check_stable_step(ds.scene.system, ds.scene.system.dt, ds.scene.file, "time_step", "--allow-unstable-dt");
   if (ds.spec.shear.time_step)  // before the preparation: a refused scene writes nothing
     check_stable_step(ds.scene.system, *ds.spec.shear.time_step, ds.scene.file, "direct_shear.shear.time_step");
   DirectShearSummary summary;

@@ -110,7 +110,7 @@ struct ContactWorker {
 // polling after each block, on several in a traversal of their own (MPI is called outside the
 // threads' region: the rank's update is then written in between the two traversals).
 template <class Rows, class MakePairs, class MakeWalls, class Before>
-std::vector<ThreadLoad> traverse_contacts(NeighborSearch& nb, const TraversalPlan& plan, const Rows& pair_rows,
+void traverse_contacts(NeighborSearch& nb, const TraversalPlan& plan, const Rows& pair_rows,
                                           const PairList& walls, MakePairs&& make_pairs, MakeWalls&& make_walls,
                                           Before&& before, const GhostsInFlight* in_flight, ThreadTeam* team,
                                           const ThreadTail* tail) {
@@ -122,20 +122,15 @@ std::vector<ThreadLoad> traverse_contacts(NeighborSearch& nb, const TraversalPla
   if (in_flight != nullptr && !plan.split) {
     for_each_block_around_ghosts(bins, nb.ghost_waits(), plan.particles, make_worker, before, in_flight->arrived,
                                  in_flight->finish);
-    return {};
+    return;
   }
   if (in_flight != nullptr && plan.split) {
-    std::vector<ThreadLoad> load = for_each_block_colored(bins, nb.ghost_phase(false), make_worker, before, team);
+    for_each_block_colored(bins, nb.ghost_phase(false), make_worker, before, team);
     in_flight->finish();
-    const std::vector<ThreadLoad> late =
-        for_each_block_colored(bins, nb.ghost_phase(true), make_worker, [](std::uint32_t, std::uint32_t) {}, team);
-    for (std::size_t t = 0; t < load.size() && t < late.size(); ++t) {
-      load[t].seconds += late[t].seconds;
-      load[t].work += late[t].work;
-    }
-    return load;
+    for_each_block_colored(bins, nb.ghost_phase(true), make_worker, [](std::uint32_t, std::uint32_t) {}, team);
+    return;
   }
-  return for_each_block_colored(bins, plan, make_worker, before, team, tail);
+  for_each_block_colored(bins, plan, make_worker, before, team, tail);
 }
 
 }  // namespace
@@ -177,7 +172,6 @@ WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKerne
   std::vector<ThreadDeepest> deepest(threads);
   const bool batched = kernel == PairKernel::batched || (kernel == PairKernel::automatic && kBatchContacts);
   const bool energy = sys.energy_accounts;
-  std::vector<ThreadLoad> load;  // what each thread did in the traversal
   with_interaction(sys.laws, sys.dt, [&](const auto& law) {
     using Law = std::decay_t<decltype(law)>;
     // Each thread zeroes the grains of its share inside the traversal's parallel region.
@@ -191,12 +185,12 @@ WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKerne
       const ThreadTail* t = tail_allowed && in_flight == nullptr && plan.split ? tail : nullptr;
       if (tail_ran != nullptr) *tail_ran = t != nullptr;
       if (batched) {
-        load = traverse_contacts(nb, plan, rows, wall_list, make_pairs, [&] {
+        traverse_contacts(nb, plan, rows, wall_list, make_pairs, [&] {
           WallReactions& r = thread_reactions();
           return WallBatch<Law>(law, p, wall_list, sys.walls, r.force, r.torque, thread_deepest(), energy);
         }, clear, in_flight, team, t);
       } else {
-        load = traverse_contacts(nb, plan, rows, wall_list, make_pairs,
+        traverse_contacts(nb, plan, rows, wall_list, make_pairs,
                                  [&] {
                                    return WallsOneAtATime<Law>{law, p, wall_list, sys.walls, thread_reactions(),
                                                                thread_deepest(), energy};
@@ -226,7 +220,6 @@ WallResultants contact_forces_of_rank(System& sys, NeighborSearch& nb, PairKerne
     nb.near().evaluated(false);
     return 0;
   });
-  nb.add_load(load);
   sys.deepest_overlap = DeepestOverlap{};
   for (const ThreadDeepest& d : deepest) sys.deepest_overlap.merge(d.value);
   // Over threads, exactly (order-free), as the sum over ranks will be.

@@ -133,21 +133,8 @@ void NeighborSearch::rebuild(System& sys) {
 }
 
 void NeighborSearch::make_plan(int threads) {
-  // The last plan's aim and its threads' speeds carry over to the new lists (the shares are
-  // fractions of the work): by the median speeds, as between rebuilds (rebalance_threads).
-  make_plan(threads, plan_.threads == threads ? next_share_fractions(plan_aim_, median_speed_fractions(traversal_speeds_))
-                                            : std::vector<double>{});
-}
-
-void NeighborSearch::make_plan(int threads, const std::vector<double>& fractions) {
-  const auto start = std::chrono::steady_clock::now();
-  plan_ = plan_traversal(bins_, pairs_, walls_, plan_.particles, threads, fractions);
-  plan_aim_ = fractions.size() == static_cast<std::size_t>(plan_.threads)
-                  ? fractions
-                  : std::vector<double>(static_cast<std::size_t>(plan_.threads), 1.0 / plan_.threads);
+  plan_ = plan_traversal(bins_, pairs_, walls_, plan_.particles, threads);
   plan_.patience = waiting_patience(plan_.threads);
-  plan_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  traversal_speeds_.assign(static_cast<std::size_t>(plan_.threads), {});
   ghost_phases_valid_ = false;
 }
 
@@ -162,41 +149,6 @@ const TraversalPlan& NeighborSearch::ghost_phase(bool late) {
 const TraversalPlan& NeighborSearch::plan(int threads) {
   if (plan_.threads != threads) make_plan(threads);
   return plan_;
-}
-
-bool NeighborSearch::rebalance_threads(double traversals) {
-  if (!plan_.split) return false;
-  const std::vector<double> speeds = median_speeds(traversal_speeds_);
-  const std::vector<double> fractions = fractions_of(speeds);
-  if (fractions.size() != plan_aim_.size()) return false;  // some thread has not measured anything yet
-  const std::vector<double> next = next_share_fractions(plan_aim_, fractions);
-  double work = 0.0;
-  for (const std::uint64_t w : plan_.share_work) work += static_cast<double>(w);
-  if (!(traversals * traversal_saving(speeds, plan_aim_, next, work) > plan_seconds_)) {
-    for (auto& s : traversal_speeds_) s.clear();  // the next look measures afresh
-    return false;
-  }
-  make_plan(plan_.threads, next);
-  return true;
-}
-
-std::vector<double> NeighborSearch::take_thread_seconds() {
-  std::vector<double> out;
-  out.swap(thread_seconds_);
-  return out;
-}
-
-void NeighborSearch::add_load(std::span<const ThreadLoad> load) {
-  if (thread_seconds_.size() < load.size()) thread_seconds_.resize(load.size(), 0.0);
-  for (std::size_t t = 0; t < load.size(); ++t) thread_seconds_[t] += load[t].seconds;
-  if (load.size() != traversal_speeds_.size()) return;
-  // A window of traversals between looks; a caller that never looks keeps only the first ones.
-  constexpr std::size_t kMaxTraversals = 4096;
-  for (std::size_t t = 0; t < load.size(); ++t) {
-    std::vector<double>& speeds = traversal_speeds_[t];
-    if (load[t].seconds > 0.0 && load[t].work > 0 && speeds.size() < kMaxTraversals)
-      speeds.push_back(static_cast<double>(load[t].work) / load[t].seconds);
-  }
 }
 
 void NeighborSearch::choose_blocks(const System& sys) {

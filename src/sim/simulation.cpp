@@ -28,13 +28,6 @@ double step_travel(const System& sys, double speed2) {
   return sys.dt * std::sqrt(speed2) + 8.0 * std::numeric_limits<double>::epsilon() * extent;
 }
 
-// How often the threads' speeds are looked at between rebuilds. A look costs a few divisions; a
-// new plan is made when it would save, until the next look, more than the last one took to make
-// (NeighborSearch::rebalance_threads; 0.3 ms for 7200 grains). A fixed tolerance of 0.04 of the
-// work, as before, left a core 17 % slower than the other with its half: ~22 µs of a 215 µs step
-// waited at the end of each traversal on the weak 1 × 2 case (docs/performance.md, session 29).
-constexpr std::int64_t kThreadBalanceEvery = 100;  // steps
-
 // The threads of the plain steps' team, or 1 for none. A team's waiting threads spin between
 // passes: worth it only when each has a core of its own (waiting_patience) and OpenMP was not
 // asked to wait passively (OMP_WAIT_POLICY), as MPI runs that share their cores do.
@@ -120,7 +113,7 @@ void Simulation::rebuild(HistoryArchives history, bool at_build_positions) {
   {
     auto t = timer_.time(Phase::exchange);
     halo_.drop_ghosts(sys_.particles);
-    halo_.migrate(sys_, history);
+    halo_.migrate(sys_.particles, history);
   }
   {
     auto t = timer_.time(Phase::neighbor);
@@ -128,7 +121,7 @@ void Simulation::rebuild(HistoryArchives history, bool at_build_positions) {
   }
   {
     auto t = timer_.time(Phase::exchange);
-    halo_.build_ghosts(sys_, nb_.grid());
+    halo_.build_ghosts(sys_.particles, nb_.grid());
   }
   auto t = timer_.time(Phase::neighbor);
   nb_.build_lists(sys_, history, at_build_positions);
@@ -219,7 +212,6 @@ std::int64_t Simulation::advance(std::int64_t count) {
   const bool defer_walls = DeferredWallSum::allowed(sys_);
   double pending = 0.0;
   std::int64_t done = 0;
-  if (keep_step_times_) nb_.take_thread_seconds();  // traversals between calls are no step's
   PhaseTimer before;
   // A step's end, once its forces are in; true if it is the last of this call.
   auto close_step = [&] {
@@ -241,10 +233,7 @@ std::int64_t Simulation::advance(std::int64_t count) {
     }
     pending = end ? 0.0 : h;
     const PhaseTimer spent = timer_.since(before);
-    if (keep_step_times_) {
-      step_times_.push_back(spent);
-      thread_seconds_.push_back(nb_.take_thread_seconds());
-    }
+    if (keep_step_times_) step_times_.push_back(spent);
     if (speed_balance_.every > 0 && halo_.active())
       busy_steps_.push_back(spent.seconds(Phase::contact_forces) + spent.seconds(Phase::integrate));
     return end;
@@ -285,10 +274,6 @@ bool Simulation::speed_balance_due() const {
 bool Simulation::begin_step(double pending) {
   const double dt = sys_.dt;
   if (speed_balance_due()) balance_by_speed();
-  if (sys_.step > 0 && sys_.step % kThreadBalanceEvery == 0) {
-    auto t = timer_.time(Phase::neighbor);
-    nb_.rebalance_threads(static_cast<double>(kThreadBalanceEvery));
-  }
   DriftPass drift;
   {
     auto t = timer_.time(Phase::integrate);

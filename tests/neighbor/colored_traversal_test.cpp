@@ -4,9 +4,7 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cstdint>
-#include <numeric>
 #include <stdexcept>
 #include <vector>
 
@@ -52,57 +50,53 @@ class PlanTraversalOfSizes : public ::testing::TestWithParam<double> {};
 TEST_P(PlanTraversalOfSizes, BlocksSharingAParticleWithAnotherThreadWaitForItAndEveryBlockRunsOnce) {
   const Scene s(GetParam());
   for (int threads : {2, 3, 4}) {
-    for (const std::vector<double>& fractions : {std::vector<double>{}, std::vector<double>(threads, 1.0)}) {
-      std::vector<double> f = fractions;
-      if (!f.empty()) f[0] = 3.0;  // an uneven split
-      const TraversalPlan plan = plan_traversal(s.c.bins, s.pairs, s.walls, s.particles(), threads, f);
-      ASSERT_TRUE(plan.split);
-      // Per color and block: its thread and its step.
-      std::array<std::vector<const TraversalPlan::Step*>, kColors> step_of;
-      std::array<std::vector<std::uint32_t>, kColors> thread_of;
-      for (int color = 0; color < kColors; ++color) {
-        const auto c = static_cast<std::size_t>(color);
-        step_of[c].assign(s.c.bins.blocks_of_color[c].size(), nullptr);
-        thread_of[c].assign(step_of[c].size(), 0);
-        for (std::uint32_t t = 0; t < static_cast<std::uint32_t>(threads); ++t)
-          for (std::uint32_t k = plan.color_start[t][c]; k < plan.color_start[t][c + 1]; ++k) {
-            const auto& step = plan.steps[t][k];
-            ASSERT_EQ(step_of[c][step.block], nullptr) << "block run twice";
-            step_of[c][step.block] = &step;
-            thread_of[c][step.block] = t;
-          }
-        for (const auto* st : step_of[c]) ASSERT_NE(st, nullptr) << "block never run";
-      }
-      auto waits_for = [](const TraversalPlan::Step& st, std::uint32_t u) { return st.wait_first <= u && u < st.wait_end; };
-      // Writers of each particle: (color, block).
-      std::vector<std::vector<std::pair<int, std::uint32_t>>> writers(s.particles());
-      for (int color = 0; color < kColors; ++color)
-        for (std::uint32_t b = 0; b < step_of[static_cast<std::size_t>(color)].size(); ++b)
-          for_each_written(s, s.c.bins.blocks_of_color[static_cast<std::size_t>(color)][b],
-                           [&](std::uint32_t i) { writers[i].push_back({color, b}); });
-      int boundary = 0, interior = 0, early_writes = 0, swappable = 0;
-      for (std::uint32_t i = 0; i < s.particles(); ++i) {
-        for (const auto& [cb, bb] : writers[i]) {
-          const auto& later = *step_of[static_cast<std::size_t>(cb)][bb];
-          const std::uint32_t tb = thread_of[static_cast<std::size_t>(cb)][bb];
-          if (zeroer(plan, i) != tb && !waits_for(later, zeroer(plan, i))) ++early_writes;
-          for (const auto& [ca, ba] : writers[i]) {
-            const std::uint32_t ta = thread_of[static_cast<std::size_t>(ca)][ba];
-            if (ca < cb && ta != tb && !waits_for(later, ta)) ++swappable;
-          }
+    const TraversalPlan plan = plan_traversal(s.c.bins, s.pairs, s.walls, s.particles(), threads);
+    ASSERT_TRUE(plan.split);
+    // Per color and block: its thread and its step.
+    std::array<std::vector<const TraversalPlan::Step*>, kColors> step_of;
+    std::array<std::vector<std::uint32_t>, kColors> thread_of;
+    for (int color = 0; color < kColors; ++color) {
+      const auto c = static_cast<std::size_t>(color);
+      step_of[c].assign(s.c.bins.blocks_of_color[c].size(), nullptr);
+      thread_of[c].assign(step_of[c].size(), 0);
+      for (std::uint32_t t = 0; t < static_cast<std::uint32_t>(threads); ++t)
+        for (std::uint32_t k = plan.color_start[t][c]; k < plan.color_start[t][c + 1]; ++k) {
+          const auto& step = plan.steps[t][k];
+          ASSERT_EQ(step_of[c][step.block], nullptr) << "block run twice";
+          step_of[c][step.block] = &step;
+          thread_of[c][step.block] = t;
+        }
+      for (const auto* st : step_of[c]) ASSERT_NE(st, nullptr) << "block never run";
+    }
+    auto waits_for = [](const TraversalPlan::Step& st, std::uint32_t u) { return st.wait_first <= u && u < st.wait_end; };
+    // Writers of each particle: (color, block).
+    std::vector<std::vector<std::pair<int, std::uint32_t>>> writers(s.particles());
+    for (int color = 0; color < kColors; ++color)
+      for (std::uint32_t b = 0; b < step_of[static_cast<std::size_t>(color)].size(); ++b)
+        for_each_written(s, s.c.bins.blocks_of_color[static_cast<std::size_t>(color)][b],
+                         [&](std::uint32_t i) { writers[i].push_back({color, b}); });
+    int boundary = 0, interior = 0, early_writes = 0, swappable = 0;
+    for (std::uint32_t i = 0; i < s.particles(); ++i) {
+      for (const auto& [cb, bb] : writers[i]) {
+        const auto& later = *step_of[static_cast<std::size_t>(cb)][bb];
+        const std::uint32_t tb = thread_of[static_cast<std::size_t>(cb)][bb];
+        if (zeroer(plan, i) != tb && !waits_for(later, zeroer(plan, i))) ++early_writes;
+        for (const auto& [ca, ba] : writers[i]) {
+          const std::uint32_t ta = thread_of[static_cast<std::size_t>(ca)][ba];
+          if (ca < cb && ta != tb && !waits_for(later, ta)) ++swappable;
         }
       }
-      EXPECT_EQ(early_writes, 0) << "blocks writing a particle before its thread zeroed it, " << threads << " threads";
-      EXPECT_EQ(swappable, 0) << "pairs of blocks that may run out of color order, " << threads << " threads";
-      for (int color = 0; color < kColors; ++color)
-        for (const auto* st : step_of[static_cast<std::size_t>(color)]) (st->wait_first < st->wait_end ? boundary : interior)++;
-      // Threads own slabs: of equal grains, most blocks are inside one (large grains reach
-      // across more blocks, and this cloud has few).
-      if (GetParam() == 1.0) {
-        EXPECT_GT(interior, 2 * boundary) << threads << " threads";
-      }
-      EXPECT_GT(boundary, 0);
     }
+    EXPECT_EQ(early_writes, 0) << "blocks writing a particle before its thread zeroed it, " << threads << " threads";
+    EXPECT_EQ(swappable, 0) << "pairs of blocks that may run out of color order, " << threads << " threads";
+    for (int color = 0; color < kColors; ++color)
+      for (const auto* st : step_of[static_cast<std::size_t>(color)]) (st->wait_first < st->wait_end ? boundary : interior)++;
+    // Threads own slabs: of equal grains, most blocks are inside one (large grains reach
+    // across more blocks, and this cloud has few).
+    if (GetParam() == 1.0) {
+      EXPECT_GT(interior, 2 * boundary) << threads << " threads";
+    }
+    EXPECT_GT(boundary, 0);
   }
 }
 
@@ -121,97 +115,47 @@ TEST(WaitingPatience, ThreadsThatMayShareACoreYieldSoonAndThreadsWithCoresOfThei
   EXPECT_EQ(waiting_patience(1 << 20), kSharedCorePatience);
 }
 
-TEST(PlanTraversal, SharesFollowTheGivenFractionsOfTheWork) {
+// A share's edges fall between blocks: each thread's blocks cover exactly its share of the
+// particles, the shares tile them, and each is within a block's work of an equal share.
+TEST(PlanTraversal, EachThreadsBlocksLieInItsShareAndTheSharesAreEqualToWithinABlock) {
   const Scene s;
+  auto work = [&](std::uint32_t i) { return std::uint64_t{1} + s.pairs.row_start[i + 1] - s.pairs.row_start[i]; };
   std::uint64_t total = 0;
-  for (std::uint32_t i = 0; i < s.particles(); ++i) total += 1 + s.pairs.row_start[i + 1] - s.pairs.row_start[i];
-  const std::vector<double> fractions{3.0, 1.0};
-  const TraversalPlan plan = plan_traversal(s.c.bins, s.pairs, s.walls, s.particles(), 2, fractions);
-  ASSERT_EQ(plan.share_work.size(), 2u);
-  EXPECT_EQ(plan.share_work[0] + plan.share_work[1], total);
-  std::uint32_t widest = 0;  // the most work one grain can move across an edge
-  for (std::uint32_t i = 0; i < s.particles(); ++i) widest = std::max(widest, 1 + s.pairs.row_start[i + 1] - s.pairs.row_start[i]);
-  EXPECT_NEAR(static_cast<double>(plan.share_work[0]), 0.75 * static_cast<double>(total), widest);
-  EXPECT_EQ(plan.share_edge.front(), 0u);
-  EXPECT_EQ(plan.share_edge.back(), s.particles());
-}
-
-// A share's edges fall between blocks: each thread's blocks carry exactly its share's work, and
-// the share is within half a block's work of its aim.
-TEST(PlanTraversal, EachThreadsBlocksCarryItsSharesWork) {
-  const Scene s;
-  std::uint64_t total = 0, largest_block = 0;
-  for (std::uint32_t i = 0; i < s.particles(); ++i) total += 1 + s.pairs.row_start[i + 1] - s.pairs.row_start[i];
+  for (std::uint32_t i = 0; i < s.particles(); ++i) total += work(i);
   for (int threads : {2, 3, 4}) {
-    std::vector<double> fractions(static_cast<std::size_t>(threads), 1.0);
-    fractions[0] = 2.5;
-    const TraversalPlan plan = plan_traversal(s.c.bins, s.pairs, s.walls, s.particles(), threads, fractions);
+    const TraversalPlan plan = plan_traversal(s.c.bins, s.pairs, s.walls, s.particles(), threads);
     ASSERT_TRUE(plan.split);
-    double sum = 0.0;
-    for (const double f : fractions) sum += f;
+    ASSERT_EQ(plan.share_edge.size(), static_cast<std::size_t>(threads) + 1);
+    EXPECT_EQ(plan.share_edge.front(), 0u);
+    EXPECT_EQ(plan.share_edge.back(), s.particles());
+    std::uint64_t largest_block = 0;
     for (std::size_t t = 0; t < plan.steps.size(); ++t) {
-      std::uint64_t blocks_work = 0;
-      for (const TraversalPlan::Step& step : plan.steps[t]) {
-        blocks_work += step.work;
-        largest_block = std::max<std::uint64_t>(largest_block, step.work);
-      }
-      EXPECT_EQ(blocks_work, plan.share_work[t]) << "thread " << t << " of " << threads;
+      std::uint64_t share = 0;
+      for (std::uint32_t i = plan.share_edge[t]; i < plan.share_edge[t + 1]; ++i) share += work(i);
+      for (int color = 0; color < kColors; ++color)
+        for (std::uint32_t k = plan.color_start[t][static_cast<std::size_t>(color)];
+             k < plan.color_start[t][static_cast<std::size_t>(color) + 1]; ++k) {
+          const auto& block = s.c.bins.blocks_of_color[static_cast<std::size_t>(color)][plan.steps[t][k].block];
+          std::uint64_t bw = 0;
+          for (std::uint32_t ci = block.first; ci < block.last; ++ci) {
+            const int c = s.c.bins.cells[ci];
+            for (std::uint32_t i = s.c.bins.begin(c); i < s.c.bins.end(c); ++i) {
+              bw += work(i);
+              EXPECT_TRUE(i >= plan.share_edge[t] && i < plan.share_edge[t + 1]) << "thread " << t << ", particle " << i;
+            }
+          }
+          largest_block = std::max(largest_block, bw);
+        }
+      EXPECT_NEAR(static_cast<double>(share), static_cast<double>(total) / threads, static_cast<double>(largest_block))
+          << "thread " << t << " of " << threads;
     }
-    EXPECT_NEAR(static_cast<double>(plan.share_work[0]), static_cast<double>(total) * fractions[0] / sum,
-                0.5 * static_cast<double>(largest_block))
-        << threads << " threads";
+    EXPECT_GT(largest_block, 8u) << "blocks of several grains, or the test says nothing";
   }
-  EXPECT_GT(largest_block, 8u) << "blocks of several grains, or the test says nothing";
-}
-
-TEST(NextShareFractions, AThreadTwiceAsFastMovesHalfwayToTwiceTheWork) {
-  // The last plan aimed at halves; thread 0 then ran at 2 units per second, thread 1 at 1.
-  const std::vector<double> aim{0.5, 0.5};
-  const std::vector<std::vector<double>> speeds{{2.0, 2.0, 2.0}, {1.0, 1.0, 1.0}};
-  const std::vector<double> f = next_share_fractions(aim, median_speed_fractions(speeds));
-  ASSERT_EQ(f.size(), 2u);
-  // 2/3 and 1/3, averaged with the last 1/2 and 1/2.
-  EXPECT_DOUBLE_EQ(f[0], 0.5 * 0.5 + 0.5 * 2.0 / 3.0);
-  EXPECT_DOUBLE_EQ(f[1], 0.5 * 0.5 + 0.5 * 1.0 / 3.0);
-  // A traversal that a thread lost to the host does not move its share: its median is its usual speed.
-  const std::vector<std::vector<double>> sliced{{1.0, 1.0, 1.0, 1.0, 1.0}, {1.0, 0.05, 1.0, 1.0, 1.0}};
-  EXPECT_EQ(next_share_fractions(aim, median_speed_fractions(sliced)), aim);
-  // Nothing measured by some thread: the aim stays, whatever it was.
-  const std::vector<double> lopsided{0.6, 0.4};
-  EXPECT_EQ(next_share_fractions(lopsided, median_speed_fractions(std::vector<std::vector<double>>{{1.0}, {}})), lopsided);
-}
-
-TEST(TraversalSaving, TheLastThreadToFinishSetsTheTraversalsTime) {
-  // 12 units of work on threads of 2 and 1 units per second: halves end at 3 s and 6 s; shares
-  // of 2/3 and 1/3 end together at 4 s, 2 s sooner.
-  const std::vector<double> speeds{2.0, 1.0}, halves{0.5, 0.5}, even{2.0 / 3.0, 1.0 / 3.0};
-  EXPECT_DOUBLE_EQ(traversal_saving(speeds, halves, even, 12.0), 2.0);
-  EXPECT_DOUBLE_EQ(traversal_saving(speeds, even, halves, 12.0), -2.0);
-  EXPECT_DOUBLE_EQ(traversal_saving(speeds, halves, halves, 12.0), 0.0);
-  // Three threads: the slowest end moves from thread 2's 0.4 × 30 / 1 = 12 s to thread 0's
-  // 0.5 × 30 / 2 = 7.5 s.
-  EXPECT_DOUBLE_EQ(traversal_saving(std::vector<double>{2.0, 2.0, 1.0}, std::vector<double>{0.3, 0.3, 0.4},
-                                    std::vector<double>{0.5, 0.3, 0.2}, 30.0),
-                   4.5);
-  EXPECT_THROW(traversal_saving(speeds, std::vector<double>{1.0}, halves, 1.0), std::invalid_argument);
-}
-
-TEST(MedianSpeedFractions, EachThreadCountsWithItsMedianTraversal) {
-  // Thread 0 at 2 units per second in most traversals; thread 1 at 1, with one traversal 50×
-  // slower (its core lent to another program) and one 3× faster.
-  const std::vector<std::vector<double>> speeds{{2.0, 1.9, 2.0, 2.1, 2.0}, {1.0, 0.02, 1.0, 3.0, 1.0}};
-  const std::vector<double> f = median_speed_fractions(speeds);
-  ASSERT_EQ(f.size(), 2u);
-  EXPECT_DOUBLE_EQ(f[0], 2.0 / 3.0);
-  EXPECT_DOUBLE_EQ(f[1], 1.0 / 3.0);
-  // A thread without a traversal: nothing to go by.
-  EXPECT_TRUE(median_speed_fractions(std::vector<std::vector<double>>{{1.0}, {}}).empty());
 }
 
 // What a traversal did to each particle: the blocks that wrote it, in the order they did. Thread
-// `slow` (if any) takes 100 µs more over each block, so that the others take blocks from it, and a
-// block taken from another thread takes 200 µs more, so that its owner would get to its next color
-// before the block is done if it did not wait for it.
+// `slow` (if any) takes 100 µs more over each block, so that the others reach its boundary blocks
+// early and must wait for it.
 struct Recorder {
   const Scene& s;
   std::vector<std::vector<std::uint32_t>>& log;  // per particle: writer blocks' first cells
@@ -219,7 +163,7 @@ struct Recorder {
   int slow;
   void block(const CellBinning::Block& b) {
     const int me = omp_get_thread_num();
-    const double delay = slow < 0 ? 0.0 : me != owner[b.first] ? 200e-6 : me == slow ? 100e-6 : 0.0;
+    const double delay = me == slow && me == owner[b.first] ? 100e-6 : 0.0;
     for (const double until = omp_get_wtime() + delay; omp_get_wtime() < until;) {
     }
     for_each_written(s, b, [&](std::uint32_t i) { log[i].push_back(b.first); });
@@ -246,35 +190,22 @@ class TraversalWithSlowThread : public ::testing::TestWithParam<int> {};
 TEST_P(TraversalWithSlowThread, EachParticleIsWrittenInTheOrderOfOneThread) {
   const Scene s;
   const int slow = GetParam();
-  auto run = [&](int threads, std::vector<int>& zeroed, std::vector<ThreadLoad>& load) {
+  auto run = [&](int threads, std::vector<int>& zeroed) {
     const TraversalPlan plan = plan_traversal(s.c.bins, s.pairs, s.walls, s.particles(), threads);
     const std::vector<int> owner = block_owners(s, plan);
     std::vector<std::vector<std::uint32_t>> log(s.particles());
     zeroed.assign(s.particles(), 0);
-    load = for_each_block_colored(
+    for_each_block_colored(
         s.c.bins, plan, [&] { return Recorder{s, log, owner, slow}; },
         [&](std::uint32_t first, std::uint32_t last) {
           for (std::uint32_t i = first; i < last; ++i) ++zeroed[i];
         });
-    EXPECT_EQ(load.size(), threads > 1 ? static_cast<std::size_t>(threads) : 0u);
-    std::uint64_t work = 0;
-    for (const ThreadLoad& l : load) work += l.work;
-    if (threads > 1) {
-      EXPECT_EQ(work, std::accumulate(plan.share_work.begin(), plan.share_work.end(), std::uint64_t{0}))
-          << "every block's work once";
-      // Of two threads, the fast one, held at the boundary by the slow one's colors, takes part of
-      // the slow one's last color.
-      if (slow >= 0 && threads == 2) {
-        EXPECT_LT(load[static_cast<std::size_t>(slow)].work, plan.share_work[static_cast<std::size_t>(slow)]);
-      }
-    }
     return log;
   };
   std::vector<int> zeroed;
-  std::vector<ThreadLoad> load;
-  const auto one = run(1, zeroed, load);
+  const auto one = run(1, zeroed);
   for (int threads : {2, 3, 4}) {
-    const auto many = run(threads, zeroed, load);
+    const auto many = run(threads, zeroed);
     for (std::uint32_t i = 0; i < s.particles(); ++i) {
       ASSERT_EQ(many[i], one[i]) << "particle " << i << ", " << threads << " threads";
       ASSERT_EQ(zeroed[i], 1) << "particle " << i;
@@ -313,61 +244,6 @@ TEST_P(TraversalWithSlowThread, TheTailSeesEachGrainOnceAfterEveryOneOfItsWriter
     }
     EXPECT_GT(shared, 0u) << "the shares border each other";
     EXPECT_LT(shared, s.particles()) << "most grains are their thread's alone";
-  }
-}
-
-// Per thread, the blocks it took from another. The slow thread's blocks of its last color each
-// wait (up to 2 s) until the other thread has either taken a block or begun its own tail, so that
-// the order of the two, not the host's scheduling, decides what the other thread does first.
-struct TakenBlocks {
-  const std::vector<int>& owner;       // per block's first cell: the thread that owns it
-  const std::vector<std::uint8_t>& held;  // per block's first cell: 1 for the slow thread's last color
-  int slow;
-  std::array<std::atomic<int>, 2>& taken;
-  std::atomic<bool>& moved_on;  // the other thread took a block or began its own tail
-  void block(const CellBinning::Block& b) {
-    const int me = omp_get_thread_num();
-    if (me != owner[b.first]) {
-      taken[static_cast<std::size_t>(me)].fetch_add(1);
-      moved_on = true;
-    } else if (me == slow && held[b.first] != 0) {
-      for (const double until = omp_get_wtime() + 2.0; !moved_on && omp_get_wtime() < until;) {
-      }
-    }
-  }
-  void color_done() {}
-};
-
-// A thread that finishes its colors first takes the slow thread's blocks before it moves its own
-// grains (its tail): the tail is work no other thread can take, and run first it would leave the
-// slow thread's last color to the slow thread alone.
-TEST(TraversalTakingBlocks, TheFastThreadTakesTheSlowOnesBlocksBeforeItsOwnTail) {
-  const Scene s;
-  for (int slow : {0, 1}) {
-    TraversalPlan plan = plan_traversal(s.c.bins, s.pairs, s.walls, s.particles(), 2);
-    ASSERT_TRUE(plan.split);
-    plan.patience = 1 << 20;  // a thread looking for blocks to take waits out the other's block
-    const std::vector<int> owner = block_owners(s, plan);
-    const auto sl = static_cast<std::size_t>(slow);
-    const auto fast = static_cast<std::size_t>(1 - slow);
-    std::vector<std::uint8_t> held(s.c.bins.cells.size(), 0);
-    const std::size_t last = kColors - 1;
-    for (std::uint32_t k = plan.color_start[sl][last]; k < plan.color_start[sl][last + 1]; ++k)
-      held[s.c.bins.blocks_of_color[last][plan.steps[sl][k].block].first] = 1;
-    ASSERT_GE(plan.color_start[sl][last + 1] - plan.color_start[sl][last], 2u) << "blocks to take in the last color";
-    std::array<std::atomic<int>, 2> taken{};
-    std::atomic<bool> moved_on{false};
-    int taken_before_tail = -1;
-    const ThreadTail tail = [&](std::uint32_t, std::uint32_t, std::span<const std::uint8_t>, bool shared) {
-      if (shared || static_cast<std::size_t>(omp_get_thread_num()) != fast) return;
-      taken_before_tail = taken[fast].load();
-      moved_on = true;
-    };
-    for_each_block_colored(
-        s.c.bins, plan, [&] { return TakenBlocks{owner, held, slow, taken, moved_on}; },
-        [](std::uint32_t, std::uint32_t) {}, nullptr, &tail);
-    EXPECT_GT(taken_before_tail, 0) << "the fast thread moved its grains while the slow thread " << slow
-                                    << " had blocks left";
   }
 }
 
@@ -473,16 +349,12 @@ TEST(GhostWaits, SeveralThreadsRunTheEarlyBlocksThenTheLateOnesInOneThreadsOrder
     bool in = false;
     std::uint32_t too_early = 0;
     auto make = [&] { return WriterLog{s, log, in, first_ghost, too_early}; };
-    const auto load_early = for_each_block_colored(s.c.bins, early, make, [&](std::uint32_t first, std::uint32_t last) {
+    for_each_block_colored(s.c.bins, early, make, [&](std::uint32_t first, std::uint32_t last) {
       for (std::uint32_t i = first; i < last; ++i) ++zeroed[i];
     });
     in = true;  // the ghosts are written in between the two traversals, outside the threads' region
-    const auto load_late = for_each_block_colored(s.c.bins, late, make, [](std::uint32_t, std::uint32_t) {});
+    for_each_block_colored(s.c.bins, late, make, [](std::uint32_t, std::uint32_t) {});
     EXPECT_EQ(too_early, 0u) << "an early block read a ghost";
-    std::uint64_t work = 0;
-    for (const ThreadLoad& l : load_early) work += l.work;
-    for (const ThreadLoad& l : load_late) work += l.work;
-    EXPECT_EQ(work, std::accumulate(plan.share_work.begin(), plan.share_work.end(), std::uint64_t{0})) << "every block once";
     for (std::uint32_t i = 0; i < s.particles(); ++i) {
       ASSERT_EQ(zeroed[i], 1) << "particle " << i;
       ASSERT_EQ(log[i], in_order[i]) << "particle " << i;

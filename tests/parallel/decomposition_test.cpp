@@ -1,5 +1,5 @@
-// The partition of the block graph: every block has an owner, METIS and the polish after it
-// balance the work to within a block, the same input gives the same map, and work concentrated
+// The partition of the block graph: every block has an owner, METIS balances the work to within
+// its 3 % tolerance, the same input gives the same map, and work concentrated
 // in one corner moves the boundaries there. Serial (METIS on one process): runs on every rank alike.
 #include <gtest/gtest.h>
 
@@ -8,7 +8,6 @@
 #include <numeric>
 
 #include "sable/core/error.hpp"
-#include "sable/parallel/balance_polish.hpp"
 #include "sable/parallel/decomposition.hpp"
 
 namespace sable {
@@ -29,8 +28,8 @@ TEST(Partition, UniformWorkIsSplitEvenlyAmongParts) {
     for (int r : map) ASSERT_TRUE(r >= 0 && r < parts);
     const auto w = work_per_part(map, work, parts);
     const double mean = std::accumulate(w.begin(), w.end(), 0.0) / parts;
-    // METIS alone: within its 3 %; polished: within a block (11 of 512 × 11 / parts) of the mean.
-    EXPECT_LE(*std::max_element(w.begin(), w.end()) / mean, 1.0 + kPolishTolerance + parts / 512.0) << parts << " parts";
+    // METIS' 3 % tolerance, and a block (11 of 512 × 11 / parts) of the mean for the rounding.
+    EXPECT_LE(*std::max_element(w.begin(), w.end()) / mean, 1.03 + parts / 512.0) << parts << " parts";
     EXPECT_GT(*std::min_element(w.begin(), w.end()), 0.0);
   }
 }
@@ -182,7 +181,7 @@ TEST(Decomposition, TwoRanksSplitASettledLayerNearlyAlongAPlane) {
     for (int y = 0; y < 54; ++y)
       for (int x = 0; x < 54; ++x) work[static_cast<std::size_t>(d.block_of_cell(grid.index(x, y, z)))] += 5;
   d.partition(work, Comm::self());
-  EXPECT_LT(d.imbalance(work), 1.002);  // METIS' 3 % tolerance, then the polish
+  EXPECT_LT(d.imbalance(work), 1.03);  // METIS' 3 % tolerance
   const double plane = 2.0 * 54 * layers;
   EXPECT_LT(static_cast<double>(ghost_cells(grid, d, layers)), 1.15 * plane);
 }

@@ -8,7 +8,6 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
-#include <cstdio>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -82,7 +81,6 @@ TEST_P(LawGrid, EveryRankAndThreadCountAndProbeRateGivesTheBitsOfOneRankOnOneThr
     const test::Outcome many =
         test::run(jostled_lattice(world, GetParam()), steps, test::work_balance(), {}, probe_every);
     test::expect_same_as_one_rank(one, many, world);
-    if (world.root()) std::printf("[grid] ghost contacts %lld, pairs %zu\n", static_cast<long long>(many.ghost_contacts), one.history.size());
     if (world.size() > 1) {
       EXPECT_GT(many.ghost_contacts, 20) << "contacts must cross the ranks' boundaries";
     }

@@ -1,8 +1,8 @@
-// Each phase's least, mean and most time over the ranks (app/phase_spread.hpp), as every rank gets
+// Each phase's least, mean and most time over the ranks (io/phase_spread.hpp), as every rank gets
 // them from the one collective call. Here, with the MPI tests: it needs ranks to spread over.
 #include <gtest/gtest.h>
 
-#include "sable/app/phase_spread.hpp"
+#include "sable/io/phase_spread.hpp"
 
 namespace sable {
 namespace {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "sable/app/phase_spread.hpp"
+#include "sable/io/phase_spread.hpp"
 #include "sable/scene/scene.hpp"
 #include "sable/sim/measure.hpp"
 #include "sable/sim/simulation.hpp"

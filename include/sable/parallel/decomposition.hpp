@@ -1,8 +1,8 @@
 // Which rank owns which part of space. The global cell grid is grouped into coarse blocks of
 // cells; METIS partitions the graph of blocks (vertex weight: the work in a block, particles plus
 // contacts; edge weight: the cell faces two blocks share times the work per cell on both sides,
-// a proxy for the ghosts a cut there makes), and a polish moves boundary blocks until the parts'
-// work is even to within a block (METIS stops within its 3 % tolerance).
+// a proxy for the ghosts a cut there makes); METIS stops once the parts are within its 3 %
+// tolerance.
 // Every rank holds the same block → rank map, computed on rank 0 and broadcast.
 #pragma once
 
@@ -61,9 +61,8 @@ class Decomposition {
 };
 
 // Rank of every block by METIS k-way partitioning of the block graph (serial METIS, fixed seed:
-// the same input gives the same map), then polished to within a block of balance
-// (parallel/balance_polish.hpp); part r gets the fraction shares[r] of the work (METIS' target
-// partition weights and the polish's; equal when empty).
+// the same input gives the same map); part r gets the fraction shares[r] of the work (METIS'
+// target partition weights; equal when empty).
 std::vector<int> partition_blocks(const std::array<int, 3>& block_dims, const std::array<int, 3>& cell_dims,
                                   int block_edge, const std::vector<std::int64_t>& block_work, int parts,
                                   std::span<const double> shares = {});

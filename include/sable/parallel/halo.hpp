@@ -20,7 +20,7 @@
 #include "sable/parallel/decomposition.hpp"
 #include "sable/parallel/node_channels.hpp"
 #include "sable/parallel/particle_packing.hpp"
-#include "sable/sim/system.hpp"
+#include "sable/particles/particle_store.hpp"
 
 namespace sable {
 
@@ -53,7 +53,7 @@ class Halo {
   void drop_ghosts(ParticleStore& p);
   // Repartitions if due, then moves every owned particle to the owner of its cell, with the
   // history entries it is part of (merged into the receivers' archives).
-  void migrate(System& sys, HistoryArchives& history);
+  void migrate(ParticleStore& p, HistoryArchives& history);
   // The next migration repartitions, giving rank r the fraction shares[r] of the work (the same
   // on every rank): a balance by the ranks' measured speeds (Simulation). Later repartitions keep
   // these shares.
@@ -63,7 +63,7 @@ class Halo {
   // that order. The senders then hold a rank's ghosts in the order it does, so a rank whose
   // ghosts from one sender are a run of slots (all of them, with two ranks) gets their updates
   // straight into those slots.
-  void build_ghosts(System& sys, const CellGrid& traversal);
+  void build_ghosts(ParticleStore& p, const CellGrid& traversal);
   // Refreshes every every_step field of the ghosts (positions, velocities, spins, contact
   // counts, water): what probes read.
   void update_ghosts(ParticleStore& p);
@@ -82,7 +82,7 @@ class Halo {
   const Decomposition& decomposition() const { return decomp_; }
 
  private:
-  std::vector<std::int64_t> block_work(const System& sys) const;
+  std::vector<std::int64_t> block_work(const ParticleStore& p) const;
   // After a ghost build: channels that hold every update message to a rank of this node.
   std::int64_t fit_channels(const ParticleStore& p);
 

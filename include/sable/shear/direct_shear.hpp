@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "sable/app/phase_spread.hpp"
+#include "sable/io/phase_spread.hpp"
 #include "sable/scene/particle_generation.hpp"
 #include "sable/scene/scene.hpp"
 #include "sable/shear/split_box.hpp"

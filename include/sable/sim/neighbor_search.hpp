@@ -76,27 +76,6 @@ class NeighborSearch {
   // and made again when asked for another count.
   const TraversalPlan& plan() const { return plan_; }
   const TraversalPlan& plan(int threads);
-  // What each thread did in one traversal of the plan (for_each_block_colored's result): its
-  // speed in it. The next plan, at a look (rebalance_threads) or a rebuild, gives the threads
-  // shares halfway from the last aim to their median speeds (next_share_fractions).
-  void add_load(std::span<const ThreadLoad> load);
-  // Each thread's seconds of work (ThreadLoad::seconds) in the traversals since the last call,
-  // then zero: what a step's threads each worked, against its contact phase (sable run
-  // --step-times). Empty while one thread runs every block.
-  std::vector<double> take_thread_seconds();
-  // A look at the threads' speeds since the last look or plan. The shares their median speeds
-  // call for (median_speed_fractions: a core shared in time slices does not move them, a slower
-  // one does) give the next plan's, halfway from the last aim (next_share_fractions). If that
-  // plan would save, over the `traversals` to come, more time than the last plan took to make
-  // (traversal_saving, with the aims for the shares), it is made for the same lists and true
-  // returned; no bit of any result depends on the shares. Between rebuilds, which a slow flow may
-  // not see for thousands of steps, this is how the threads' shares follow a core that the host
-  // made slower. Measured from the plan's aims (which its shares reach to within half a block's
-  // work, plan_traversal), steady speeds stop calling for plans once halving the gap no longer
-  // pays.
-  bool rebalance_threads(double traversals);
-  // The seconds the last plan took to make.
-  double plan_seconds() const { return plan_seconds_; }
   // Which blocks need the ghosts' update, for a rank that computes while it travels; made with the
   // lists (no block waits when there are no ghosts).
   const GhostWaits& ghost_waits() const { return ghost_waits_; }
@@ -118,7 +97,6 @@ class NeighborSearch {
 
  private:
   void make_plan(int threads);
-  void make_plan(int threads, const std::vector<double>& fractions);
   void choose_blocks(const System& sys);
   HistoryArchive archive_pairs(const System& sys) const;
   HistoryArchive archive_walls(const System& sys) const;
@@ -129,15 +107,9 @@ class NeighborSearch {
   GhostWaits ghost_waits_;
   std::array<TraversalPlan, 2> ghost_phases_;  // early, late; of plan_ and ghost_waits_ while valid
   bool ghost_phases_valid_ = false;
-  std::vector<double> plan_aim_;  // the fractions of the work plan_ was made for
-  // Per thread: its speed (work per second) in each traversal since the last look or plan; the
-  // next plan, at a rebuild or a look, follows their medians.
-  std::vector<std::vector<double>> traversal_speeds_;
   PairList pairs_;
   PairList walls_;
   NearPairs near_;
-  double plan_seconds_ = 0.0;  // what the last make_plan took
-  std::vector<double> thread_seconds_;  // per thread, since take_thread_seconds
   double skin_ = 0.0;
   double reach_ = 0.0;  // largest interaction gap + skin
   SearchRange range_;

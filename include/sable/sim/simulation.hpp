@@ -80,10 +80,6 @@ class Simulation {
   // and the host's noise step by step (sable run --step-times, bench/step_noise.py).
   void keep_step_times(bool on) { keep_step_times_ = on; }
   const std::vector<PhaseTimer>& step_times() const { return step_times_; }
-  // With the step times, per step: each thread's seconds of work in its traversal of the pairs
-  // (the next kick–drift included when fused into it; waits left out), empty for a step whose
-  // traversal one thread ran. Their spread is what the threads' shares did not balance.
-  const std::vector<std::vector<double>>& thread_seconds() const { return thread_seconds_; }
 
   // Repartitions now, rank r getting the fraction shares[r] of the work, and rebuilds the lists
   // where the grains were at the last rebuild (as resume does): the same bits as without it, on
@@ -142,7 +138,6 @@ class Simulation {
   bool overlap_warned_ = false;
   bool keep_step_times_ = false;
   std::vector<PhaseTimer> step_times_;
-  std::vector<std::vector<double>> thread_seconds_;
   // The threads of the plain steps (core/thread_team.hpp); held by pointer: a team does not move.
   std::unique_ptr<ThreadTeam> team_;
   int team_threads_ = 1;      // 1: no team (team_threads in simulation.cpp)

@@ -1,4 +1,4 @@
-#include "sable/app/phase_spread.hpp"
+#include "sable/io/phase_spread.hpp"
 
 #include <array>
 #include <span>

@@ -1,4 +1,4 @@
-#include "sable/app/progress.hpp"
+#include "sable/io/progress.hpp"
 
 #include <cstdio>
 
