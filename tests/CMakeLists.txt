@@ -95,6 +95,13 @@ if(SABLE_BUILD_BENCH)
   set_tests_properties(bench.scaling_model.flags PROPERTIES LABELS "unit" TIMEOUT 120)
 endif()
 
+# The folders include one another in one direction only, and a scene's header pulls in no MPI.
+find_program(SABLE_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(SABLE_PYTHON3)
+  add_test(NAME layers COMMAND ${SABLE_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(layers PROPERTIES LABELS "unit" TIMEOUT 60)
+endif()
+
 # Signals during a run (SIGTERM, SIGINT: checkpoint and clean exit; SIGKILL: snapshots stay valid).
 add_test(NAME app.signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/signal_test.sh $<TARGET_FILE:sable>
                                   ${CMAKE_CURRENT_SOURCE_DIR}/data/two_stages.yaml)

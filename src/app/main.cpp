@@ -9,6 +9,7 @@
 #include "sable/app/stop_signals.hpp"
 #include "sable/io/snapshot_compare.hpp"
 #include "sable/parallel/comm.hpp"
+#include "sable/parallel/mpi_comm.hpp"
 #include "sable/core/error.hpp"
 #include "sable/scene/scene.hpp"
 #include "sable/shear/direct_shear.hpp"
@@ -53,7 +54,7 @@ int fail(int code, const char* what, const char* message) {
   }
   std::fprintf(stderr, "sable: %s (rank %d of %d): %s\n", what, world.rank(), world.size(), message);
   std::fflush(stderr);
-  MPI_Abort(world.raw(), code);
+  MPI_Abort(mpi_comm(world), code);
   return code;
 }
 

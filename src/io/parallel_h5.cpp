@@ -1,17 +1,18 @@
 #include "sable/io/parallel_h5.hpp"
+#include "sable/parallel/mpi_comm.hpp"
 
 namespace sable::h5 {
 
 Handle create_parallel_file(const std::string& path, const Comm& comm) {
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create file access list");
-  H5Pset_fapl_mpio(fapl.get(), comm.raw(), MPI_INFO_NULL);
+  H5Pset_fapl_mpio(fapl.get(), mpi_comm(comm), MPI_INFO_NULL);
   return Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose, "create " + path);
 }
 
 Handle open_parallel_file(const std::string& path, const Comm& comm) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // failures become exceptions, not stack dumps
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create file access list");
-  H5Pset_fapl_mpio(fapl.get(), comm.raw(), MPI_INFO_NULL);
+  H5Pset_fapl_mpio(fapl.get(), mpi_comm(comm), MPI_INFO_NULL);
   return Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose, "open " + path);
 }
 
@@ -33,9 +34,9 @@ struct RowsDataset {
 template <class T>
 RowsDataset create_rows(hid_t group, const std::string& name, std::size_t rows, std::size_t cols, const Comm& comm) {
   long long mine = static_cast<long long>(rows), offset = 0, total = 0;
-  MPI_Exscan(&mine, &offset, 1, MPI_LONG_LONG, MPI_SUM, comm.raw());
+  MPI_Exscan(&mine, &offset, 1, MPI_LONG_LONG, MPI_SUM, mpi_comm(comm));
   if (comm.rank() == 0) offset = 0;
-  MPI_Allreduce(&mine, &total, 1, MPI_LONG_LONG, MPI_SUM, comm.raw());
+  MPI_Allreduce(&mine, &total, 1, MPI_LONG_LONG, MPI_SUM, mpi_comm(comm));
   RowsDataset d;
   d.dims = cols > 1 ? 2 : 1;
   hsize_t dims[2] = {static_cast<hsize_t>(total), cols};

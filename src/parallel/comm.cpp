@@ -1,5 +1,7 @@
 #include "sable/parallel/comm.hpp"
 
+#include <mpi.h>
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -8,54 +10,67 @@
 #include <stdexcept>
 
 #include "sable/core/error.hpp"
+#include "sable/parallel/mpi_comm.hpp"
 #include "sable/parallel/node_channels.hpp"
 
 namespace sable {
 
+struct MpiRequests {
+  std::vector<MPI_Request> receives, sends;
+};
+
+namespace {
+const CommHandle kWorld{MPI_COMM_WORLD};
+const CommHandle kSelf{MPI_COMM_SELF};
+}  // namespace
+
+Comm Comm::world() { return Comm(&kWorld); }
+Comm Comm::self() { return Comm(&kSelf); }
+
 int Comm::rank() const {
   int r = 0;
-  MPI_Comm_rank(comm_, &r);
+  MPI_Comm_rank(handle_->comm, &r);
   return r;
 }
 
 int Comm::size() const {
   int n = 1;
-  MPI_Comm_size(comm_, &n);
+  MPI_Comm_size(handle_->comm, &n);
   return n;
 }
 
 bool Comm::any(bool local) const {
   int v = local ? 1 : 0, out = 0;
-  MPI_Allreduce(&v, &out, 1, MPI_INT, MPI_LOR, comm_);
+  MPI_Allreduce(&v, &out, 1, MPI_INT, MPI_LOR, handle_->comm);
   return out != 0;
 }
 
 double Comm::max(double local) const {
   double out = local;
-  MPI_Allreduce(&local, &out, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  MPI_Allreduce(&local, &out, 1, MPI_DOUBLE, MPI_MAX, handle_->comm);
   return out;
 }
 
 std::int64_t Comm::sum(std::int64_t local) const {
   std::int64_t out = 0;
-  MPI_Allreduce(&local, &out, 1, MPI_INT64_T, MPI_SUM, comm_);
+  MPI_Allreduce(&local, &out, 1, MPI_INT64_T, MPI_SUM, handle_->comm);
   return out;
 }
 
 std::int64_t Comm::max(std::int64_t local) const {
   std::int64_t out = 0;
-  MPI_Allreduce(&local, &out, 1, MPI_INT64_T, MPI_MAX, comm_);
+  MPI_Allreduce(&local, &out, 1, MPI_INT64_T, MPI_MAX, handle_->comm);
   return out;
 }
 
 void Comm::sum(std::span<std::int64_t> values) const {
   if (values.empty() || size() == 1) return;
-  MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_INT64_T, MPI_SUM, comm_);
+  MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_INT64_T, MPI_SUM, handle_->comm);
 }
 
 void Comm::max(std::span<std::int64_t> values) const {
   if (values.empty() || size() == 1) return;
-  MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_INT64_T, MPI_MAX, comm_);
+  MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_INT64_T, MPI_MAX, handle_->comm);
 }
 
 namespace {
@@ -67,13 +82,13 @@ void reduce_doubles(MPI_Comm comm, std::span<double> values, MPI_Op op) {
 }
 }  // namespace
 
-void Comm::sum(std::span<double> values) const { reduce_doubles(comm_, values, MPI_SUM); }
-void Comm::min(std::span<double> values) const { reduce_doubles(comm_, values, MPI_MIN); }
-void Comm::max(std::span<double> values) const { reduce_doubles(comm_, values, MPI_MAX); }
+void Comm::sum(std::span<double> values) const { reduce_doubles(handle_->comm, values, MPI_SUM); }
+void Comm::min(std::span<double> values) const { reduce_doubles(handle_->comm, values, MPI_MIN); }
+void Comm::max(std::span<double> values) const { reduce_doubles(handle_->comm, values, MPI_MAX); }
 
 std::vector<double> Comm::all_gather(double local) const {
   std::vector<double> out(static_cast<std::size_t>(size()), local);
-  if (out.size() > 1) MPI_Allgather(&local, 1, MPI_DOUBLE, out.data(), 1, MPI_DOUBLE, comm_);
+  if (out.size() > 1) MPI_Allgather(&local, 1, MPI_DOUBLE, out.data(), 1, MPI_DOUBLE, handle_->comm);
   return out;
 }
 
@@ -202,10 +217,10 @@ Comm::BitsAndMax Comm::any_bits_and_max(unsigned bits, double value, std::span<E
   std::vector<std::uint64_t> words(VerdictRecord::words(sums.size()));
   VerdictRecord::write(bits, value, sums, words.data());
   if (sums.empty()) {
-    MPI_Allreduce(MPI_IN_PLACE, words.data(), static_cast<int>(kVerdictWords), MPI_INT64_T, MPI_MAX, comm_);
+    MPI_Allreduce(MPI_IN_PLACE, words.data(), static_cast<int>(kVerdictWords), MPI_INT64_T, MPI_MAX, handle_->comm);
   } else {
     const WordsOp reduce(static_cast<int>(words.size()), &verdict_and_sums);
-    MPI_Allreduce(MPI_IN_PLACE, words.data(), 1, reduce.type(), reduce.op(), comm_);
+    MPI_Allreduce(MPI_IN_PLACE, words.data(), 1, reduce.type(), reduce.op(), handle_->comm);
   }
   return VerdictRecord::read(words.data(), sums);
 }
@@ -218,7 +233,7 @@ void Comm::sum(std::span<ExactSum> values) const {
   std::vector<std::uint64_t> words(values.size() * ExactSum::kWords);
   for (std::size_t k = 0; k < values.size(); ++k) values[k].to_words(words.data() + k * ExactSum::kWords);
   const WordsOp add(ExactSum::kWords, &add_exact_sums);
-  MPI_Allreduce(MPI_IN_PLACE, words.data(), static_cast<int>(values.size()), add.type(), add.op(), comm_);
+  MPI_Allreduce(MPI_IN_PLACE, words.data(), static_cast<int>(values.size()), add.type(), add.op(), handle_->comm);
   for (std::size_t k = 0; k < values.size(); ++k) {
     ExactSum s;
     s.add_words(words.data() + k * ExactSum::kWords);
@@ -242,7 +257,7 @@ std::vector<std::vector<std::byte>> Comm::exchange(const std::vector<std::vector
   }
   std::vector<long long> send_bytes(static_cast<std::size_t>(n)), recv_bytes(static_cast<std::size_t>(n));
   for (int r = 0; r < n; ++r) send_bytes[static_cast<std::size_t>(r)] = static_cast<long long>(send[static_cast<std::size_t>(r)].size());
-  MPI_Alltoall(send_bytes.data(), 1, MPI_LONG_LONG, recv_bytes.data(), 1, MPI_LONG_LONG, comm_);
+  MPI_Alltoall(send_bytes.data(), 1, MPI_LONG_LONG, recv_bytes.data(), 1, MPI_LONG_LONG, handle_->comm);
   for (int r = 0; r < n; ++r) recv[static_cast<std::size_t>(r)].resize(static_cast<std::size_t>(recv_bytes[static_cast<std::size_t>(r)]));
   exchange(send, recv);
   return recv;
@@ -315,7 +330,9 @@ PendingExchange Comm::start_exchange(const std::vector<ConstSegments>& send, std
     for (const auto& s : segments) bytes += s.size();
     return bytes;
   };
-  std::vector<MPI_Request> receives, sends;
+  auto mpi = std::make_unique<MpiRequests>();
+  std::vector<MPI_Request>& receives = mpi->receives;
+  std::vector<MPI_Request>& sends = mpi->sends;
   std::vector<PendingExchange::FromChannel> shared;
   for (int r = 0; r < n; ++r) {
     const auto& into = recv[static_cast<std::size_t>(r)];
@@ -325,7 +342,7 @@ PendingExchange Comm::start_exchange(const std::vector<ConstSegments>& send, std
     }
     for_each_piece(into, [&](std::byte* data, std::size_t len) {
       receives.emplace_back();
-      MPI_Irecv(data, static_cast<int>(len), MPI_BYTE, r, 7, comm_, &receives.back());
+      MPI_Irecv(data, static_cast<int>(len), MPI_BYTE, r, 7, handle_->comm, &receives.back());
     });
   }
   for (int r = 0; r < n; ++r) {
@@ -336,23 +353,28 @@ PendingExchange Comm::start_exchange(const std::vector<ConstSegments>& send, std
     }
     for_each_piece(out, [&](const std::byte* data, std::size_t len) {
       sends.emplace_back();
-      MPI_Isend(data, static_cast<int>(len), MPI_BYTE, r, 7, comm_, &sends.back());
+      MPI_Isend(data, static_cast<int>(len), MPI_BYTE, r, 7, handle_->comm, &sends.back());
     });
   }
-  return PendingExchange(std::move(receives), std::move(sends), channels, std::move(shared));
+  if (receives.empty() && sends.empty()) mpi.reset();
+  return PendingExchange(std::move(mpi), channels, std::move(shared));
 }
 
+PendingExchange::PendingExchange() = default;
+
+PendingExchange::PendingExchange(std::unique_ptr<MpiRequests> requests, NodeChannels* channels,
+                                 std::vector<FromChannel> shared)
+    : mpi_(std::move(requests)), channels_(channels), shared_(std::move(shared)) {}
+
+PendingExchange::~PendingExchange() { wait(); }
+
 PendingExchange::PendingExchange(PendingExchange&& o) noexcept
-    : receives_(std::exchange(o.receives_, {})),
-      sends_(std::exchange(o.sends_, {})),
-      channels_(std::exchange(o.channels_, nullptr)),
-      shared_(std::exchange(o.shared_, {})) {}
+    : mpi_(std::move(o.mpi_)), channels_(std::exchange(o.channels_, nullptr)), shared_(std::exchange(o.shared_, {})) {}
 
 PendingExchange& PendingExchange::operator=(PendingExchange&& o) noexcept {
   if (this != &o) {
     wait();
-    receives_ = std::exchange(o.receives_, {});
-    sends_ = std::exchange(o.sends_, {});
+    mpi_ = std::move(o.mpi_);
     channels_ = std::exchange(o.channels_, nullptr);
     shared_ = std::exchange(o.shared_, {});
   }
@@ -366,10 +388,11 @@ bool PendingExchange::shared_arrived() {
 
 bool PendingExchange::arrived() {
   const bool shared = shared_.empty() || shared_arrived();
-  if (receives_.empty()) return shared;
+  if (!mpi_ || mpi_->receives.empty()) return shared;
+  auto& receives = mpi_->receives;
   int done = 0;
-  MPI_Testall(static_cast<int>(receives_.size()), receives_.data(), &done, MPI_STATUSES_IGNORE);
-  if (done != 0) receives_.clear();
+  MPI_Testall(static_cast<int>(receives.size()), receives.data(), &done, MPI_STATUSES_IGNORE);
+  if (done != 0) receives.clear();
   return shared && done != 0;
 }
 
@@ -377,35 +400,37 @@ void PendingExchange::wait_arrived() {
   // The channels' messages are polled (with the MPI ones progressing meanwhile), then MPI's are
   // waited for.
   poll_until([this] { return shared_.empty() || arrived(); });
-  if (receives_.empty()) return;
-  MPI_Waitall(static_cast<int>(receives_.size()), receives_.data(), MPI_STATUSES_IGNORE);
-  receives_.clear();
+  if (!mpi_ || mpi_->receives.empty()) return;
+  auto& receives = mpi_->receives;
+  MPI_Waitall(static_cast<int>(receives.size()), receives.data(), MPI_STATUSES_IGNORE);
+  receives.clear();
 }
 
 void PendingExchange::wait() {
   wait_arrived();
-  if (sends_.empty()) return;
-  MPI_Waitall(static_cast<int>(sends_.size()), sends_.data(), MPI_STATUSES_IGNORE);
-  sends_.clear();
+  if (!mpi_ || mpi_->sends.empty()) return;
+  auto& sends = mpi_->sends;
+  MPI_Waitall(static_cast<int>(sends.size()), sends.data(), MPI_STATUSES_IGNORE);
+  sends.clear();
 }
 
 void Comm::broadcast(std::vector<int>& values, int root) const {
   if (size() == 1) return;
   long long n = static_cast<long long>(values.size());
-  MPI_Bcast(&n, 1, MPI_LONG_LONG, root, comm_);
+  MPI_Bcast(&n, 1, MPI_LONG_LONG, root, handle_->comm);
   values.resize(static_cast<std::size_t>(n));
-  if (n > 0) MPI_Bcast(values.data(), static_cast<int>(n), MPI_INT, root, comm_);
+  if (n > 0) MPI_Bcast(values.data(), static_cast<int>(n), MPI_INT, root, handle_->comm);
 }
 
 void Comm::broadcast(std::string& text, int root) const {
   if (size() == 1) return;
   long long n = static_cast<long long>(text.size());
-  MPI_Bcast(&n, 1, MPI_LONG_LONG, root, comm_);
+  MPI_Bcast(&n, 1, MPI_LONG_LONG, root, handle_->comm);
   text.resize(static_cast<std::size_t>(n));
-  if (n > 0) MPI_Bcast(text.data(), static_cast<int>(n), MPI_CHAR, root, comm_);
+  if (n > 0) MPI_Bcast(text.data(), static_cast<int>(n), MPI_CHAR, root, handle_->comm);
 }
 
-void Comm::barrier() const { MPI_Barrier(comm_); }
+void Comm::barrier() const { MPI_Barrier(handle_->comm); }
 
 MpiSession::MpiSession(int* argc, char*** argv) {
   int provided = 0;

@@ -1,4 +1,5 @@
 #include "sable/parallel/node_channels.hpp"
+#include "sable/parallel/mpi_comm.hpp"
 
 #include <cstring>
 #include <stdexcept>
@@ -44,7 +45,7 @@ NodeChannels::NodeChannels(const Comm& comm, std::span<const std::size_t> capaci
   }
   // Where each sender keeps this rank's channel.
   std::vector<std::uint64_t> told(2 * static_cast<std::size_t>(n), 0);
-  MPI_Alltoall(offered.data(), 2, MPI_UINT64_T, told.data(), 2, MPI_UINT64_T, comm.raw());
+  MPI_Alltoall(offered.data(), 2, MPI_UINT64_T, told.data(), 2, MPI_UINT64_T, mpi_comm(comm));
   for (int r = 0; r < n; ++r) {
     const auto q = static_cast<std::size_t>(r);
     if (told[2 * q + 1] == 0) continue;

@@ -1,4 +1,5 @@
 #include "sable/parallel/shared_window.hpp"
+#include "sable/parallel/mpi_comm.hpp"
 
 #include <exception>
 #include <numeric>
@@ -8,9 +9,9 @@ namespace sable {
 
 NodeGroup::NodeGroup(const Comm& comm) {
   const int n = comm.size();
-  MPI_Comm_split_type(comm.raw(), MPI_COMM_TYPE_SHARED, comm.rank(), MPI_INFO_NULL, &node_);
+  MPI_Comm_split_type(mpi_comm(comm), MPI_COMM_TYPE_SHARED, comm.rank(), MPI_INFO_NULL, &node_);
   MPI_Group all = MPI_GROUP_NULL, here = MPI_GROUP_NULL;
-  MPI_Comm_group(comm.raw(), &all);
+  MPI_Comm_group(mpi_comm(comm), &all);
   MPI_Comm_group(node_, &here);
   std::vector<int> ranks(static_cast<std::size_t>(n));
   std::iota(ranks.begin(), ranks.end(), 0);

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <map>
 
+#include "sable/parallel/mpi_comm.hpp"
 #include "support/test_system.hpp"
 
 namespace sable {
@@ -62,7 +63,7 @@ TEST(Halo, EveryGrainHasOneOwnerAndGhostsAreBitwiseCopies) {
     const auto id = static_cast<std::size_t>(p.id[i]);
     if (p.is_owned(i)) owned_x[id] = p.position[i].y;
   }
-  MPI_Allreduce(MPI_IN_PLACE, owned_x.data(), 60, MPI_DOUBLE, MPI_SUM, world.raw());
+  MPI_Allreduce(MPI_IN_PLACE, owned_x.data(), 60, MPI_DOUBLE, MPI_SUM, mpi_comm(world));
   std::int64_t mismatched = 0;
   for (std::size_t g = p.owned(); g < p.size(); ++g)
     if (std::memcmp(&p.position[g].y, &owned_x[static_cast<std::size_t>(p.id[g])], sizeof(double)) != 0) ++mismatched;
@@ -95,7 +96,7 @@ TEST(Halo, GhostsInARunOfSlotsAreUpdatedInPlaceWithTheOwnersBits) {
       const auto k = 3 * static_cast<std::size_t>(p.id[i]);
       owned[k] = p.position[i].x, owned[k + 1] = p.velocity[i].y, owned[k + 2] = p.angular_velocity[i].z;
     }
-    MPI_Allreduce(MPI_IN_PLACE, owned.data(), 3 * 60, MPI_DOUBLE, MPI_SUM, world.raw());
+    MPI_Allreduce(MPI_IN_PLACE, owned.data(), 3 * 60, MPI_DOUBLE, MPI_SUM, mpi_comm(world));
     std::int64_t mismatched = 0;
     for (std::size_t g = p.owned(); g < p.size(); ++g) {
       const auto k = 3 * static_cast<std::size_t>(p.id[g]);

@@ -1,13 +1,14 @@
 // The ranks of a run and the few collective operations the engine needs. A cheap handle on an MPI
 // communicator: copying it does not duplicate the communicator. Every reduction that feeds back
 // into the dynamics is exact (integers, or ExactSum's fixed point), so results do not depend on
-// the number or order of ranks.
+// the number or order of ranks. This header does not include <mpi.h>, so that what holds a Comm
+// (a System, a Scene) does not pull MPI into every reader; code that calls MPI itself gets the
+// communicator from parallel/mpi_comm.hpp.
 #pragma once
-
-#include <mpi.h>
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <utility>
@@ -18,6 +19,8 @@
 namespace sable {
 
 class NodeChannels;
+struct CommHandle;   // the MPI communicator (parallel/mpi_comm.hpp)
+struct MpiRequests;  // an exchange's MPI requests (parallel/comm.cpp)
 
 // A point-to-point exchange in flight (Comm::start_exchange). Its messages read and fill the
 // caller's buffers, which must outlive it; it waits for them when it ends, so that MPI never
@@ -31,15 +34,13 @@ class PendingExchange {
     int from = 0;
     std::span<const std::span<std::byte>> into;
   };
-  PendingExchange() = default;
-  PendingExchange(std::vector<MPI_Request> receives, std::vector<MPI_Request> sends,
-                  NodeChannels* channels = nullptr, std::vector<FromChannel> shared = {})
-      : receives_(std::move(receives)), sends_(std::move(sends)), channels_(channels), shared_(std::move(shared)) {}
+  PendingExchange();
+  PendingExchange(std::unique_ptr<MpiRequests> requests, NodeChannels* channels, std::vector<FromChannel> shared);
   PendingExchange(PendingExchange&& o) noexcept;
   PendingExchange& operator=(PendingExchange&& o) noexcept;
   PendingExchange(const PendingExchange&) = delete;
   PendingExchange& operator=(const PendingExchange&) = delete;
-  ~PendingExchange() { wait(); }
+  ~PendingExchange();
 
   // Progresses the messages; true once every message to this rank is in (and stays true).
   bool arrived();
@@ -50,7 +51,7 @@ class PendingExchange {
  private:
   bool shared_arrived();
 
-  std::vector<MPI_Request> receives_, sends_;
+  std::unique_ptr<MpiRequests> mpi_;  // null: no MPI message
   NodeChannels* channels_ = nullptr;
   std::vector<FromChannel> shared_;
 };
@@ -58,13 +59,13 @@ class PendingExchange {
 class Comm {
  public:
   // All processes of the run (the default) or this process alone.
-  static Comm world() { return Comm(MPI_COMM_WORLD); }
-  static Comm self() { return Comm(MPI_COMM_SELF); }
+  static Comm world();
+  static Comm self();
 
   int rank() const;
   int size() const;
   bool root() const { return rank() == 0; }
-  MPI_Comm raw() const { return comm_; }
+  const CommHandle& handle() const { return *handle_; }
 
   bool any(bool local) const;
   // The or of flags (below 2^kVerdictBits) and the largest of values ≥ 0, in one reduction: the
@@ -131,8 +132,8 @@ class Comm {
   void barrier() const;
 
  private:
-  explicit Comm(MPI_Comm c) : comm_(c) {}
-  MPI_Comm comm_;
+  explicit Comm(const CommHandle* h) : handle_(h) {}
+  const CommHandle* handle_;  // one of the two static handles of comm.cpp
 };
 
 // The verdict's record (Comm::any_bits_and_max) as words, for a transport of its own

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "sable/scene/particle_generation.hpp"
-#include "sable/sim/simulation.hpp"
+#include "sable/sim/parallel_settings.hpp"
 #include "sable/sim/system.hpp"
 
 namespace sable {

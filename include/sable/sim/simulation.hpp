@@ -20,8 +20,8 @@
 #include "sable/sim/deferred_wall_sum.hpp"
 #include "sable/sim/integrator.hpp"
 #include "sable/sim/neighbor_search.hpp"
+#include "sable/sim/parallel_settings.hpp"
 #include "sable/sim/phase_timer.hpp"
-#include "sable/sim/speed_balance.hpp"
 #include "sable/sim/system.hpp"
 
 namespace sable {
@@ -30,17 +30,6 @@ namespace sable {
 enum class Distribution {
   replicated,   // every rank passes the same full set (a scene loaded on every rank)
   partitioned,  // every rank passes its own disjoint part (a restart read in slices)
-};
-
-struct ParallelSettings {
-  double rebalance_threshold = 1.2;  // repartition at a rebuild when max/mean rank work exceeds it
-  int block_edge = 0;                // cells per edge of the partition's blocks; 0: partition_block_edge chooses
-  SpeedBalanceSettings speed_balance;  // repartitioning by the ranks' measured speeds
-  // The every-step ghost update between ranks of one node through shared memory (Halo).
-  bool node_channels = true;
-  // The threads of the plain steps kept in one parallel region between their passes, when each
-  // has a core of its own and may spin (core/thread_team.hpp); false: a region per pass.
-  bool thread_team = true;
 };
 
 class Simulation {
