@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace sable {
 
@@ -203,67 +204,60 @@ void Simulation::sync_ghosts() {
 
 void Simulation::step() { advance(1); }
 
+// The time step, phase after phase (each timed by PhaseTimer):
+//   integrate   kick(dt/2) and drift(dt) in one pass; the walls move
+//   guard       the pass's per-grain checks and one reduction over the ranks: a rebuild due, a
+//               fault, a stop asked for, the fastest grain (neighbor: the rebuild check)
+//   neighbor    a rebuild of the lists (with migration and ghosts on several ranks), or
+//   exchange    the ghosts' update, started here and finished inside the contact phase
+//   contact_forces  gravity, grain pairs, grain–wall contacts, water
+//   integrate   the walls' work, the clock, the last kick(dt/2)
+// The steps that rebuild nothing run on the thread team (core/thread_team.hpp), and each one's
+// last half kick is the next one's first pass (a grain gets both half kicks with the same forces,
+// in registers: the same bits). A step that must rebuild leaves the team after its verdict and
+// finishes outside it, where the rebuild's threaded loops open their own regions.
 std::int64_t Simulation::advance(std::int64_t count) {
-  // The grains' half kick that the step just done left to the next one's first pass (0: none).
-  // Only this loop knows of it: every step it runs ends as step() does, but the last half kick of
-  // one step and the first of the next use the same forces, so one pass does both with the same
-  // operations (integrator.hpp, kick_drift), instead of two streams through the grains.
-  // The walls' motion may change between calls (a new stage), not within one.
-  const bool defer_walls = DeferredWallSum::allowed(sys_);
-  double pending = 0.0;
-  std::int64_t done = 0;
-  PhaseTimer before;
-  // A step's end, once its forces are in; true if it is the last of this call.
-  auto close_step = [&] {
-    ++done;
-    const double h = 0.5 * sys_.dt;
-    const bool end = done == count || stop_requested_;
-    if (end) {
-      // Whoever looks next sees the walls as a step without deferral leaves them.
-      auto t = timer_.time(Phase::exchange);
-      wall_sum_.settle(sys_, sys_.dt);
-    }
-    {
-      auto t = timer_.time(Phase::integrate);
-      if (end) {
-        kick(sys_, h, team_.get());
-      } else {
-        kick_walls(sys_, h);
-      }
-    }
-    pending = end ? 0.0 : h;
-    const PhaseTimer spent = timer_.since(before);
-    if (keep_step_times_) step_times_.push_back(spent);
-    if (speed_balance_.every > 0 && halo_.active())
-      busy_steps_.push_back(spent.seconds(Phase::contact_forces) + spent.seconds(Phase::integrate));
-    return end;
-  };
-  // Plain steps run on the team, whose threads stay in one parallel region between them
-  // (core/thread_team.hpp). A step that rebuilds leaves it before its rebuild, and one that
-  // repartitions the ranks by speed before it starts: their many threaded loops run as always.
-  bool ended = count <= 0;
-  while (!ended) {
-    bool left_to_rebuild = false;
+  StepLoop loop;
+  loop.count = count;
+  loop.defer_walls = DeferredWallSum::allowed(sys_);
+  loop.ended = count <= 0;
+  while (!loop.ended) {
     team_->run(team_threads_, [&] {
-      while (!ended && !speed_balance_due()) {
-        before = timer_;
-        if (begin_step(pending)) {
-          left_to_rebuild = true;
-          return;
-        }
-        end_step(false, defer_walls, done + 1 < count && !stop_requested_);
-        ended = close_step();
+      while (!loop.ended && !speed_balance_due() && !run_step(loop, true)) {
       }
     });
-    if (ended) break;
-    if (!left_to_rebuild) {
-      before = timer_;
-      left_to_rebuild = begin_step(pending);
-    }
-    end_step(left_to_rebuild, defer_walls);
-    ended = close_step();
+    if (!loop.ended) run_step(loop, false);
   }
-  return done;
+  return loop.done;
+}
+
+bool Simulation::run_step(StepLoop& loop, bool on_team) {
+  if (!loop.rebuild_pending) {
+    loop.before = timer_;
+    if (speed_balance_due()) balance_by_speed();
+    const DriftPass drift = kick_drift_phase(loop.pending);
+    loop.rebuild_pending = verdict_phase(drift);
+    if (loop.rebuild_pending && on_team) return true;  // rebuilt off the team (advance)
+  }
+  const bool rebuild_now = std::exchange(loop.rebuild_pending, false);
+  const bool in_flight = !rebuild_now && halo_.active();
+  if (rebuild_now) {
+    HistoryArchives history;
+    {
+      auto t = timer_.time(Phase::neighbor);
+      history = nb_.archive(sys_);
+    }
+    rebuild(std::move(history));
+  } else if (in_flight) {
+    // The ghosts' update travels while the forces of the blocks that need no ghost are computed.
+    auto t = timer_.time(Phase::exchange);
+    halo_.start_ghost_update(sys_.particles, Carry::ghost_update(ghost_fields(sys_)));
+  }
+  nb_.near().moved(step_travel_);
+  const bool next_follows = loop.done + 1 < loop.count && !stop_requested_;
+  contact_phase(in_flight, loop.defer_walls, on_team && next_follows);
+  finish_step(loop);
+  return false;
 }
 
 bool Simulation::speed_balance_due() const {
@@ -271,37 +265,39 @@ bool Simulation::speed_balance_due() const {
   return halo_.active() && every > 0 && sys_.step > 0 && sys_.step % every == 0;
 }
 
-bool Simulation::begin_step(double pending) {
+DriftPass Simulation::kick_drift_phase(double pending) {
   const double dt = sys_.dt;
-  if (speed_balance_due()) balance_by_speed();
+  auto t = timer_.time(Phase::integrate);
   DriftPass drift;
-  {
-    auto t = timer_.time(Phase::integrate);
+  if (drift_ready_) {
+    // The grains' part ran in the last step's traversal, each thread on its share once its forces
+    // were final (contact_phase): the walls' part is left.
+    drift = ready_drift_;
+    drift_ready_ = false;
+    kick_drift_walls(sys_, 0.5 * dt, dt, stage_time());
+  } else {
     const TraversalPlan& plan = nb_.plan();
     const std::span<const std::uint32_t> shares = plan.split ? std::span<const std::uint32_t>(plan.share_edge)
                                                              : std::span<const std::uint32_t>{};
-    if (drift_ready_) {
-      // The grains' part ran in the last step's traversal, each thread on its share once its
-      // forces were final (end_step): the walls' part is left.
-      drift = ready_drift_;
-      drift_ready_ = false;
-      kick_drift_walls(sys_, 0.5 * dt, dt, stage_time());
-    } else {
-      drift = kick_drift(sys_, pending, 0.5 * dt, dt, stage_time(), GrainScan::travel2(sys_.guard, dt), shares,
-                         team_.get());
-    }
-    // The first half of the walls' work, with the last step's resultants: now if they are known,
-    // after the verdict that sums them if they are held.
-    if (!wall_sum_.pending()) add_wall_half_step_work(sys_, dt);
+    drift = kick_drift(sys_, pending, 0.5 * dt, dt, stage_time(), GrainScan::travel2(sys_.guard, dt), shares,
+                       team_.get());
   }
+  // The first half of the walls' work, with the last step's resultants: now if they are known,
+  // after the verdict that sums them if they are held.
+  if (!wall_sum_.pending()) add_wall_half_step_work(sys_, dt);
+  return drift;
+}
+
+bool Simulation::verdict_phase(const DriftPass& drift) {
+  const double dt = sys_.dt;
   enum : unsigned { kRebuildDue = 1, kFault = 2, kStop = 4, kDeepOverlap = 8 };
   unsigned flags = 0;
-  double speed2 = 0.0;  // over all ranks
-  double verdict_seconds = 0.0;  // the reduction: the step's meeting of the ranks, timed as exchange
   {
     auto t = timer_.time(Phase::neighbor);
     if (nb_.rebuild_due(sys_, drift.drift2)) flags |= kRebuildDue;
   }
+  double speed2 = 0.0;           // over all ranks
+  double verdict_seconds = 0.0;  // the reduction: the step's meeting of the ranks, timed as exchange
   {
     // The deepest overlap is that of the last force evaluation.
     auto t = timer_.time(Phase::guard);
@@ -333,51 +329,59 @@ bool Simulation::begin_step(double pending) {
   return (flags & kRebuildDue) != 0;
 }
 
-void Simulation::end_step(bool due, bool defer_walls, bool next_follows) {
-  const double dt = sys_.dt;
-  HistoryArchives history;
-  if (due) {
-    auto t = timer_.time(Phase::neighbor);
-    history = nb_.archive(sys_);
-  }
-  // The ghosts' update travels while the forces of the blocks that need no ghost are computed.
-  const bool in_flight = !due && halo_.active();
-  if (due) {
-    rebuild(std::move(history));
-  } else if (in_flight) {
-    auto t = timer_.time(Phase::exchange);
-    halo_.start_ghost_update(sys_.particles, Carry::ghost_update(ghost_fields(sys_)));
-  }
-  nb_.near().moved(step_travel_);
-  if (next_follows && team_->running() && !halo_.active()) {
-    // The next step's kick and drift (with the half kick this step leaves to it) inside this
-    // step's traversal: each thread moves the grains only its blocks write as soon as it has
-    // finished its colors, while the others finish theirs, then the rest once all have
-    // (ThreadTail). One meeting a step fewer, and the idle end of the traversal put to use:
-    // 0.94–0.98 of the step's time on the weak 2-thread case (docs/performance.md, session 28).
-    const double h = 0.5 * dt, travel2 = GrainScan::travel2(sys_.guard, dt);
-    std::vector<DriftSlot> slots(static_cast<std::size_t>(omp_get_max_threads()));
-    ParticleStore& p = sys_.particles;
-    const ThreadTail tail = [&](std::uint32_t first, std::uint32_t last, std::span<const std::uint8_t> flags, bool shared) {
-      slots[static_cast<std::size_t>(omp_get_thread_num())].seen.merge(
-          kick_drift_share(p, h, h, dt, travel2, first, last, flags, shared));
-    };
-    bool ran = false;
-    forces(in_flight, defer_walls, &tail, &ran);
-    if (ran) {
-      ready_drift_ = merged(slots);
-      drift_ready_ = true;
-    }
-  } else {
+void Simulation::contact_phase(bool in_flight, bool defer_walls, bool fuse_next_drift) {
+  if (!fuse_next_drift || !team_->running() || halo_.active()) {
     forces(in_flight, defer_walls);
+    return;
   }
-  if (!defer_walls) {
+  // The next step's kick and drift (with the half kick this step leaves to it) inside this
+  // step's traversal: each thread moves the grains only its blocks write as soon as it has
+  // finished its colors, then the rest once all have (ThreadTail). One meeting a step fewer.
+  const double dt = sys_.dt, h = 0.5 * dt, travel2 = GrainScan::travel2(sys_.guard, dt);
+  std::vector<DriftSlot> slots(static_cast<std::size_t>(omp_get_max_threads()));
+  ParticleStore& p = sys_.particles;
+  const ThreadTail tail = [&](std::uint32_t first, std::uint32_t last, std::span<const std::uint8_t> flags, bool shared) {
+    slots[static_cast<std::size_t>(omp_get_thread_num())].seen.merge(
+        kick_drift_share(p, h, h, dt, travel2, first, last, flags, shared));
+  };
+  bool ran = false;
+  forces(in_flight, defer_walls, &tail, &ran);
+  if (ran) {
+    ready_drift_ = merged(slots);
+    drift_ready_ = true;
+  }
+}
+
+void Simulation::finish_step(StepLoop& loop) {
+  const double h = 0.5 * sys_.dt;
+  if (!loop.defer_walls) {
     auto t = timer_.time(Phase::integrate);
-    add_wall_half_step_work(sys_, dt);
+    add_wall_half_step_work(sys_, sys_.dt);
   }
-  sys_.time += dt;
+  sys_.time += sys_.dt;
   ++sys_.step;
   ghosts_synced_ = false;
+  ++loop.done;
+  loop.ended = loop.done == loop.count || stop_requested_;
+  if (loop.ended) {
+    // Whoever looks next sees the walls as a step without deferral leaves them.
+    auto t = timer_.time(Phase::exchange);
+    wall_sum_.settle(sys_, sys_.dt);
+  }
+  {
+    // No half-kicked state leaves advance: its last step ends with its own kick.
+    auto t = timer_.time(Phase::integrate);
+    if (loop.ended) {
+      kick(sys_, h, team_.get());
+    } else {
+      kick_walls(sys_, h);
+    }
+  }
+  loop.pending = loop.ended ? 0.0 : h;
+  const PhaseTimer spent = timer_.since(loop.before);
+  if (keep_step_times_) step_times_.push_back(spent);
+  if (speed_balance_.every > 0 && halo_.active())
+    busy_steps_.push_back(spent.seconds(Phase::contact_forces) + spent.seconds(Phase::integrate));
 }
 
 }  // namespace sable

@@ -88,15 +88,30 @@ class Simulation {
   void resume(HistoryArchives history);
 
  private:
-  // A step in two halves; it ends after the forces, before its own last half kick. begin_step:
-  // the drift, whose first pass also gives the grains the half kick `pending` (0: none) that the
-  // previous step left, and the verdict, which says whether the lists are rebuilt (true).
-  // end_step: the rebuild or the ghosts' update, the forces and the walls' work; defer_walls: the
-  // walls' resultants are summed over the ranks in the next step's verdict (DeferredWallSum);
-  // next_follows: another step of the same advance() call follows this one. The stepping loop
-  // runs the halves of a rebuilding step on either side of leaving the team (advance).
-  bool begin_step(double pending);
-  void end_step(bool due, bool defer_walls, bool next_follows = false);
+  // What advance() carries from step to step.
+  struct StepLoop {
+    std::int64_t count = 0;     // steps asked for
+    bool defer_walls = false;   // the walls' resultants are summed in the next step's verdict (DeferredWallSum)
+    std::int64_t done = 0;
+    bool ended = false;
+    double pending = 0.0;       // the grains' half kick the last step left to the next one's first pass
+    bool rebuild_pending = false;  // the step drifted and was judged on the team; its rebuild is next
+    PhaseTimer before;          // the timer at the step's start
+  };
+  // One step's phases (advance's comment lists them); on the team, a step whose verdict asks for
+  // a rebuild returns true there and is finished by the next call, off the team.
+  bool run_step(StepLoop& loop, bool on_team);
+  // integrate: the kick–drift pass (with the half kick `pending` the last step left), the walls.
+  DriftPass kick_drift_phase(double pending);
+  // neighbor and guard: the rebuild check, the per-grain checks and the verdict over the ranks;
+  // true if the lists are rebuilt. Throws StepFailure on every rank for a fault.
+  bool verdict_phase(const DriftPass& drift);
+  // contact_forces; fuse_next_drift: the next step's kick–drift runs inside the traversal
+  // (ThreadTail), where one rank's threads are on the team.
+  void contact_phase(bool in_flight, bool defer_walls, bool fuse_next_drift);
+  // The walls' work, the clock, the last half kick (or the walls' only, the grains' left to the
+  // next pass), the step's times.
+  void finish_step(StepLoop& loop);
   // Whether this step starts with a repartition of the ranks by speed (balance_by_speed).
   bool speed_balance_due() const;
   // ghosts_in_flight: the ghosts' update was started (Halo::start_ghost_update) and the forces
@@ -130,9 +145,9 @@ class Simulation {
   // The threads of the plain steps (core/thread_team.hpp); held by pointer: a team does not move.
   std::unique_ptr<ThreadTeam> team_;
   int team_threads_ = 1;      // 1: no team (team_threads in simulation.cpp)
-  double step_travel_ = 0.0;  // the step's travel bound for the near list (begin_step to end_step)
+  double step_travel_ = 0.0;  // the step's travel bound for the near list (verdict to contacts)
   bool drift_ready_ = false;  // the next step's grains' kick and drift ran in this step's traversal
-  DriftPass ready_drift_;     // what that pass saw, for the next begin_step
+  DriftPass ready_drift_;     // what that pass saw, for the next kick_drift_phase
 };
 
 // Keeps this rank's share of a replicated particle set (every size()-th particle from rank()).
