@@ -246,7 +246,8 @@ std::vector<Column> shear_columns() {
           {"shear_force_lower", "N"}, {"shear_stress", "Pa"}, {"normal_stress", "Pa"}, {"lid_stress", "Pa"},
           {"height_change", "m"}, {"height", "m"}, {"solid_fraction", "-"}, {"coordination", "-"},
           {"contacts", "-"}, {"wall_contacts", "-"}, {"bridges", "-"}, {"fabric_xx", "-"}, {"fabric_yy", "-"},
-          {"fabric_zz", "-"}, {"fabric_xz", "-"}, {"fabric_alpha", "deg"}, {"fabric_anisotropy", "-"}, {"mean_normal_force", "N"},
+          {"fabric_zz", "-"}, {"fabric_xz", "-"}, {"fabric_alpha", "deg"}, {"fabric_anisotropy", "-"}, {"fabric_f1", "-"}, {"fabric_f2", "-"},
+          {"fabric_f3", "-"}, {"mean_normal_force", "N"},
           {"strong_mean_normal_force", "N"}, {"strong_fraction", "-"}, {"max_normal_force", "N"},
           {"max_cohesion_force", "N"}, {"water_in_bridges", "m3"}, {"water_on_grains", "m3"},
           {"water_total", "m3"}, {"inertial_number", "-"}, {"kinetic_energy", "J"}, {"elastic_energy", "J"},
@@ -272,6 +273,7 @@ ShearRow shear_row(const DirectShearScene& ds, Simulation& sim, double h0, doubl
   const double tau = b.shear_force_upper / area;
   const double alpha = major_direction_inclination(net.fabric, {1, 0, 0}, {0, 0, 1});
   const double anisotropy = in_plane_anisotropy(net.fabric, {1, 0, 0}, {0, 0, 1});
+  const PrincipalAxes principal = principal_axes(net.fabric);
   const double grains = static_cast<double>(sys.comm.sum(static_cast<std::int64_t>(sys.particles.owned())));
   ShearRow r;
   r.displacement = b.shear_displacement;
@@ -282,7 +284,8 @@ ShearRow shear_row(const DirectShearScene& ds, Simulation& sim, double h0, doubl
               normal_load(ds) / area, b.lid_force / area, b.height - h0, b.height, solid_fraction(sys, ds.box),
               2.0 * static_cast<double>(net.contacts) / grains, static_cast<double>(net.contacts),
               static_cast<double>(m.contacts.wall_contacts), static_cast<double>(net.bridges), net.fabric[0][0],
-              net.fabric[1][1], net.fabric[2][2], net.fabric[0][2], alpha, anisotropy, net.mean_normal_force,
+              net.fabric[1][1], net.fabric[2][2], net.fabric[0][2], alpha, anisotropy, principal.values[0],
+              principal.values[1], principal.values[2], net.mean_normal_force,
               net.strong_mean_normal_force,
               net.contacts > 0 ? static_cast<double>(net.strong_contacts) / static_cast<double>(net.contacts) : 0.0,
               net.max_normal_force, net.max_cohesion_force, water.in_bridges, water.on_grains, water.total(), inertial, e.kinetic(), e.elastic, e.dissipated_damping,

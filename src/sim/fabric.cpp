@@ -5,6 +5,8 @@
 #include <numbers>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+
 #include "sable/core/exact_sum.hpp"
 #include "sable/sim/contact_probe.hpp"
 
@@ -47,6 +49,24 @@ double major_direction_inclination(const Tensor3& F, const Vec3& e1, const Vec3&
   double deg = 0.5 * std::atan2(2.0 * f12, f11 - f22) * 180.0 / std::numbers::pi;
   if (deg < 0.0) deg += 180.0;
   return deg >= 180.0 ? deg - 180.0 : deg;
+}
+
+PrincipalAxes principal_axes(const Tensor3& t) {
+  Eigen::Matrix3d m;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) m(a, b) = t[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)];
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(m);  // ascending values
+  PrincipalAxes out;
+  for (int k = 0; k < 3; ++k) {
+    const int from = 2 - k;
+    Eigen::Vector3d v = solver.eigenvectors().col(from);
+    Eigen::Index largest = 0;
+    v.cwiseAbs().maxCoeff(&largest);
+    if (v(largest) < 0.0) v = -v;
+    out.values[static_cast<std::size_t>(k)] = solver.eigenvalues()(from);
+    out.directions[static_cast<std::size_t>(k)] = {v(0), v(1), v(2)};
+  }
+  return out;
 }
 
 double in_plane_anisotropy(const Tensor3& F, const Vec3& e1, const Vec3& e2) {

@@ -45,6 +45,24 @@ TEST(Fabric, MajorDirectionOfAnInclinedSetMatchesTheClosedForm) {
               140.0, 1e-9);
 }
 
+// A fabric of contacts along three orthogonal directions turned about y by 30°, weighted 3 : 2 : 1:
+// its principal values are the weights' shares (1/2, 1/3, 1/6) and its principal directions those
+// three axes, whatever the turn.
+TEST(Fabric, PrincipalAxesOfATurnedFabricAreItsWeightsAndItsAxes) {
+  const double a = 30.0 * std::numbers::pi / 180.0;
+  const Vec3 u{std::cos(a), 0.0, std::sin(a)}, v{0.0, 1.0, 0.0}, w{-std::sin(a), 0.0, std::cos(a)};
+  const PrincipalAxes p = principal_axes(fabric_of({u, -1.0 * u, u, v, -1.0 * v, w}));
+  EXPECT_NEAR(p.values[0], 0.5, 1e-14);
+  EXPECT_NEAR(p.values[1], 1.0 / 3.0, 1e-14);
+  EXPECT_NEAR(p.values[2], 1.0 / 6.0, 1e-14);
+  EXPECT_NEAR(p.values[0] + p.values[1] + p.values[2], 1.0, 1e-14) << "the trace of a fabric";
+  const Vec3 expected[3] = {u, v, w};  // each with its largest component positive
+  for (int k = 0; k < 3; ++k)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(p.directions[k][c], expected[k][c], 1e-12) << "axis " << k;
+  // In the x–z plane the major direction is u's, 30°, as the in-plane closed form says.
+  EXPECT_NEAR(major_direction_inclination(fabric_of({u, -1.0 * u, u, v, -1.0 * v, w}), {1, 0, 0}, {0, 0, 1}), 30.0, 1e-9);
+}
+
 // Three grains in a row along x, the middle one overlapping its neighbours by 1 µm and 3 µm:
 // contact forces Kn δ = 1 N and 3 N; mean 2 N; strong network: the 3 N contact alone.
 TEST(NetworkStats, MeanAndStrongNormalForceOfAHandBuiltChain) {

@@ -39,4 +39,14 @@ double major_direction_inclination(const Tensor3& F, const Vec3& e1, const Vec3&
 // the major direction is not defined; the inclination means little when this is small.
 double in_plane_anisotropy(const Tensor3& F, const Vec3& e1, const Vec3& e2);
 
+// The principal values of a symmetric tensor, largest first, and their unit directions (each
+// with its largest component positive, so that a direction has one sign): the fabric's principal
+// values in 3D, where the in-plane figures above see only the shear plane. Eigen's self-adjoint
+// solver (Jacobi-free: tridiagonalisation and QR); a non-symmetric input is read by its lower half.
+struct PrincipalAxes {
+  std::array<double, 3> values{};
+  std::array<Vec3, 3> directions{};
+};
+PrincipalAxes principal_axes(const Tensor3& t);
+
 }  // namespace sable
