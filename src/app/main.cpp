@@ -35,7 +35,7 @@ int check_command(const sable::Scene& scene) {
   std::printf("laws             normal=%s tangential=%s cohesion=%s\n", sys.law_names.normal.c_str(),
               sys.law_names.tangential.c_str(), sys.law_names.cohesion.c_str());
   std::printf("time step        %.4g s\n", sys.dt);
-  std::printf("Rayleigh step    %.4g s  (dt = %.3f of it)\n", r.rayleigh, sys.dt / r.rayleigh);
+  std::printf("Rayleigh step    %.4g s  (dt = %.3g of it)\n", r.rayleigh, sys.dt / r.rayleigh);
   std::printf("2 sqrt(m*/k)     %.4g s  (oscillation limit of the stiffest contact, damped)\n", r.oscillation);
   std::printf("stable limit     %.4g s  -> %s\n", r.stable_limit, sys.dt <= r.stable_limit ? "ok" : "TOO LARGE");
   std::printf("contact duration %.4g s  (impact speed %.3g m/s), %.1f steps per contact\n", r.contact_duration,
@@ -165,6 +165,7 @@ int main(int argc, char** argv) {
       opt.progress_bar = !no_progress && isatty(STDERR_FILENO);
       opt.stop = signals.flag();
       opt.step_times = step_times;
+      signals.arm();
       const auto s = sable::resume_run(restart, scene_file, opt);
       print_warnings(s.warnings);
       if (s.stopped) return stopped(signals, s.checkpoint, s.final_step);
@@ -184,6 +185,7 @@ int main(int argc, char** argv) {
       if (allow_unstable) throw sable::InputError("--allow-unstable-dt is not available for direct_shear scenes");
       if (step_times) throw sable::InputError("--step-times is not available for direct_shear scenes");
       opt.stop = signals.flag();
+      signals.arm();
       const auto s = sable::run_direct_shear(ds, opt);
       if (s.stopped) {
         if (sable::Comm::world().root())
@@ -210,6 +212,7 @@ int main(int argc, char** argv) {
     opt.progress_bar = !no_progress && isatty(STDERR_FILENO);
     opt.stop = signals.flag();
     opt.step_times = step_times;
+    signals.arm();
     const auto s = sable::run_scene(std::move(scene), opt);
     print_warnings(s.warnings);
     if (s.stopped) return stopped(signals, s.checkpoint, s.final_step);

@@ -6,8 +6,16 @@ namespace sable {
 namespace {
 
 volatile std::sig_atomic_t g_stop_signal = 0;
+volatile std::sig_atomic_t g_armed = 0;  // a run is stepping: a signal asks it to stop with a checkpoint
 
 extern "C" void on_stop_signal(int sig) {
+  if (g_armed == 0) {
+    // Reading, placing grains, checking: nothing worth a checkpoint yet, and no loop that looks
+    // at the flag. End now, as the shell reports a process a signal ended.
+    static const char early[] = "\nsable: stopped by a signal before the run began; nothing was written\n";
+    [[maybe_unused]] const ssize_t e = write(STDERR_FILENO, early, sizeof early - 1);
+    _exit(128 + sig);
+  }
   g_stop_signal = sig;
   // Only async-signal-safe calls here: write(2) and resetting the action.
   static const char msg[] = "\nsable: stopping after this step and writing a checkpoint (signal again to end at once)\n";
@@ -23,6 +31,7 @@ extern "C" void on_stop_signal(int sig) {
 
 StopSignals::StopSignals() {
   g_stop_signal = 0;
+  g_armed = 0;
   struct sigaction sa {};
   sa.sa_handler = on_stop_signal;
   sigemptyset(&sa.sa_mask);
@@ -37,5 +46,7 @@ StopSignals::~StopSignals() {
 }
 
 const volatile std::sig_atomic_t* StopSignals::flag() const { return &g_stop_signal; }
+
+void StopSignals::arm() const { g_armed = 1; }
 
 }  // namespace sable

@@ -1,5 +1,8 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <optional>
@@ -10,6 +13,18 @@
 #include "sable/scene/yaml_reader.hpp"
 
 namespace sable {
+
+namespace {
+// A stage longer than this many steps is refused (its count would not fit the clock's budget
+// anyway: 1e12 steps are weeks at 1e6 steps a second).
+constexpr double kMostSteps = 1e12;
+
+std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+}  // namespace
 
 namespace {
 
@@ -199,6 +214,11 @@ void read_particles(const YamlNode& list, System& sys, const std::string& scene_
       const int mat = read_material_key(f, sys, "material");
       std::string path = f.string("path");
       if (!path.empty() && path[0] != '/') path = scene_dir + "/" + path;
+      try {
+        check_regular_file(path, "the particle file");
+      } catch (const InputError& e) {
+        f.child("path").fail(e.what());
+      }
       std::ifstream in(path);
       if (!in) f.child("path").fail("cannot open '" + path + "'");
       std::string line;
@@ -298,12 +318,50 @@ std::string directory_of(const std::string& path) {
 
 }  // namespace
 
+void check_run_name(const YamlNode& n, const std::string& name) {
+  // The name becomes a folder under results/: a separator or '..' would write elsewhere.
+  if (name.empty() || name.size() > 100) n.fail("a run name has 1 to 100 characters");
+  if (name == "." || name == ".." || name.find("..") != std::string::npos)
+    n.fail("a run name may not contain '..' (it names a folder under results/)");
+  for (const char c : name)
+    if (c == '/' || c == '\\' || static_cast<unsigned char>(c) < 0x20)
+      n.fail("a run name may not contain '/', '\\' or control characters (it names a folder under results/)");
+}
+
 std::string read_scene_file(const std::string& path) {
-  std::ifstream in(path);
+  check_regular_file(path, "the scene file");
+  const std::uint64_t limit = scene_size_limit();
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > limit)
+    throw InputError(path + ": the scene file has " + std::to_string(bytes) + " bytes, more than the limit of " +
+                     std::to_string(limit) + " (SABLE_SCENE_MAX_MIB raises it)");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the scene file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::string text(static_cast<std::size_t>(ec ? 0 : bytes), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  return text;
+}
+
+void check_regular_file(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || st.type() == std::filesystem::file_type::not_found) throw InputError(path + ": cannot open " + what + " (no such file)");
+  if (st.type() == std::filesystem::file_type::directory) throw InputError(path + ": " + what + " is a folder, not a file");
+  if (st.type() != std::filesystem::file_type::regular)
+    throw InputError(path + ": " + what + " is not a regular file (a pipe, device or socket is not read)");
+}
+
+std::uint64_t scene_size_limit() {
+  constexpr std::uint64_t kDefaultMiB = 64;
+  const char* v = std::getenv("SABLE_SCENE_MAX_MIB");
+  if (v == nullptr || *v == '\0') return kDefaultMiB << 20;
+  char* end = nullptr;
+  const unsigned long long mib = std::strtoull(v, &end, 10);
+  if (*end != '\0' || mib == 0 || mib > (1ull << 20))
+    throw InputError(std::string("SABLE_SCENE_MAX_MIB=") + v + ": expected a whole number of MiB in [1, 1048576]");
+  return static_cast<std::uint64_t>(mib) << 20;
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
@@ -341,12 +399,14 @@ SizeDistribution read_diameters(const YamlNode& d) {
 }
 
 bool scene_has_key(const std::string& path, const std::string& key) {
-  std::ifstream in(path);
-  if (!in) return false;
-  std::stringstream ss;
-  ss << in.rdbuf();
+  std::string text;
   try {
-    const YAML::Node tree = YAML::Load(ss.str());
+    text = read_scene_file(path);
+  } catch (const InputError&) {
+    return false;  // the reader that follows says why
+  }
+  try {
+    const YAML::Node tree = YAML::Load(text);
     return tree.IsMap() && tree[key].IsDefined();
   } catch (const YAML::Exception&) {
     return false;  // the loader reports the syntax error with its line
@@ -374,6 +434,7 @@ Scene read_tree(YAML::Node tree, const std::string& file, const SceneSection* se
                      "particles", "walls", "stages", "output", "parallel", "guard"});
   System& sys = scene.system;
   scene.name = root.string("name", "scene");
+  if (root.has("name")) check_run_name(root.child("name"), scene.name);
 
   if (!section || root.has("domain")) {  // an apparatus section sets the domain of its box
     const YamlNode dom = root.child("domain");
@@ -450,6 +511,9 @@ Scene read_tree(YAML::Node tree, const std::string& file, const SceneSection* se
     Stage st;
     st.name = s.string("name", "stage" + std::to_string(k));
     st.stop.duration = s.number("duration", Range::positive());
+    if (st.stop.duration / sys.dt > kMostSteps)
+      s.child("duration").fail("needs " + short_number(st.stop.duration / sys.dt) + " steps of " +
+                               short_number(sys.dt) + " s; at most 1e12 steps a stage");
     if (auto sw = s.find("stop_when")) {
       sw->allow_keys({"kinetic_energy_below", "max_speed_below", "check_every"});
       if (sw->has("kinetic_energy_below")) st.stop.kinetic_energy_below = sw->number("kinetic_energy_below", Range::positive());

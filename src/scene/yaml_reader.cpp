@@ -7,7 +7,7 @@
 namespace sable {
 
 bool Range::contains(double v) const {
-  if (std::isnan(v)) return false;
+  if (!std::isfinite(v)) return false;  // a scene's numbers are finite, whatever the range's ends
   const bool lo_ok = lo_open ? v > lo : v >= lo;
   const bool hi_ok = hi_open ? v < hi : v <= hi;
   return lo_ok && hi_ok;
@@ -16,13 +16,28 @@ bool Range::contains(double v) const {
 std::string Range::describe() const {
   std::ostringstream s;
   s.precision(6);
-  s << (lo_open ? "(" : "[");
-  if (std::isinf(lo)) s << "-inf"; else s << lo;
-  s << ", ";
-  if (std::isinf(hi)) s << "inf"; else s << hi;
-  s << (hi_open ? ")" : "]");
+  const bool lo_end = std::isfinite(lo), hi_end = std::isfinite(hi);
+  if (!lo_end && !hi_end) {
+    s << "finite";
+  } else if (!hi_end) {
+    s << "finite " << (lo_open ? "> " : ">= ") << lo;
+  } else if (!lo_end) {
+    s << "finite " << (hi_open ? "< " : "<= ") << hi;
+  } else {
+    s << (lo_open ? "(" : "[") << lo << ", " << hi << (hi_open ? ")" : "]");
+  }
   return s.str();
 }
+
+namespace {
+
+// A value as a message quotes it: at most 80 characters.
+std::string quoted(const std::string& text) {
+  constexpr std::size_t kMost = 80;
+  return text.size() <= kMost ? text : text.substr(0, kMost) + "... (" + std::to_string(text.size()) + " characters)";
+}
+
+}  // namespace
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
@@ -116,18 +131,21 @@ double YamlNode::as_number(const Range& range) const {
     std::size_t used = 0;
     v = std::stod(text, &used);
     if (used != text.size()) throw std::invalid_argument(text);
+  } catch (const std::out_of_range&) {
+    fail("value " + quoted(text) + " is beyond a double's range; allowed " + range.describe());
   } catch (const std::exception&) {
-    fail("expected a number, got '" + text + "'");
+    fail("expected a number, got '" + quoted(text) + "'");
   }
-  if (!range.contains(v)) fail("value " + text + " is out of range; allowed " + range.describe());
+  if (!std::isfinite(v)) fail("value " + quoted(text) + " is not finite; allowed " + range.describe());
+  if (!range.contains(v)) fail("value " + quoted(text) + " is out of range; allowed " + range.describe());
   return v;
 }
 
 std::int64_t YamlNode::as_integer(std::int64_t lo, std::int64_t hi) const {
   const double v = as_number();
-  if (v != std::floor(v)) fail("expected a whole number, got " + node_.Scalar());
+  if (v != std::floor(v)) fail("expected a whole number, got " + quoted(node_.Scalar()));
   if (v < static_cast<double>(lo) || v > static_cast<double>(hi))
-    fail("value " + node_.Scalar() + " is out of range; allowed [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    fail("value " + quoted(node_.Scalar()) + " is out of range; allowed [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return static_cast<std::int64_t>(v);
 }
 
@@ -140,7 +158,7 @@ bool YamlNode::as_bool() const {
   const auto s = as_string();
   if (s == "true" || s == "yes" || s == "on") return true;
   if (s == "false" || s == "no" || s == "off") return false;
-  fail("expected true or false, got '" + s + "'");
+  fail("expected true or false, got '" + quoted(s) + "'");
 }
 
 Vec3 YamlNode::as_vec3() const {
@@ -168,10 +186,37 @@ Vec3 YamlNode::vec3(const std::string& key, const Vec3& fallback) const {
   return has(key) ? child(key).as_vec3() : fallback;
 }
 
+namespace {
+
+// YAML forbids a key twice in one mapping, but yaml-cpp keeps both and reads the first: refused,
+// naming both lines, so that a second value is never silently ignored.
+void refuse_duplicate_keys(const YAML::Node& n, const std::string& file, const std::string& path) {
+  if (n.IsSequence()) {
+    for (std::size_t k = 0; k < n.size(); ++k) refuse_duplicate_keys(n[k], file, path + "." + std::to_string(k));
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::vector<std::pair<std::string, int>> seen;
+  for (const auto& kv : n) {
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
+    const int line = kv.first.Mark().line + 1;
+    const std::string at = path.empty() ? key : path + "." + key;
+    for (const auto& [other, first_line] : seen)
+      if (other == key && kv.first.IsScalar())
+        throw InputError(file + ":" + std::to_string(line) + ": " + quoted(at) + ": key given twice (lines " +
+                         std::to_string(first_line) + " and " + std::to_string(line) + ")");
+    seen.emplace_back(key, line);
+    refuse_duplicate_keys(kv.second, file, at);
+  }
+}
+
+}  // namespace
+
 YAML::Node parse_yaml(const std::string& text, const std::string& file) {
   try {
     YAML::Node n = YAML::Load(text);
     if (!n.IsMap()) throw InputError(file + ": a scene file must be a mapping of keys (name, domain, materials, ...)");
+    refuse_duplicate_keys(n, file, "");
     return n;
   } catch (const YAML::Exception& e) {
     throw InputError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +

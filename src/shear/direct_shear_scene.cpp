@@ -102,6 +102,25 @@ void read_spec(const YamlNode& n, const System& sys, DirectShearSpec& spec) {
                                                 " m): grains would slip past the rings");
 }
 
+// The shear's and each equilibrium's step counts, from the durations and speeds: refused past
+// 1e12 steps (weeks at 1e6 steps a second), before anything runs, so that `sable check` says so.
+void refuse_endless_phases(const YamlNode& n, const DirectShearSpec& spec, double scene_dt) {
+  constexpr double kMostSteps = 1e12;
+  const double dt = spec.shear.time_step ? *spec.shear.time_step : scene_dt;
+  auto say = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+    return std::string(buf);
+  };
+  const double shear_steps = spec.shear.displacement / (spec.shear.velocity * dt);
+  if (!(shear_steps <= kMostSteps))
+    n.child("shear").fail("displacement / (velocity x time step) = " + say(shear_steps) +
+                          " steps; at most 1e12 (raise the velocity or the time step)");
+  const double settle_steps = spec.equilibrium.max_duration / scene_dt;
+  if (!(settle_steps <= kMostSteps))
+    n.child("equilibrium").child("max_duration").fail("needs " + say(settle_steps) + " steps; at most 1e12");
+}
+
 // The loose sample: grains placed at random, without overlap, in the box below the lid, at about
 // a third of the final solid fraction so that the search for them is quick.
 SplitBox build_box_and_gas(const YamlNode& n, const DirectShearSpec& spec, System& sys) {
@@ -137,6 +156,7 @@ DirectShearScene load_direct_shear_text(const std::string& text, const std::stri
   DirectShearScene ds;
   SceneSection section{"direct_shear", [&](const YamlNode& n, Scene& scene) {
                          read_spec(n, scene.system, ds.spec);
+                         refuse_endless_phases(n, ds.spec, scene.system.dt);
                          ds.box = build_box_and_gas(n, ds.spec, scene.system);
                          // The sample depends on everything but the cohesion, the wetting, the shear and
                          // the outputs: it is prepared dry, so dry and wet tests start from the same packing.

@@ -3,6 +3,9 @@
 // key or line and what is allowed, and no results folder left behind.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -83,8 +86,37 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"UnknownLaw", "normal: linear", "normal: lineal", "", {"bad.yaml:", "unknown law 'lineal'", "linear, hertz"}},
         BadInput{"GuardOutOfRange", "output:", "guard: {max_travel: 2}\noutput:", "", {"bad.yaml:", "max_travel", "allowed"}},
         BadInput{"SetOfAMisspeltKey", "", "", "--set time_stepp=1e-7", {"--set", "did you mean 'time_step'"}},
-        BadInput{"SetOutOfRange", "", "", "--set stages.0.duration=-1", {"duration", "allowed"}}),
+        BadInput{"SetOutOfRange", "", "", "--set stages.0.duration=-1", {"duration", "allowed"}},
+        BadInput{"DensityInfinite", "density: 2546", "density: inf", "", {"bad.yaml:", "density", "not finite", "allowed finite > 0"}},
+        BadInput{"DensityNaN", "density: 2546", "density: nan", "", {"bad.yaml:", "density", "not finite"}},
+        BadInput{"DensityBeyondADouble", "density: 2546", "density: 1e400", "", {"bad.yaml:", "density", "beyond a double"}},
+        BadInput{"DomainInfinite", "domain: {min: [-0.012,", "domain: {min: [-inf,", "", {"bad.yaml:", "domain.min.0", "not finite"}},
+        BadInput{"GravityNaN", "", "", "--set gravity=[0,0,nan]", {"gravity", "not finite"}},
+        BadInput{"DurationOverflowsTheStepCount", "", "", "--set stages.0.duration=1e300", {"duration", "at most 1e12 steps"}},
+        BadInput{"DuplicateKey", "time_step: 1.0e-6\n", "time_step: 1.0e-6\ntime_step: -1\n", "", {"bad.yaml:", "time_step", "key given twice"}},
+        BadInput{"RunNameLeavesResults", "", "", "--set name=../../escaped", {"name", "'..'"}},
+        BadInput{"RunNameWithASeparator", "", "", "--set name=a/b", {"name", "'/'"}},
+        BadInput{"LongValueIsQuotedShort", "", "", "--set stages.0.duration=x0123456789012345678901234567890123456789012345678901234567890123456789012345678901234567890123456789",
+                 {"duration", "characters)"}}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return std::string(info.param.label); });
+
+// What is not a regular file is refused before it is opened: a pipe would block, a device be read
+// without end, a folder read as nothing.
+TEST(BadInput, AScenePathThatIsAPipeADeviceOrAFolderIsRefusedAtOnce) {
+  const fs::path dir = fs::temp_directory_path() / ("sable_bad_files_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string fifo = (dir / "scene.yaml").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& path : {fifo, std::string("/dev/zero"), dir.string()}) {
+    const auto start = std::chrono::steady_clock::now();
+    const auto o = sable::test::run_sable("check " + path);
+    EXPECT_EQ(o.code, 2) << o.output;
+    EXPECT_NE(o.output.find(path + ": the scene file is"), std::string::npos) << o.output;
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10)) << path;
+  }
+  fs::remove_all(dir);
+}
 
 TEST(BadInput, DirectShearTargetSolidFractionAboveRandomClosePackingIsRefused) {
   const auto o = sable::test::run_sable("check " + kSource +

@@ -1,6 +1,8 @@
 // SIGINT and SIGTERM (Ctrl-C, scancel, a batch system's time limit) ask a run to stop after the
 // step it is in, write a checkpoint and exit; a second signal of either kind ends the process at
-// once (the default action). SIGKILL cannot be caught: snapshots are written under a temporary
+// once (the default action). Before the run is armed (reading the scene, placing its grains,
+// `sable check`) a signal ends the process at once with exit code 128 + its number: nothing has
+// been written, and those phases do not look at the flag. SIGKILL cannot be caught: snapshots are written under a temporary
 // name and renamed when complete, so the last one stays valid.
 #pragma once
 
@@ -19,6 +21,9 @@ class StopSignals {
 
   // 0 until a signal arrives, then its number.
   const volatile std::sig_atomic_t* flag() const;
+  // From now on a signal asks the run to stop after its step (call when it starts stepping or
+  // writing: its loops read flag()).
+  void arm() const;
   int received() const { return *flag(); }
 
  private:

@@ -69,8 +69,16 @@ SizeDistribution read_diameters(const YamlNode& d);
 // The keys of an interactions entry that parametrize cohesion laws (the rest are contact keys).
 const std::vector<std::string>& cohesion_interaction_keys();
 
+// Refuses (at n) a run name that could leave results/: empty, over 100 characters, with '..', a
+// separator or a control character.
+void check_run_name(const YamlNode& n, const std::string& name);
 // The text of a scene file; InputError if it cannot be read.
 std::string read_scene_file(const std::string& path);
+// Throws InputError naming the file unless it is a regular file (a folder, a pipe or a device is
+// refused before it is opened: a pipe would block, a device be read without end).
+void check_regular_file(const std::string& path, const std::string& what);
+// The largest scene file read, in bytes: 64 MiB, or SABLE_SCENE_MAX_MIB MiB.
+std::uint64_t scene_size_limit();
 // Whether a scene file has a given top-level key (to pick its driver); false if unreadable.
 bool scene_has_key(const std::string& path, const std::string& key);
 
