@@ -9,6 +9,7 @@
 #include <memory>
 #include <numbers>
 
+#include "sable/io/json_writer.hpp"
 #include "sable/io/output_dir.hpp"
 #include "sable/io/progress.hpp"
 #include "sable/io/series_writer.hpp"
@@ -549,24 +550,26 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   summary.steps = n_steps;
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (opt.write_outputs && root) {
-    // Written last: its presence marks a finished run (scripts/study.py resumes from it).
-    char packing_step[32] = "null";  // JSON has no infinity: a packing without contacts
-    if (std::isfinite(summary.packing_step)) std::snprintf(packing_step, sizeof packing_step, "%.17g", summary.packing_step);
-    char json[1024];
-    std::snprintf(json, sizeof json,
-                  "{\n  \"scene\": \"%s\",\n  \"laws\": \"%s/%s/%s\",\n  \"normal_stress\": %.17g,\n"
-                  "  \"solid_fraction\": %.17g,\n  \"preparation_friction\": %.17g,\n"
-                  "  \"peak_shear_stress\": %.17g,\n  \"residual_shear_stress\": %.17g,\n"
-                  "  \"final_height_change\": %.17g,\n  \"creep_height_change\": %.17g,\n  \"shear_velocity\": %.17g,\n  \"time_step\": %.17g,\n"
-                  "  \"packing_step\": %s,\n  \"skin\": %.17g,\n  \"seed\": %llu,\n  \"steps\": %lld,\n  \"wall_seconds\": %.6g\n}\n",
-                  ds.scene.name.c_str(), s.law_names.normal.c_str(), s.law_names.tangential.c_str(),
-                  s.law_names.cohesion.c_str(), ds.spec.normal_stress, summary.solid_fraction,
-                  summary.preparation_friction, summary.peak_shear_stress, summary.residual_shear_stress,
-                  summary.final_height_change, summary.creep_height_change, ds.spec.shear.velocity, s.dt,
-                  packing_step, shear_skin(ds),
-                  static_cast<unsigned long long>(ds.spec.sample.seed), static_cast<long long>(summary.steps),
-                  summary.wall_seconds);
-    write_file_atomically(summary.out_dir + "/summary.json", json);
+    // Written last: its presence marks a finished run (scripts/study.py resumes from it). A packing
+    // without contacts has an infinite packing step: null.
+    JsonObject json;
+    json.add("scene", ds.scene.name)
+        .add("laws", s.law_names.normal + "/" + s.law_names.tangential + "/" + s.law_names.cohesion)
+        .add("normal_stress", ds.spec.normal_stress)
+        .add("solid_fraction", summary.solid_fraction)
+        .add("preparation_friction", summary.preparation_friction)
+        .add("peak_shear_stress", summary.peak_shear_stress)
+        .add("residual_shear_stress", summary.residual_shear_stress)
+        .add("final_height_change", summary.final_height_change)
+        .add("creep_height_change", summary.creep_height_change)
+        .add("shear_velocity", ds.spec.shear.velocity)
+        .add("time_step", s.dt)
+        .add("packing_step", summary.packing_step)
+        .add("skin", shear_skin(ds))
+        .add("seed", static_cast<std::uint64_t>(ds.spec.sample.seed))
+        .add("steps", static_cast<std::int64_t>(summary.steps))
+        .add("wall_seconds", summary.wall_seconds);
+    write_file_atomically(summary.out_dir + "/summary.json", json.text());
   }
   return summary;
 }
