@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
 """Variants of one sable build on the peer cases, paired round by round: what a mechanism pays.
 
-A variant is a name, then what it changes, after a colon: scene keys (--set KEY=VALUE) and
-environment variables (NAME=VALUE with an upper-case NAME), separated by commas:
+A variant is a name, then what it changes, after a colon: scene keys (--set KEY=VALUE),
+environment variables (NAME=VALUE with an upper-case NAME) and another executable (binary=PATH),
+separated by commas:
   base:                                   the build as it is
   no-team:parallel.thread_team=false      a scene key
   passive:OMP_WAIT_POLICY=passive         a variable of every rank
+  old:binary=/tmp/old/build/release/sable another build of sable on the same scenes
 Every round runs each case (beads: 3600 grains; large: beads tiled --tiles) on each configuration
 (RxT: R ranks of T threads, `mpirun --bind-to core` beyond one rank) with every variant, in an
 order rotated from round to round, and the first variant twice: the two runs of the first variant
@@ -26,18 +28,22 @@ import peers
 
 def variant(text):
     name, _, changes = text.partition(":")
-    sets, env = [], {}
+    sets, env, binary = [], {}, None
     for item in filter(None, changes.split(",")):
         key, eq, value = item.partition("=")
         if not eq or not key:
             raise argparse.ArgumentTypeError(f"{text}: changes are KEY=VALUE, separated by commas")
-        if key.isupper():
+        if key == "binary":
+            if not os.access(value, os.X_OK):
+                raise argparse.ArgumentTypeError(f"{text}: {value} is not an executable")
+            binary = value
+        elif key.isupper():
             env[key] = value
         else:
             sets += ["--set", f"{key}={value}"]
     if not name:
         raise argparse.ArgumentTypeError(f"{text}: a variant starts with its name")
-    return name, sets, env
+    return name, sets, env, binary
 
 
 def config(text):
@@ -84,10 +90,10 @@ def main():
                 order = order[k % len(order):] + order[:k % len(order)]
                 speed = {}
                 for i in order:
-                    name, sets, env = variants[i]
+                    name, sets, env, binary = variants[i]
                     out = os.path.join(work, f"run-{i}")
-                    pss, _, _ = peers.run_sable(sable, scene, out, ranks * threads, ranks, steps, extra=sets,
-                                                env_extra=env)
+                    pss, _, _ = peers.run_sable(binary or sable, scene, out, ranks * threads, ranks, steps,
+                                                extra=sets, env_extra=env)
                     speed[runs[i]] = pss
                 for n in runs:
                     ratio[(case, (ranks, threads), n)].append(speed[n] / speed[runs[0]] if n != runs[0] else speed[n])
