@@ -138,10 +138,21 @@ int main(int argc, char** argv) {
   auto* compare = app.add_subcommand("compare", "compare two snapshots grain by grain; exit 0 if every saved field has the same bits");
   compare->add_option("snapshots", compared, "two snapshot files (HDF5)")->required()->expected(2);
 
+  // A first word that is no command is named (CLI11 would say only that a command is missing).
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    if (word != "run" && word != "check" && word != "compare") {
+      if (sable::Comm::world().root())
+        std::fprintf(stderr, "sable: error: unknown command '%.80s' (commands: run, check, compare; see --help)\n",
+                     word.c_str());
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // Usage errors exit 2, as every refused input does; --help and --version exit 0.
+    return app.exit(e) == 0 ? 0 : 2;
   }
   const sable::StopSignals signals;
   try {

@@ -126,11 +126,17 @@ TEST(BadInput, DirectShearTargetSolidFractionAboveRandomClosePackingIsRefused) {
   EXPECT_NE(o.output.find("0.64"), std::string::npos) << o.output;
 }
 
-TEST(BadInput, UnknownFlagIsRefusedWithoutRunning) {
+TEST(BadInput, UnknownFlagIsRefusedWithExitTwoWithoutRunning) {
   const auto o = sable::test::run_sable("run " + kSource + "/tests/data/two_stages.yaml --steps 10");
-  EXPECT_NE(o.code, 0);
-  EXPECT_LT(o.code, 128) << "died of a signal";
+  EXPECT_EQ(o.code, 2) << o.output;
   EXPECT_NE(o.output.find("--steps"), std::string::npos) << o.output;
+}
+
+TEST(BadInput, AnUnknownCommandIsNamedWithTheCommandsThereAre) {
+  const auto o = sable::test::run_sable("rnu scene.yaml");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("unknown command 'rnu'"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("run, check, compare"), std::string::npos) << o.output;
 }
 
 TEST(BadInput, AnOutputFolderThatCannotBeCreatedIsNamed) {
