@@ -55,27 +55,27 @@ HistoryArchive read_history(hid_t g, const std::string& name, const char* a_name
 
 }  // namespace
 
-Checkpoint read_checkpoint(const std::string& path, const Comm& comm) {
+Checkpoint read_checkpoint(const std::string& path, const Comm& comm, const std::string& command) {
   Checkpoint cp;
   cp.path = path;
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
-    throw InputError("--restart " + path + ": no such file (give a snapshot, results/<run>/snapshots/step_*.h5)");
+    throw InputError(command + " " + path + ": no such file (give a snapshot, results/<run>/snapshots/step_*.h5)");
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   if (H5Fis_hdf5(path.c_str()) <= 0)
-    throw InputError("--restart " + path + ": not a readable HDF5 file (truncated or not a snapshot)");
+    throw InputError(command + " " + path + ": not a readable HDF5 file (truncated or not a snapshot)");
   try {
     h5::Handle file = h5::open_parallel_file(path, comm);
     const hid_t f = file.get();
     if (!h5::has_attribute(f, "format"))
-      throw InputError("--restart " + path + ": not a sable snapshot (no 'format' attribute)");
+      throw InputError(command + " " + path + ": not a sable snapshot (no 'format' attribute)");
     const std::string format = h5::read_attribute_string(f, "format");
     if (format != kSnapshotFormat)
-      throw InputError("--restart " + path + ": snapshot format '" + format + "'; this sable restarts from '" +
+      throw InputError(command + " " + path + ": snapshot format '" + format + "'; this sable restarts from '" +
                        kSnapshotFormat + "' only");
     const std::string version = h5::read_attribute_string(f, "version");
     if (version != SABLE_VERSION)
-      throw InputError("--restart " + path + ": written by sable " + version + ", this is sable " + SABLE_VERSION +
+      throw InputError(command + " " + path + ": written by sable " + version + ", this is sable " + SABLE_VERSION +
                        "; a bit-identical continuation needs the same version");
     if (h5::has_attribute(f, "diagnosis")) cp.diagnosis = h5::read_attribute_string(f, "diagnosis");
     if (h5::has_link(f, "scene")) {
@@ -96,7 +96,7 @@ Checkpoint read_checkpoint(const std::string& path, const Comm& comm) {
 
     h5::Handle g = h5::open_group(f, "particles");
     if (!h5::has_link(g.get(), "id") || h5::shape(g.get(), "id").first != static_cast<std::size_t>(cp.grains))
-      throw InputError("--restart " + path + ": particles/id does not hold the " + std::to_string(cp.grains) +
+      throw InputError(command + " " + path + ": particles/id does not hold the " + std::to_string(cp.grains) +
                        " grains the snapshot announces (truncated?)");
     const auto n = static_cast<std::size_t>(cp.grains);
     const auto r = static_cast<std::size_t>(comm.rank()), p = static_cast<std::size_t>(comm.size());
@@ -120,7 +120,7 @@ Checkpoint read_checkpoint(const std::string& path, const Comm& comm) {
     cp.history.pairs = read_history(h.get(), "pairs", "a", "b");
     cp.history.walls = read_history(h.get(), "walls", "particle", "wall");
   } catch (const RunError& e) {
-    throw InputError("--restart " + path + ": cannot read the snapshot (" + e.what() + ")");
+    throw InputError(command + " " + path + ": cannot read the snapshot (" + e.what() + ")");
   }
   return cp;
 }

@@ -30,7 +30,7 @@ std::vector<std::uint32_t> by_id(const ParticleStore& p) {
 
 SnapshotComparison compare_snapshots(const std::string& a, const std::string& b) {
   const Comm self = Comm::self();
-  Checkpoint ca = read_checkpoint(a, self), cb = read_checkpoint(b, self);
+  Checkpoint ca = read_checkpoint(a, self, "compare"), cb = read_checkpoint(b, self, "compare");
   ca.particles.permute(by_id(ca.particles));
   cb.particles.permute(by_id(cb.particles));
   SnapshotComparison out;

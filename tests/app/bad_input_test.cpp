@@ -132,6 +132,13 @@ TEST(BadInput, UnknownFlagIsRefusedWithExitTwoWithoutRunning) {
   EXPECT_NE(o.output.find("--steps"), std::string::npos) << o.output;
 }
 
+TEST(BadInput, CompareNamesItselfWhenASnapshotIsMissing) {
+  const auto o = sable::test::run_sable("compare /nonexistent/a.h5 /nonexistent/b.h5");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("compare /nonexistent/a.h5: no such file"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("--restart"), std::string::npos) << o.output;
+}
+
 TEST(BadInput, AnUnknownCommandIsNamedWithTheCommandsThereAre) {
   const auto o = sable::test::run_sable("rnu scene.yaml");
   EXPECT_EQ(o.code, 2) << o.output;

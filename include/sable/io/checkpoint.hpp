@@ -35,7 +35,8 @@ struct Checkpoint {
   std::string diagnosis;  // non-empty for a diagnostic snapshot of a failed step (not to continue from)
 };
 
-Checkpoint read_checkpoint(const std::string& path, const Comm& comm);
+// `command` begins each refusal's message: the flag or command that named the file.
+Checkpoint read_checkpoint(const std::string& path, const Comm& comm, const std::string& command = "--restart");
 
 // Puts the checkpoint's particles, walls, clock and time step into a system built from the same
 // scene (InputError if the scene's walls or laws differ from the snapshot's).
