@@ -124,6 +124,7 @@ void YamlNode::allow_keys(const std::vector<std::string>& list) const {
 }
 
 double YamlNode::as_number(const Range& range) const {
+  if (node_.IsNull()) fail("expected a number, got an empty value");
   if (!node_.IsScalar()) fail("expected a number, got " + std::string(node_.IsSequence() ? "a list" : "a mapping"));
   double v = 0.0;
   const auto text = node_.Scalar();
@@ -150,6 +151,7 @@ std::int64_t YamlNode::as_integer(std::int64_t lo, std::int64_t hi) const {
 }
 
 std::string YamlNode::as_string() const {
+  if (node_.IsNull()) fail("expected a text value, got an empty value");
   if (!node_.IsScalar()) fail("expected a text value");
   return node_.Scalar();
 }

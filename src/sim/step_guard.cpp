@@ -47,6 +47,11 @@ StepScan step_scan_result(const System& sys, const GuardLimits& limits, const Gr
     m << "non-finite position or velocity: " << grain(sys, i);
   } else if (!finite(p.angular_velocity[i])) {
     m << "non-finite angular velocity " << vec(p.angular_velocity[i]) << " rad/s: " << grain(sys, i);
+  } else if (!(norm2(p.angular_velocity[i]) < HUGE_VAL)) {
+    m << "runaway spin: angular velocity " << vec(p.angular_velocity[i]) << " rad/s, beyond what a double's square holds: "
+      << grain(sys, i);
+  } else if (!(norm2(p.position[i]) < HUGE_VAL)) {
+    m << "runaway position: " << grain(sys, i) << ", beyond what a double's square holds";
   } else {
     const double travel = norm(p.velocity[i]) * sys.dt / p.radius[i];
     m << "runaway speed: " << grain(sys, i) << "; it travels " << travel << " of its radius per step (allowed: "

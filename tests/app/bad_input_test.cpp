@@ -88,6 +88,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"SetOfAMisspeltKey", "", "", "--set time_stepp=1e-7", {"--set", "did you mean 'time_step'"}},
         BadInput{"SetOutOfRange", "", "", "--set stages.0.duration=-1", {"duration", "allowed"}},
         BadInput{"DensityInfinite", "density: 2546", "density: inf", "", {"bad.yaml:", "density", "not finite", "allowed finite > 0"}},
+        BadInput{"DensityEmpty", "density: 2546", "density:", "", {"bad.yaml:", "density", "got an empty value"}},
         BadInput{"DensityNaN", "density: 2546", "density: nan", "", {"bad.yaml:", "density", "not finite"}},
         BadInput{"DensityBeyondADouble", "density: 2546", "density: 1e400", "", {"bad.yaml:", "density", "beyond a double"}},
         BadInput{"DomainInfinite", "domain: {min: [-0.012,", "domain: {min: [-inf,", "", {"bad.yaml:", "domain.min.0", "not finite"}},

@@ -73,6 +73,18 @@ TEST(StepGuard, RunawaySpeedIsStoppedAboveTheAllowedTravelPerStepAndNotBelow) {
   }
 }
 
+// A spin whose square overflows a double is finite component by component: it is reported as a
+// runaway spin, not as a speed that travels a fraction of the radius.
+TEST(StepGuard, ASpinBeyondADoublesSquareIsReportedAsARunawaySpin) {
+  test::SystemBuilder b = soft_linear(1e4);
+  b.grain(0, kR, {0, 0, 0}, {}, {1e200, 0, 0});
+  Simulation sim(b.build(), 1e-4);
+  sim.setup();
+  const std::string e = failure_within(sim, 1);
+  EXPECT_NE(e.find("runaway spin: angular velocity (1e+200, 0, 0) rad/s"), std::string::npos) << e;
+  EXPECT_EQ(e.find("runaway speed"), std::string::npos) << e;
+}
+
 TEST(StepGuard, OfSeveralFailingGrainsTheSmallestIdIsReported) {
   test::SystemBuilder b = soft_linear(1e4);
   for (int i = 0; i < 6; ++i) b.grain(0, kR, {0.01 * i, 0, 0});
