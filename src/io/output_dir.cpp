@@ -15,9 +15,13 @@ std::string prepare_output_dir(const std::string& explicit_dir, const std::strin
     const fs::path d(explicit_dir);
     if (fs::exists(d, ec)) {
       if (!fs::is_directory(d, ec)) throw InputError("--out " + explicit_dir + ": exists and is not a folder");
-      if (!fs::is_empty(d, ec))
-        throw InputError("--out " + explicit_dir +
-                         ": the folder holds files of an earlier run; sable never overwrites results: choose a new folder");
+      if (!fs::is_empty(d, ec)) {
+        // Say what is there: a folder of the user's own files is not an earlier run.
+        const bool a_run = fs::exists(d / "series.csv", ec) || fs::exists(d / "snapshots", ec) || fs::exists(d / "scene.yaml", ec);
+        throw InputError("--out " + explicit_dir + (a_run ? ": the folder holds an earlier run (series.csv, snapshots/ or scene.yaml)"
+                                                          : ": the folder is not empty") +
+                         "; sable writes only into a new or empty folder and never overwrites: choose another");
+      }
     }
     fs::create_directories(d, ec);
     if (ec) throw InputError("--out " + explicit_dir + ": cannot create the folder: " + ec.message());

@@ -79,6 +79,19 @@ TEST(Cli, AFolderWithResultsIsNeverOverwritten) {
   std::stringstream s;
   s << in.rdbuf();
   EXPECT_EQ(s.str(), "earlier run");
+  EXPECT_NE(o.output.find("holds an earlier run"), std::string::npos) << o.output;
+  fs::remove_all(d);
+}
+
+TEST(Cli, AFolderOfTheUsersOwnFilesIsLeftAsItIsAndNotCalledAnEarlierRun) {
+  const fs::path d = scratch("own");
+  fs::create_directories(d);
+  std::ofstream(d / "notes.txt") << "mine";
+  const auto o = sable("run " + kDemo + " --set stages.0.duration=1e-5 --out " + d.string());
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.output.find("the folder is not empty"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("earlier run"), std::string::npos) << o.output;
+  EXPECT_TRUE(fs::exists(d / "notes.txt"));
   fs::remove_all(d);
 }
 
