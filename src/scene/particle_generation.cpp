@@ -68,6 +68,18 @@ struct HashGrid {
 
 std::vector<PlacedSphere> generate_spheres(const Region& region, const SizeDistribution& sizes, std::int64_t count,
                                            std::uint64_t seed, int attempts, const std::string& where) {
+  // Before anything is allocated: no placement puts more grains than random close packing (solid
+  // fraction 0.64) of the smallest size holds in the region; a count beyond that would only fill
+  // memory and the attempts.
+  const double r_min = 0.5 * sizes.min_diameter;
+  const double most = 0.64 * region_volume(region) / (4.0 / 3.0 * std::numbers::pi * r_min * r_min * r_min);
+  if (static_cast<double>(count) > most) {
+    std::ostringstream m;
+    m.precision(3);
+    m << where << ": " << count << " grains of diameter at least " << sizes.min_diameter << " m do not fit in the region"
+      << " (at most " << most << " at random close packing, solid fraction 0.64; random insertion stops near 0.3)";
+    throw InputError(m.str());
+  }
   RandomStream rng(seed);
   std::vector<double> radii(static_cast<std::size_t>(count));
   for (auto& r : radii) r = 0.5 * diameter_at(sizes, rng.uniform());

@@ -2,7 +2,11 @@
 // overlap inside the region for a wide (1:10) distribution.
 #include "sable/scene/particle_generation.hpp"
 
+#include "sable/core/error.hpp"
+
 #include <gtest/gtest.h>
+
+#include <chrono>
 
 #include <cmath>
 
@@ -55,6 +59,25 @@ TEST(GenerateSpheres, AOneToTenGradingFillsABoxWithoutOverlap) {
   }
   EXPECT_GT(large, 0);
   EXPECT_LT(large, 120);  // d > 2 mm: (1/2² − 1/3²)/(1/0.3² − 1/3²) = 1.3 % of the grains by number, ~51
+}
+
+// 1e8 grains of 1 mm (the count's largest allowed value) in a 1 cm box, which holds at most
+// 0.64 × 1e-6 m³ / 5.2e-10 m³ ≈ 1222 of them: refused at once, with that figure, before the radii
+// (800 MB) or any placement attempt.
+TEST(GenerateSpheres, ACountThatCannotFitTheRegionIsRefusedBeforeAnythingIsAllocated) {
+  const BoxRegion box{{0, 0, 0}, {0.01, 0.01, 0.01}};
+  const SizeDistribution s{1e-3, 1e-3};
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    generate_spheres(box, s, 100'000'000, 1, 1000, "test.yaml: particles.0.generate");
+    FAIL() << "no refusal";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("test.yaml: particles.0.generate: 100000000 grains"), std::string::npos) << m;
+    EXPECT_NE(m.find("at most 1.22e+03"), std::string::npos) << m;
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
+  EXPECT_EQ(generate_spheres(box, s, 100, 1, 1000, "test").size(), 100u) << "a count that fits is placed";
 }
 
 }  // namespace

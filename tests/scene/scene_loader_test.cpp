@@ -214,9 +214,13 @@ TEST(SceneLoaderErrors, EmptySampleIsRefused) {
   EXPECT_NE(e.find("no grains"), std::string::npos) << e;
 }
 
+// Beyond random close packing the count is refused before placing anything; below it, but beyond
+// what random insertion reaches (~0.3), after the attempts, with how many were placed.
 TEST(SceneLoaderErrors, TooManyGrainsForTheRegionSaysHowManyFit) {
-  const auto e = error_of(replaced(kMinimal, "count: 20", "count: 5000"));
-  EXPECT_NE(e.find("could place only"), std::string::npos) << e;
+  const auto over = error_of(replaced(kMinimal, "count: 20", "count: 5000"));
+  EXPECT_NE(over.find("do not fit in the region (at most 257"), std::string::npos) << over;
+  const auto dense = error_of(replaced(kMinimal, "count: 20", "count: 200"));
+  EXPECT_NE(dense.find("could place only"), std::string::npos) << dense;
 }
 
 TEST(SceneLoaderErrors, SetOfAMisspeltKeyIsRefusedByNameAndAnAbsentIndexToo) {
