@@ -189,7 +189,10 @@ int main(int argc, char** argv) {
     if (scene_file.empty()) throw sable::InputError("run: give a scene file (or --restart SNAPSHOT)");
     if (sable::scene_has_key(scene_file, "direct_shear")) {
       const sable::DirectShearScene ds = sable::load_direct_shear(scene_file, sets);
-      if (check->parsed()) return check_command(ds.scene);
+      if (check->parsed()) {
+        sable::check_direct_shear_steps(ds);  // what run refuses before the preparation
+        return check_command(ds.scene);
+      }
       sable::DirectShearOptions opt;
       opt.out_dir = out_dir;
       opt.progress_bar = !no_progress && isatty(STDERR_FILENO);

@@ -397,12 +397,14 @@ PreparedSample prepare_sample(const DirectShearScene& ds, const DirectShearOptio
   return out;
 }
 
-// The scene's time step and the shear's own against the packing's stable limit: before the
-// preparation, so that a bad value costs nothing.
-DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShearOptions& opt) {
+void check_direct_shear_steps(const DirectShearScene& ds) {
   check_stable_step(ds.scene.system, ds.scene.system.dt, ds.scene.file, "time_step", "--allow-unstable-dt");
-  if (ds.spec.shear.time_step)  // before the preparation: a refused scene writes nothing
+  if (ds.spec.shear.time_step)
     check_stable_step(ds.scene.system, *ds.spec.shear.time_step, ds.scene.file, "direct_shear.shear.time_step");
+}
+
+DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShearOptions& opt) {
+  check_direct_shear_steps(ds);  // before the preparation: a refused scene writes nothing
   DirectShearSummary summary;
   const auto t0 = std::chrono::steady_clock::now();
   // Rank 0 writes the files; snapshots are written by all ranks together.

@@ -133,6 +133,16 @@ TEST(BadInput, UnknownFlagIsRefusedWithExitTwoWithoutRunning) {
   EXPECT_NE(o.output.find("--steps"), std::string::npos) << o.output;
 }
 
+// A shear time step above the stable limit: run refuses it before the preparation, and check
+// with the same message.
+TEST(BadInput, CheckRefusesTheUnstableShearTimeStepThatRunRefuses) {
+  const std::string args = kSource + "/scenes/casagrande.yaml --set direct_shear.shear.time_step=1e-4";
+  const auto check = sable::test::run_sable("check " + args);
+  EXPECT_EQ(check.code, 2) << check.output;
+  EXPECT_NE(check.output.find("direct_shear.shear.time_step"), std::string::npos) << check.output;
+  EXPECT_NE(check.output.find("stable limit"), std::string::npos) << check.output;
+}
+
 TEST(BadInput, CompareNamesItselfWhenASnapshotIsMissing) {
   const auto o = sable::test::run_sable("compare /nonexistent/a.h5 /nonexistent/b.h5");
   EXPECT_EQ(o.code, 2) << o.output;

@@ -154,5 +154,8 @@ PreparedSample prepare_sample(const DirectShearScene& ds, const DirectShearOptio
 
 // Prepares, then shears; writes series.csv, preparation.csv, snapshots and scene.yaml.
 DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShearOptions& opt);
+// The scene's time step and the shear's own against the packing's stable limit: what
+// run_direct_shear refuses first, and `sable check` with it.
+void check_direct_shear_steps(const DirectShearScene& ds);
 
 }  // namespace sable
