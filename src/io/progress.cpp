@@ -1,8 +1,23 @@
 #include "sable/io/progress.hpp"
 
+#include <sys/ioctl.h>
+#include <unistd.h>
+
 #include <cstdio>
 
 namespace sable {
+
+namespace {
+
+// The terminal's columns (80 when it does not say): a line longer than that wraps, and every
+// redraw of the bar would then scroll a new line.
+std::size_t terminal_columns() {
+  winsize w{};
+  if (ioctl(STDERR_FILENO, TIOCGWINSZ, &w) == 0 && w.ws_col > 0) return w.ws_col;
+  return 80;
+}
+
+}  // namespace
 
 std::string format_duration(double s) {
   if (!(s >= 0.0) || s > 1e7) return "--:--:--";
@@ -23,8 +38,17 @@ void Progress::update(double fraction, const std::string& label, const std::stri
     const int filled = static_cast<int>(fraction * width);
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(width, '.');
-    std::fprintf(stderr, "\r\033[K[%s] %5.1f%% %s | %s | elapsed %s ETA %s", bar.c_str(), 100.0 * fraction,
-                 label.c_str(), figures.c_str(), format_duration(elapsed).c_str(), format_duration(eta).c_str());
+    char head[64];
+    std::snprintf(head, sizeof head, "[%s] %5.1f%% ", bar.c_str(), 100.0 * fraction);
+    std::string line = std::string(head) + label + " | " + figures + " | elapsed " + format_duration(elapsed) +
+                       " ETA " + format_duration(eta);
+    // Cut to the terminal's width, the figures first: the bar, the fraction and the ETA stay.
+    const std::size_t columns = terminal_columns() - 1;
+    if (line.size() > columns) {
+      line = std::string(head) + label + " | ETA " + format_duration(eta);
+      if (line.size() > columns) line.resize(columns);
+    }
+    std::fprintf(stderr, "\r\033[K%s", line.c_str());
     std::fflush(stderr);
   } else if (fraction - last_logged_ >= 0.05 || fraction >= 1.0) {
     last_logged_ = fraction;
