@@ -1,6 +1,6 @@
 // The one place that lists the laws a scene may name. A scene's choice is resolved once, at load
 // time, into three variants; std::visit over them then picks a force kernel compiled for exactly
-// that combination (sim/force_kernels.hpp). Adding a law: its own header, one line here, its test.
+// that combination (sim/pair_interaction.hpp). Adding a law: its own header, one line here, its test.
 #pragma once
 
 #include <string>
