@@ -15,8 +15,8 @@ struct Outcome {
   std::string output;
 };
 
-inline Outcome run_sable(const std::string& args) {
-  const std::string cmd = std::string(SABLE_BINARY) + " " + args + " 2>&1";
+inline Outcome run_sable_command(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   Outcome o{-1, ""};
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return o;
@@ -25,6 +25,13 @@ inline Outcome run_sable(const std::string& args) {
   const int status = pclose(p);
   o.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return o;
+}
+
+inline Outcome run_sable(const std::string& args) { return run_sable_command(std::string(SABLE_BINARY) + " " + args); }
+
+// The same, ended by `timeout` after `seconds` (exit code 124 then).
+inline Outcome run_sable_within(int seconds, const std::string& args) {
+  return run_sable_command("timeout " + std::to_string(seconds) + " " + std::string(SABLE_BINARY) + " " + args);
 }
 
 }  // namespace sable::test
