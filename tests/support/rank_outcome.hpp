@@ -14,6 +14,7 @@
 #include "sable/sim/measure.hpp"
 #include "sable/sim/simulation.hpp"
 #include "sable/sim/wetting.hpp"
+#include "support/same_bits.hpp"
 
 namespace sable::test {
 
@@ -121,7 +122,7 @@ inline void expect_same_as_one_rank(const Outcome& one, const Outcome& many, con
   }
   for (const auto& [key, h] : many.history) {
     const auto it = one.history.find(key);
-    if (it == one.history.end() || std::memcmp(h.data(), it->second.data(), h.size() * sizeof(double)) != 0)
+    if (it == one.history.end() || !same_bits(h, it->second))  // laws without history: empty vectors
       ++mismatches;
   }
   EXPECT_EQ(world.sum(mismatches), 0) << "grains or contacts differ from the one-rank run";
