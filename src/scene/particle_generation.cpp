@@ -58,10 +58,13 @@ struct HashGrid {
   static std::int64_t key(std::int64_t i, std::int64_t j, std::int64_t k) {
     return (i & 0x1FFFFF) | ((j & 0x1FFFFF) << 21) | ((k & 0x1FFFFF) << 42);
   }
-  std::array<std::int64_t, 3> at(const Vec3& x) const {
-    return {static_cast<std::int64_t>(std::floor(x.x / h)), static_cast<std::int64_t>(std::floor(x.y / h)),
-            static_cast<std::int64_t>(std::floor(x.z / h))};
+  // Clamped to ±2^40 cells: a region of absurd size (its grains are refused later as outside the
+  // domain) must not overflow the integer conversion; clamped cells only share a bucket.
+  static std::int64_t cell(double v) {
+    constexpr double kMost = 1099511627776.0;  // 2^40
+    return static_cast<std::int64_t>(std::clamp(std::floor(v), -kMost, kMost));
   }
+  std::array<std::int64_t, 3> at(const Vec3& x) const { return {cell(x.x / h), cell(x.y / h), cell(x.z / h)}; }
 };
 
 }  // namespace
