@@ -87,6 +87,11 @@ add_test(NAME mpi.direct_shear.np2
                  ${PROJECT_SOURCE_DIR}/scenes/casagrande-coh1.yaml 2)
 set_tests_properties(mpi.direct_shear.np2 PROPERTIES LABELS "mpi" TIMEOUT 900 PROCESSORS 2 COST 30
                      ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+add_test(NAME mpi.direct_shear.restart
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shear/restart_shear_test.sh $<TARGET_FILE:sable> ${MPIEXEC_EXECUTABLE}
+                 ${PROJECT_SOURCE_DIR}/scenes/casagrande-coh1.yaml 2)
+set_tests_properties(mpi.direct_shear.restart PROPERTIES LABELS "mpi" TIMEOUT 900 PROCESSORS 2 COST 30
+                     ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 
 # A benchmark's bad flags: a clear error and exit code 2, nothing measured.
 if(SABLE_BUILD_BENCH)

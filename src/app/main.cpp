@@ -104,6 +104,18 @@ void print_done(const sable::RunSummary& s, const char* more) {
               s.halo.in_place_fraction, s.halo.channel_fraction);
 }
 
+void print_direct_shear(const sable::DirectShearSummary& s, bool resumed) {
+  if (!sable::Comm::world().root()) return;
+  std::printf("done: %lld shear steps, %.1f s in all; solid fraction %.4f (preparation friction %.4f)\n",
+              static_cast<long long>(s.steps), s.wall_seconds, s.solid_fraction, s.preparation_friction);
+  std::printf("peak shear stress %.2f kPa, residual %.2f kPa, final height change %+.4f mm\n", 1e-3 * s.peak_shear_stress,
+              1e-3 * s.residual_shear_stress, 1e3 * s.final_height_change);
+  std::printf("shear stepping loop: %.2f s\n", s.shear_loop_seconds);
+  print_phase_shares("shear stepping loop", s.shear_loop_seconds, s.shear_phases, s.shear_phase_spread);
+  std::printf("results: %s (series.csv%s, snapshots/, snapshots.xdmf, scene.yaml, summary.json)\n", s.out_dir.c_str(),
+              resumed ? " from the restart on" : ", preparation.csv");
+}
+
 void print_warnings(const std::vector<std::string>& warnings) {
   if (!sable::Comm::world().root() || warnings.empty()) return;
   std::printf("warnings: %zu (see above)\n", warnings.size());
@@ -170,6 +182,20 @@ int main(int argc, char** argv) {
     }
     if (run->parsed() && !restart.empty()) {
       if (!sets.empty()) throw sable::InputError("--set cannot change a run being continued from a snapshot");
+      sable::Checkpoint cp = sable::read_checkpoint(restart, sable::Comm::world());
+      if (sable::is_direct_shear_checkpoint(cp)) {
+        if (allow_unstable) throw sable::InputError("--allow-unstable-dt is not available for direct_shear scenes");
+        if (step_times) throw sable::InputError("--step-times is not available for direct_shear scenes");
+        sable::DirectShearOptions opt;
+        opt.out_dir = out_dir;
+        opt.progress_bar = !no_progress && isatty(STDERR_FILENO);
+        opt.stop = signals.flag();
+        signals.arm();
+        const auto s = sable::resume_direct_shear(std::move(cp), scene_file, opt);
+        if (s.stopped) return stopped(signals, s.last_snapshot, 0);
+        print_direct_shear(s, true);
+        return 0;
+      }
       sable::RunOptions opt;
       opt.out_dir = out_dir;
       opt.allow_unstable_dt = allow_unstable;
@@ -177,7 +203,7 @@ int main(int argc, char** argv) {
       opt.stop = signals.flag();
       opt.step_times = step_times;
       signals.arm();
-      const auto s = sable::resume_run(restart, scene_file, opt);
+      const auto s = sable::resume_run(std::move(cp), scene_file, opt);
       print_warnings(s.warnings);
       if (s.stopped) return stopped(signals, s.checkpoint, s.final_step);
       if (sable::Comm::world().root()) {
@@ -202,20 +228,12 @@ int main(int argc, char** argv) {
       signals.arm();
       const auto s = sable::run_direct_shear(ds, opt);
       if (s.stopped) {
-        if (sable::Comm::world().root())
-          std::fprintf(stderr, "sable: a direct shear run does not continue from a snapshot; run the scene again (the prepared "
-                               "sample, once saved, is read from its cache)%s%s\n",
-                       s.last_snapshot.empty() ? "" : "; the state at the stop: ", s.last_snapshot.c_str());
-        return stopped(signals, "", 0);
+        if (s.last_snapshot.empty() && sable::Comm::world().root())
+          std::fprintf(stderr, "sable: stopped in the preparation; run the scene again (it prepares the same sample, "
+                               "or reads it from its cache once saved)\n");
+        return stopped(signals, s.last_snapshot, 0);
       }
-      if (!sable::Comm::world().root()) return 0;
-      std::printf("done: %lld shear steps, %.1f s in all; solid fraction %.4f (preparation friction %.4f)\n",
-                  static_cast<long long>(s.steps), s.wall_seconds, s.solid_fraction, s.preparation_friction);
-      std::printf("peak shear stress %.2f kPa, residual %.2f kPa, final height change %+.4f mm\n",
-                  1e-3 * s.peak_shear_stress, 1e-3 * s.residual_shear_stress, 1e3 * s.final_height_change);
-      std::printf("shear stepping loop: %.2f s\n", s.shear_loop_seconds);
-      print_phase_shares("shear stepping loop", s.shear_loop_seconds, s.shear_phases, s.shear_phase_spread);
-      std::printf("results: %s (series.csv, preparation.csv, snapshots/, scene.yaml)\n", s.out_dir.c_str());
+      print_direct_shear(s, false);
       return 0;
     }
     sable::Scene scene = sable::load_scene(scene_file, sets);

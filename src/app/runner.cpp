@@ -11,6 +11,7 @@
 #include "sable/core/error.hpp"
 #include "sable/io/checkpoint.hpp"
 #include "sable/io/output_dir.hpp"
+#include "sable/io/run_driver.hpp"
 #include "sable/io/series_writer.hpp"
 #include "sable/io/snapshot.hpp"
 #include "sable/sim/time_step.hpp"
@@ -80,29 +81,6 @@ int max_contacts(const System& sys) {
   return static_cast<int>(sys.comm.max(static_cast<std::int64_t>(z)));
 }
 
-// Snapshots of the run so far, for the XDMF time series.
-struct SnapshotLog {
-  std::vector<std::string> files;
-  std::vector<double> times;
-  std::vector<std::int64_t> grains;
-  // Whether the last snapshot taken is the one of this step.
-  bool has(const std::string& dir, std::int64_t step) const {
-    return !files.empty() && files.back() == std::filesystem::relative(snapshot_path(dir, step), dir).string();
-  }
-};
-
-void snapshot(const std::string& dir, const Scene& scene, Simulation& sim, const RunPosition& at, SnapshotLog& log) {
-  auto t = sim.timer().time(Phase::output);
-  sim.sync_ghosts();
-  const System& sys = sim.system();
-  const std::string path = snapshot_path(dir, sys.step);
-  write_snapshot(path, sys, sim.neighbors(), scene.text, at);
-  log.files.push_back(std::filesystem::relative(path, dir).string());
-  log.times.push_back(sys.time);
-  log.grains.push_back(sys.comm.sum(static_cast<std::int64_t>(sys.particles.owned())));
-  if (sys.comm.root()) write_xdmf(dir, log.files, log.times, log.grains);
-}
-
 // One row per step of this run, its phase seconds; one file per rank.
 void write_step_times(const std::string& dir, const Comm& comm, const std::vector<PhaseTimer>& steps) {
   std::string text = "# sable run --step-times: each step's seconds in each phase on rank " + std::to_string(comm.rank()) +
@@ -128,17 +106,14 @@ void write_step_times(const std::string& dir, const Comm& comm, const std::vecto
 RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, const RunPosition& start, bool resuming) {
   System& sys = sim.system();
   const Comm comm = sys.comm;
+  const bool root = comm.root();
   RunSummary summary;
   std::unique_ptr<SeriesWriter> series;
   if (opt.write_outputs) {
-    summary.out_dir = prepare_output_dir(comm, opt.out_dir, scene.name);
-    if (comm.root()) {
-      write_file_atomically(summary.out_dir + "/scene.yaml", scene.text);
-      std::fprintf(stderr, "[sable] results go to %s\n", summary.out_dir.c_str());
-      series = std::make_unique<SeriesWriter>(summary.out_dir + "/series.csv", series_columns(sys));
-    }
+    summary.out_dir = open_run_folder(comm, opt.out_dir, scene.name, scene.text);
+    if (root) series = std::make_unique<SeriesWriter>(summary.out_dir + "/series.csv", series_columns(sys));
   }
-  const bool root = comm.root();
+  RunDriver driver(sim, summary.out_dir, scene.text);
 
   std::int64_t total_steps = 0;
   std::vector<std::int64_t> stage_steps;
@@ -149,7 +124,6 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
   for (std::int64_t k = 0; k < start.stage; ++k) total_steps -= stage_steps[static_cast<std::size_t>(k)];
   total_steps -= start.stage_step;
   Progress progress(opt.progress_bar && root);
-  SnapshotLog log;
   sim.watch_stop(opt.stop);
   sim.keep_step_times(opt.step_times);
   std::size_t warned = sim.warnings().size();
@@ -158,9 +132,32 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
     if (root) std::fprintf(stderr, "%s[sable] warning: %s\n", opt.progress_bar ? "\n" : "", w.c_str());
     summary.warnings.push_back(w);
   };
+  // One measurement serves every trigger of a step.
+  Measurement m;
+  std::int64_t measured_step = -1;
+  auto measured = [&]() -> const Measurement& {
+    if (measured_step != sys.step) {
+      sim.sync_ghosts();
+      auto t = sim.timer().time(Phase::measure);
+      m = measure(sys, sim.neighbors());
+      measured_step = sys.step;
+      for (; warned < sim.warnings().size(); ++warned) warn(sim.warnings()[warned]);
+      if (!packing_warned && sys.dt > m.contacts.packing_step) {
+        // Past this bound the packing heats up numerically (tests/sim/hard_cases_test.cpp).
+        packing_warned = true;
+        char w[400];
+        std::snprintf(w, sizeof w,
+                      "time step %.4g s above the stable step of the packing, %.4g s, at step %lld (%d contacts on a "
+                      "grain; series column packing_step): the stiffest contacts under load need a smaller time_step",
+                      sys.dt, m.contacts.packing_step, static_cast<long long>(sys.step), max_contacts(sys));
+        warn(w);
+      }
+    }
+    return m;
+  };
   const auto t0 = std::chrono::steady_clock::now();
+  const std::int64_t first_step_of_run = sys.step;
   const auto first_stage = static_cast<std::size_t>(start.stage);
-  std::int64_t done = 0;
   for (std::size_t k = first_stage; k < scene.stages.size(); ++k) {
     const bool resumed_stage = resuming && k == first_stage;
     if (!resumed_stage) {
@@ -169,112 +166,75 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
     }
     const Stage& st = scene.stages[k];
     const std::string label = "stage " + std::to_string(k + 1) + "/" + std::to_string(scene.stages.size()) + " " + st.name;
-    const std::int64_t first_step = resumed_stage ? start.stage_step : 0;
+    const std::int64_t origin = sys.step - (resumed_stage ? start.stage_step : 0);  // the stage's step 0
+    bool met = false;  // a stop condition ended the stage
+    // A snapshot at the last step of a stage is the start of the next one.
+    driver.set_position([&, k] {
+      const std::int64_t s = sys.step - origin;
+      if (s < stage_steps[k] && !met) return RunPosition{static_cast<std::int64_t>(k), s, sim.stage_start(), {}};
+      return RunPosition{static_cast<std::int64_t>(k + 1), 0, sys.time, {}};
+    });
+    driver.clear();
+    if (opt.write_outputs)
+      driver.add({scene.output.series_every, 0, [&] {
+                    auto row = series_row(sys, k, measured(), sim.halo().stats());
+                    auto t = sim.timer().time(Phase::output);
+                    if (series) series->row(row);
+                    return false;
+                  }});
+    if (st.stop.kinetic_energy_below || st.stop.max_speed_below)
+      driver.add({st.stop.check_every, origin, [&] {
+                    const Measurement& now = measured();
+                    const bool ke_ok = !st.stop.kinetic_energy_below || now.energy.kinetic() < *st.stop.kinetic_energy_below;
+                    const bool v_ok = !st.stop.max_speed_below || now.max_speed < *st.stop.max_speed_below;
+                    met = ke_ok && v_ok;
+                    return met;
+                  }});
+    driver.add({kProgressEvery, 0, [&] {
+                  const Measurement& now = measured();
+                  char fig[160];
+                  std::snprintf(fig, sizeof fig, "t=%.4g s KE=%.3g J Z=%.2f", sys.time, now.energy.kinetic(),
+                                now.contacts.coordination());
+                  if (root)
+                    progress.update(static_cast<double>(sys.step - first_step_of_run) / static_cast<double>(total_steps),
+                                    label, fig);
+                  return false;
+                }});
+    if (opt.write_outputs && scene.output.snapshot_every > 0)
+      driver.add({scene.output.snapshot_every, 0, [&] {
+                    driver.snapshot();
+                    return false;
+                  }});
     // The stepping loop's own time, as LAMMPS' "Loop time": the steps with their in-run output,
     // not the setup or the snapshot closing a stage.
     const auto loop_start = std::chrono::steady_clock::now();
     const PhaseTimer phases_before = sim.timer();
-    const bool checks = st.stop.kinetic_energy_below || st.stop.max_speed_below;
-    for (std::int64_t next = first_step; next < stage_steps[k];) {
-      // The steps up to the next one after which something looks at the state run in one call
-      // (Simulation::advance: one pass over the grains fewer per step).
-      const std::int64_t at = sys.step;
-      std::int64_t run = std::min<std::int64_t>(stage_steps[k] - next, kProgressEvery - at % kProgressEvery);
-      if (opt.write_outputs) run = std::min(run, scene.output.series_every - at % scene.output.series_every);
-      if (checks) run = std::min(run, st.stop.check_every - next % st.stop.check_every);
-      if (opt.write_outputs && scene.output.snapshot_every > 0)
-        run = std::min(run, scene.output.snapshot_every - at % scene.output.snapshot_every);
-      try {
-        run = sim.advance(run);
-      } catch (const StepFailure& e) {
-        // Every rank is here: keep the failed state for a look (ParaView, h5py) and say where it is.
-        if (!opt.write_outputs) throw;
-        const std::string path = diagnostic_path(summary.out_dir, sys.step);
-        sim.sync_ghosts();
-        write_snapshot(path, sys, sim.neighbors(), scene.text,
-                       RunPosition{static_cast<std::int64_t>(k), next + (sys.step - at), sim.stage_start()}, e.what());
-        throw StepFailure(std::string(e.what()) + "\ndiagnostic snapshot of the failed step: " + path);
-      }
-      done += run;
-      next += run;
-      const std::int64_t s = next - 1;  // the step just done, in the stage
-      for (; warned < sim.warnings().size(); ++warned) warn(sim.warnings()[warned]);
-      const bool series_due = opt.write_outputs && sys.step % scene.output.series_every == 0;
-      const bool check_due = checks && (s + 1) % st.stop.check_every == 0;
-      const bool progress_due = sys.step % kProgressEvery == 0;
-      // A snapshot at the last step of a stage is the start of the next one.
-      const RunPosition here = s + 1 < stage_steps[k] ? RunPosition{static_cast<std::int64_t>(k), s + 1, sim.stage_start()}
-                                                      : RunPosition{static_cast<std::int64_t>(k + 1), 0, sys.time};
-      if (series_due || check_due || progress_due) {
-        Measurement m;
-        {
-          sim.sync_ghosts();
-          auto t = sim.timer().time(Phase::measure);
-          m = measure(sys, sim.neighbors());
-        }
-        if (!packing_warned && sys.dt > m.contacts.packing_step) {
-          // Past this bound the packing heats up numerically (tests/sim/hard_cases_test.cpp).
-          packing_warned = true;
-          char w[400];
-          std::snprintf(w, sizeof w,
-                        "time step %.4g s above the stable step of the packing, %.4g s, at step %lld (%d contacts on a "
-                        "grain; series column packing_step): the stiffest contacts under load need a smaller time_step",
-                        sys.dt, m.contacts.packing_step, static_cast<long long>(sys.step), max_contacts(sys));
-          warn(w);
-        }
-        if (series_due && series) {
-          auto t = sim.timer().time(Phase::output);
-          series->row(series_row(sys, k, m, sim.halo().stats()));
-        }
-        char fig[160];
-        std::snprintf(fig, sizeof fig, "t=%.4g s KE=%.3g J Z=%.2f", sys.time, m.energy.kinetic(), m.contacts.coordination());
-        if (root) progress.update(static_cast<double>(done) / static_cast<double>(total_steps), label, fig);
-        if (check_due) {
-          const bool ke_ok = !st.stop.kinetic_energy_below || m.energy.kinetic() < *st.stop.kinetic_energy_below;
-          const bool v_ok = !st.stop.max_speed_below || m.max_speed < *st.stop.max_speed_below;
-          if (ke_ok && v_ok) {
-            total_steps -= stage_steps[k] - (s + 1);
-            break;
-          }
-        }
-      }
-      if (opt.write_outputs && scene.output.snapshot_every > 0 && sys.step % scene.output.snapshot_every == 0)
-        snapshot(summary.out_dir, scene, sim, here, log);
-      if (sim.stop_requested()) {
-        summary.stopped = true;
-        if (opt.write_outputs) {
-          if (!log.has(summary.out_dir, sys.step))
-            snapshot(summary.out_dir, scene, sim, here, log);
-          summary.checkpoint = snapshot_path(summary.out_dir, sys.step);
-        }
-        break;
-      }
-    }
+    const RunEnd end = driver.run(origin + stage_steps[k] - sys.step);
+    if (met) total_steps -= origin + stage_steps[k] - sys.step;
     summary.loop_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
     summary.phases += sim.timer().since(phases_before);
-    if (summary.stopped) break;
+    if (end == RunEnd::stopped) {
+      summary.stopped = true;
+      summary.checkpoint = driver.checkpoint();
+      break;
+    }
     if (opt.write_outputs) {
       // The end of a stage: the next one starts from here.
-      const RunPosition next{static_cast<std::int64_t>(k + 1), 0, sys.time};
-      if (!log.has(summary.out_dir, sys.step))
-        snapshot(summary.out_dir, scene, sim, next, log);
-      sim.sync_ghosts();
-      const Measurement m = measure(sys, sim.neighbors());
-      if (series && sys.step % scene.output.series_every != 0) series->row(series_row(sys, k, m, sim.halo().stats()));
+      driver.snapshot();
+      if (series && sys.step % scene.output.series_every != 0) series->row(series_row(sys, k, measured(), sim.halo().stats()));
     }
   }
   if (root) progress.finish();
-  summary.steps = done;
+  summary.steps = sys.step - first_step_of_run;
   summary.final_step = sys.step;
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto grains = comm.sum(static_cast<std::int64_t>(sys.particles.owned()));
   summary.grains = grains;
   summary.phase_spread = phase_spread(comm, summary.phases);
   summary.halo = sim.halo().stats();
-  summary.particle_steps_per_second =
-      static_cast<double>(grains) * static_cast<double>(done) / (summary.loop_seconds > 0.0 ? summary.loop_seconds : summary.wall_seconds);
-  sim.sync_ghosts();
-  summary.final_state = measure(sys, sim.neighbors());
+  summary.particle_steps_per_second = static_cast<double>(grains) * static_cast<double>(summary.steps) /
+                                      (summary.loop_seconds > 0.0 ? summary.loop_seconds : summary.wall_seconds);
+  summary.final_state = measured();
   if (opt.step_times && opt.write_outputs) write_step_times(summary.out_dir, comm, sim.step_times());
   return summary;
 }
@@ -292,9 +252,9 @@ RunSummary run_stages(const Scene& scene, Simulation& sim, const RunOptions& opt
   return run_from(scene, sim, opt, {}, false);
 }
 
-RunSummary resume_run(const std::string& snapshot_file, const std::string& scene_file, const RunOptions& opt) {
+RunSummary resume_run(Checkpoint&& cp, const std::string& scene_file, const RunOptions& opt) {
   const Comm comm = Comm::world();
-  Checkpoint cp = read_checkpoint(snapshot_file, comm);
+  const std::string snapshot_file = cp.path;
   if (!cp.diagnosis.empty())
     throw InputError("--restart " + snapshot_file + ": a diagnostic snapshot of a failed step (" + cp.diagnosis +
                      "); restart from a snapshot in snapshots/");

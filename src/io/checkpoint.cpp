@@ -92,6 +92,9 @@ Checkpoint read_checkpoint(const std::string& path, const Comm& comm, const std:
     cp.at.stage = h5::read_attribute_int64(f, "stage");
     cp.at.stage_step = h5::read_attribute_int64(f, "stage_step");
     cp.at.stage_start = h5::read_attribute_double(f, "stage_start");
+    if (h5::has_attribute(f, "carried"))
+      for (const auto& name : split(h5::read_attribute_string(f, "carried"), ','))
+        cp.at.carried.emplace_back(name, h5::read_attribute_double(f, "carried." + name));
     cp.grains = h5::read_attribute_int64(f, "grains");
 
     h5::Handle g = h5::open_group(f, "particles");

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <type_traits>
 
+#include "sable/core/error.hpp"
 #include "sable/io/output_dir.hpp"
 #include "sable/io/parallel_h5.hpp"
 #include "sable/sim/contact_probe.hpp"
@@ -137,6 +138,12 @@ std::string snapshot_path(const std::string& run_dir, std::int64_t step) {
   return run_dir + buf;
 }
 
+double RunPosition::value(const std::string& name, const std::string& file) const {
+  for (const auto& [n, v] : carried)
+    if (n == name) return v;
+  throw InputError(file + ": the snapshot carries no '" + name + "' (not a snapshot of this kind of run)");
+}
+
 std::string diagnostic_path(const std::string& run_dir, std::int64_t step) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "/diagnostic_step_%010lld.h5", static_cast<long long>(step));
@@ -164,6 +171,12 @@ void write_snapshot(const std::string& path, const System& sys, const NeighborSe
     h5::write_attribute(f, "stage", static_cast<long long>(at.stage));
     h5::write_attribute(f, "stage_step", static_cast<long long>(at.stage_step));
     h5::write_attribute(f, "stage_start", at.stage_start);
+    std::string carried;
+    for (const auto& [name, value] : at.carried) {
+      carried += (carried.empty() ? "" : ",") + name;
+      h5::write_attribute(f, "carried." + name, value);
+    }
+    h5::write_attribute(f, "carried", carried);
     h5::write_attribute(f, "grains", static_cast<long long>(comm.sum(static_cast<std::int64_t>(n))));
     h5::write_attribute(f, "ranks", static_cast<long long>(comm.size()));
     if (!diagnosis.empty()) h5::write_attribute(f, "diagnosis", diagnosis);

@@ -15,18 +15,6 @@
 namespace sable {
 
 namespace {
-// A stage longer than this many steps is refused (its count would not fit the clock's budget
-// anyway: 1e12 steps are weeks at 1e6 steps a second).
-constexpr double kMostSteps = 1e12;
-
-std::string short_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
-}  // namespace
-
-namespace {
 
 Material read_material(const YamlNode& n, const std::string& name) {
   n.allow_keys({"density", "young", "poisson"});
@@ -405,6 +393,10 @@ bool scene_has_key(const std::string& path, const std::string& key) {
   } catch (const InputError&) {
     return false;  // the reader that follows says why
   }
+  return scene_text_has_key(text, key);
+}
+
+bool scene_text_has_key(const std::string& text, const std::string& key) {
   try {
     const YAML::Node tree = YAML::Load(text);
     return tree.IsMap() && tree[key].IsDefined();
@@ -511,9 +503,7 @@ Scene read_tree(YAML::Node tree, const std::string& file, const SceneSection* se
     Stage st;
     st.name = s.string("name", "stage" + std::to_string(k));
     st.stop.duration = s.number("duration", Range::positive());
-    if (st.stop.duration / sys.dt > kMostSteps)
-      s.child("duration").fail("needs " + short_number(st.stop.duration / sys.dt) + " steps of " +
-                               short_number(sys.dt) + " s; at most 1e12 steps a stage");
+    refuse_endless_phase(s.child("duration"), st.stop.duration / sys.dt, "duration / time_step");
     if (auto sw = s.find("stop_when")) {
       sw->allow_keys({"kinetic_energy_below", "max_speed_below", "check_every"});
       if (sw->has("kinetic_energy_below")) st.stop.kinetic_energy_below = sw->number("kinetic_energy_below", Range::positive());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace sable {
@@ -140,6 +141,13 @@ double YamlNode::as_number(const Range& range) const {
   if (!std::isfinite(v)) fail("value " + quoted(text) + " is not finite; allowed " + range.describe());
   if (!range.contains(v)) fail("value " + quoted(text) + " is out of range; allowed " + range.describe());
   return v;
+}
+
+void refuse_endless_phase(const YamlNode& n, double steps, const std::string& how, const std::string& advice) {
+  if (steps >= 0.0 && steps <= kMostPhaseSteps) return;
+  char count[32];
+  std::snprintf(count, sizeof count, "%.3g", steps);
+  n.fail(how + " = " + count + " steps; at most 1e12 steps" + advice);
 }
 
 std::int64_t YamlNode::as_integer(std::int64_t lo, std::int64_t hi) const {

@@ -11,6 +11,7 @@
 
 #include "sable/io/json_writer.hpp"
 #include "sable/io/output_dir.hpp"
+#include "sable/io/run_driver.hpp"
 #include "sable/io/progress.hpp"
 #include "sable/io/series_writer.hpp"
 #include "sable/io/snapshot.hpp"
@@ -62,26 +63,23 @@ enum class Rest {
 // Unwinds a direct shear run that was asked to stop (a signal) from wherever it is stepping.
 struct StopRequested {};
 
-// Runs `count` steps at once (Simulation::advance); unwinds if a stop was asked for.
-std::int64_t run_steps(Simulation& sim, std::int64_t count) {
-  const std::int64_t done = sim.advance(count);
-  if (sim.stop_requested()) throw StopRequested{};
-  return done;
+// The preparation's runs: a failed step leaves its diagnostic snapshot in the run's folder; a stop
+// unwinds (no checkpoint: a rerun reads the prepared sample once it is cached, or prepares it
+// again to the same bits).
+RunDriver preparation_driver(Simulation& sim, const DirectShearScene& ds, const DirectShearOptions& opt) {
+  RunDriver driver(sim, opt.write_outputs ? opt.out_dir : "", ds.scene.text);
+  driver.set_checkpoints(false);
+  return driver;
 }
 
-// A step failed (StepFailure, on every rank): a diagnostic snapshot of the state, and the report
-// with its path.
-[[noreturn]] void fail_with_diagnostic(const StepFailure& e, Simulation& sim, const DirectShearScene& ds,
-                                       const DirectShearOptions& opt) {
-  if (!opt.write_outputs) throw e;
-  const std::string path = diagnostic_path(opt.out_dir, sim.system().step);
-  sim.sync_ghosts();
-  write_snapshot(path, sim.system(), sim.neighbors(), ds.scene.text, {}, e.what());
-  throw StepFailure(std::string(e.what()) + "\ndiagnostic snapshot of the failed step: " + path);
+RunEnd run_or_unwind(RunDriver& driver, std::int64_t count) {
+  const RunEnd end = driver.run(count);
+  if (end == RunEnd::stopped) throw StopRequested{};
+  return end;
 }
 
 // Steps until the packing is at rest (Equilibrium); throws RunError past max_duration.
-std::int64_t settle(Simulation& sim, const DirectShearScene& ds, const std::string& label, bool progress_bar,
+std::int64_t settle(Simulation& sim, const DirectShearScene& ds, const DirectShearOptions& opt, const std::string& label,
                     Rest rest, double factor) {
   const Equilibrium& q = ds.spec.equilibrium;
   System& sys = sim.system();
@@ -94,38 +92,44 @@ std::int64_t settle(Simulation& sim, const DirectShearScene& ds, const std::stri
   const auto max_steps = static_cast<std::int64_t>(std::ceil(q.max_duration / sys.dt));
   const double g = norm(sys.gravity);
   const double fall_time = g > 0.0 ? std::sqrt(2.0 * read_box(sys, ds.box).height / g) : 0.0;
-  Progress progress(progress_bar && sys.comm.root());
-  std::int64_t s = 0;
-  while (true) {
-    s += run_steps(sim, q.check_every - s % q.check_every);
-    sim.sync_ghosts();
-    const Measurement m = measure(sys, sim.neighbors());
-    const BoxReadings b = read_box(sys, ds.box);
-    // Translational energy only: without friction nothing stops a grain's spin, and spin does not
-    // move the packing.
-    const double ke = m.energy.kinetic_translational;
-    const double rms_speed = std::sqrt(2.0 * ke / mass);
-    char fig[200];
-    bool at_rest = false;
-    if (rest == Rest::poured) {
-      std::snprintf(fig, sizeof fig, "rms speed %.3g m/s", rms_speed);
-      at_rest = sim.stage_time() > fall_time && rms_speed < 0.2 * ds.spec.preparation.compaction_speed;
-    } else {
-      std::snprintf(fig, sizeof fig, "c=%.4f KE/Ee=%.2g lid %.3g m/s load %.3f", solid_fraction(sys, ds.box),
-                    m.energy.elastic > 0 ? ke / m.energy.elastic : 0.0, b.lid_velocity, b.lid_force / load);
-      at_rest = ke < factor * q.kinetic_ratio * m.energy.elastic && std::abs(b.lid_velocity) < factor * q.lid_speed &&
-                std::abs(b.lid_force / load - 1.0) < q.load_tolerance;
-    }
-    if (sys.comm.root()) progress.update(std::min(1.0, static_cast<double>(s) / static_cast<double>(max_steps)), label, fig);
-    if (at_rest) break;
-    if (s >= max_steps) {
-      progress.finish();
-      throw RunError(label + ": not at rest after " + std::to_string(q.max_duration) + " s (" + fig +
-                     "); raise direct_shear.equilibrium.max_duration or relax its criteria");
-    }
-  }
+  Progress progress(opt.progress_bar && sys.comm.root());
+  const std::int64_t first = sys.step;
+  std::string fig;
+  RunDriver driver = preparation_driver(sim, ds, opt);
+  driver.add({q.check_every, first, [&] {
+                sim.sync_ghosts();
+                const Measurement m = measure(sys, sim.neighbors());
+                const BoxReadings b = read_box(sys, ds.box);
+                // Translational energy only: without friction nothing stops a grain's spin, and spin
+                // does not move the packing.
+                const double ke = m.energy.kinetic_translational;
+                const double rms_speed = std::sqrt(2.0 * ke / mass);
+                char text[200];
+                bool at_rest = false;
+                if (rest == Rest::poured) {
+                  std::snprintf(text, sizeof text, "rms speed %.3g m/s", rms_speed);
+                  at_rest = sim.stage_time() > fall_time && rms_speed < 0.2 * ds.spec.preparation.compaction_speed;
+                } else {
+                  std::snprintf(text, sizeof text, "c=%.4f KE/Ee=%.2g lid %.3g m/s load %.3f", solid_fraction(sys, ds.box),
+                                m.energy.elastic > 0 ? ke / m.energy.elastic : 0.0, b.lid_velocity, b.lid_force / load);
+                  at_rest = ke < factor * q.kinetic_ratio * m.energy.elastic &&
+                            std::abs(b.lid_velocity) < factor * q.lid_speed &&
+                            std::abs(b.lid_force / load - 1.0) < q.load_tolerance;
+                }
+                fig = text;
+                if (sys.comm.root())
+                  progress.update(std::min(1.0, static_cast<double>(sys.step - first) / static_cast<double>(max_steps)),
+                                  label, fig);
+                return at_rest;
+              }});
+  // Checked every check_every steps up to the first check at or past max_steps.
+  const std::int64_t checks = (max_steps + q.check_every - 1) / q.check_every;
+  const RunEnd end = run_or_unwind(driver, std::max<std::int64_t>(1, checks) * q.check_every);
   progress.finish();
-  return s;
+  if (end != RunEnd::ended)
+    throw RunError(label + ": not at rest after " + std::to_string(q.max_duration) + " s (" + fig +
+                   "); raise direct_shear.equilibrium.max_duration or relax its criteria");
+  return driver.steps();
 }
 
 // Brings the lid down to a gap above the highest grain, so that loading starts at contact.
@@ -141,17 +145,18 @@ void lower_lid_onto(System& sys, const SplitBox& box, double gap) {
 
 // Returns the grain–grain friction from mu_from to the real value in `stages` equal steps spread
 // over `duration`, so that contacts slip a few at a time instead of all at once.
-std::int64_t restore_friction(Simulation& sim, const DirectShearScene& ds, double mu_from, double mu_to,
-                              double duration, const std::string& label, bool progress_bar) {
+std::int64_t restore_friction(Simulation& sim, const DirectShearScene& ds, const DirectShearOptions& opt, double mu_from,
+                              double mu_to, double duration, const std::string& label) {
   constexpr int stages = 20;
   System& sys = sim.system();
   const auto per_stage = static_cast<std::int64_t>(std::ceil(duration / stages / sys.dt));
-  Progress progress(progress_bar && sys.comm.root());
+  Progress progress(opt.progress_bar && sys.comm.root());
+  RunDriver driver = preparation_driver(sim, ds, opt);
   for (int k = 1; k <= stages; ++k) {
     const double mu = mu_from + (mu_to - mu_from) * k / stages;
     sys.pair_properties = k == stages ? ds.scene.base_interactions : with_grain_friction(ds, mu);
     sys.rebind_laws();
-    run_steps(sim, per_stage);
+    run_or_unwind(driver, per_stage);
     char fig[96];
     std::snprintf(fig, sizeof fig, "friction %.4f c=%.4f", mu, solid_fraction(sys, ds.box));
     if (sys.comm.root()) progress.update(static_cast<double>(k) / stages, label, fig);
@@ -170,40 +175,35 @@ struct TrialResult {
 // at compaction_speed, the real friction restored in stages under σ, then the sample brought to rest
 // under the same damper.
 TrialResult run_trial(const DirectShearScene& ds, double mu, int k, const DirectShearOptions& opt) {
-  const bool progress_bar = opt.progress_bar;
   const PreparationSpec& p = ds.spec.preparation;
   System sys = ds.scene.system;
   sys.law_names.cohesion = "none";  // prepared dry; the water goes in before the shear
   sys.pair_properties = with_grain_friction(ds, mu);
   sys.rebind_laws();
   const double load = normal_load(ds);
-  Simulation sim(std::move(sys), ds.scene.skin);
+  Simulation sim(std::move(sys), ds.scene.skin, Distribution::replicated, ds.scene.parallel);
   sim.watch_stop(opt.stop);
   sim.setup();
   const double factor = ds.spec.equilibrium.compaction_factor;
   char label[96];
   TrialResult r;
   r.trial.friction = mu;
-  try {
-    std::snprintf(label, sizeof label, "trial %d (friction %.4f): pour", k, mu);
-    r.trial.steps = settle(sim, ds, label, progress_bar, Rest::poured, factor);
+  std::snprintf(label, sizeof label, "trial %d (friction %.4f): pour", k, mu);
+  r.trial.steps = settle(sim, ds, opt, label, Rest::poured, factor);
 
-    lower_lid_onto(sim.system(), ds.box, p.lid_gap);
-    set_lid(sim.system(), ds, load / p.compaction_speed);
-    sim.setup();
-    std::snprintf(label, sizeof label, "trial %d (friction %.4f): load", k, mu);
-    r.trial.steps += settle(sim, ds, label, progress_bar, Rest::loaded, factor);
+  lower_lid_onto(sim.system(), ds.box, p.lid_gap);
+  set_lid(sim.system(), ds, load / p.compaction_speed);
+  sim.setup();
+  std::snprintf(label, sizeof label, "trial %d (friction %.4f): load", k, mu);
+  r.trial.steps += settle(sim, ds, opt, label, Rest::loaded, factor);
 
-    std::snprintf(label, sizeof label, "trial %d (friction %.4f): restore friction", k, mu);
-    r.trial.steps += restore_friction(sim, ds, mu, real_friction(ds), p.friction_ramp, label, progress_bar);
+  std::snprintf(label, sizeof label, "trial %d (friction %.4f): restore friction", k, mu);
+  r.trial.steps += restore_friction(sim, ds, opt, mu, real_friction(ds), p.friction_ramp, label);
 
-    // Still through the damper: at rest it carries under lid_speed × N / compaction_speed, within the
-    // load tolerance, and taking it away while the lid still moves would drop the lid onto the grains.
-    std::snprintf(label, sizeof label, "trial %d (friction %.4f): consolidate", k, mu);
-    r.trial.steps += settle(sim, ds, label, progress_bar, Rest::loaded, 1.0);
-  } catch (const StepFailure& e) {
-    fail_with_diagnostic(e, sim, ds, opt);
-  }
+  // Still through the damper: at rest it carries under lid_speed × N / compaction_speed, within the
+  // load tolerance, and taking it away while the lid still moves would drop the lid onto the grains.
+  std::snprintf(label, sizeof label, "trial %d (friction %.4f): consolidate", k, mu);
+  r.trial.steps += settle(sim, ds, opt, label, Rest::loaded, 1.0);
   r.trial.solid_fraction = solid_fraction(sim.system(), ds.box);
   r.state = capture_sample(sim.system());
   if (sim.system().comm.root())
@@ -403,152 +403,134 @@ void check_direct_shear_steps(const DirectShearScene& ds) {
     check_stable_step(ds.scene.system, *ds.spec.shear.time_step, ds.scene.file, "direct_shear.shear.time_step");
 }
 
-DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShearOptions& opt) {
-  check_direct_shear_steps(ds);  // before the preparation: a refused scene writes nothing
-  DirectShearSummary summary;
-  const auto t0 = std::chrono::steady_clock::now();
-  // Rank 0 writes the files; snapshots are written by all ranks together.
-  const Comm comm = ds.scene.system.comm;
-  const bool root = comm.root();
-  if (opt.write_outputs) {
-    summary.out_dir = prepare_output_dir(comm, opt.out_dir, ds.scene.name);
-    if (root) {
-      write_file_atomically(summary.out_dir + "/scene.yaml", ds.scene.text);
-      std::fprintf(stderr, "[sable] results go to %s\n", summary.out_dir.c_str());
-    }
-  }
-  DirectShearOptions here = opt;
-  here.out_dir = summary.out_dir;  // the folder chosen, for diagnostic snapshots
-  PreparedSample prepared;
-  try {
-    prepared = prepare_sample(ds, here);
-  } catch (const StopRequested&) {
-    summary.stopped = true;
-    return summary;
-  }
-  if (opt.write_outputs && root) {
-    std::string csv = "trial [-],preparation_friction [-],solid_fraction [-]\n";
-    for (std::size_t k = 0; k < prepared.trials.size(); ++k) {
-      char b[96];
-      std::snprintf(b, sizeof b, "%zu,%.17g,%.17g\n", k + 1, prepared.trials[k].friction, prepared.trials[k].solid_fraction);
-      csv += b;
-    }
-    write_file_atomically(summary.out_dir + "/preparation.csv", csv);
-  }
-  summary.preparation_friction = prepared.trials.empty() ? 0.0 : prepared.trials.back().friction;
+namespace {
 
-  System sys = std::move(prepared.system);
-  // Split the box at mid-height of the sample, then translate the lower half.
-  const BoxReadings start = read_box(sys, ds.box);
-  place_split(sys, ds.box, 0.5 * start.height);
+// What the shear carries from its start to its end, through any restart (RunPosition::carried).
+struct ShearState {
+  double start_height = 0.0;         // m, of the prepared sample, before the split
+  double solid_fraction = 0.0;       // at the start of the shear
+  double creep_height_change = 0.0;  // m
+  double preparation_friction = 0.0;
+  double packing_step = 0.0;         // s, at the first row
+  double peak = 0.0;                 // Pa, of the rows so far
+  double residual_sum = 0.0;         // Pa, τ of the rows past 80 % of the displacement, summed in order
+  double residual_rows = 0.0;
+  double height_change = 0.0;        // m, of the last row
+
+  std::vector<std::pair<std::string, double>> carried() const {
+    return {{"start_height", start_height}, {"solid_fraction", solid_fraction},
+            {"creep_height_change", creep_height_change}, {"preparation_friction", preparation_friction},
+            {"packing_step", packing_step}, {"peak_shear_stress", peak}, {"residual_sum", residual_sum},
+            {"residual_rows", residual_rows}, {"height_change", height_change}};
+  }
+  static ShearState from(const RunPosition& at, const std::string& file) {
+    ShearState st;
+    st.start_height = at.value("start_height", file);
+    st.solid_fraction = at.value("solid_fraction", file);
+    st.creep_height_change = at.value("creep_height_change", file);
+    st.preparation_friction = at.value("preparation_friction", file);
+    st.packing_step = at.value("packing_step", file);
+    st.peak = at.value("peak_shear_stress", file);
+    st.residual_sum = at.value("residual_sum", file);
+    st.residual_rows = at.value("residual_rows", file);
+    st.height_change = at.value("height_change", file);
+    return st;
+  }
+};
+
+// The shear's settings on a prepared (or restored) system: the box split at mid-height of the
+// sample, the lower half translated, the lid carrying σ, the shear's own time step.
+void set_up_shear(System& sys, const DirectShearScene& ds, double start_height) {
+  place_split(sys, ds.box, 0.5 * start_height);
   const Vec3 v{ds.spec.shear.velocity, 0, 0};
   sys.walls[ds.box.bottom].motion = VelocityProfile::constant(v);
   sys.walls[ds.box.lower_ring].motion = VelocityProfile::constant(v);
   sys.walls[ds.box.upper_ring].motion = VelocityProfile::constant({});
   set_lid(sys, ds, ds.spec.lid_damping);
   if (ds.spec.shear.time_step) sys.dt = *ds.spec.shear.time_step;
-  summary.creep_height_change = sys.walls[ds.box.lid].velocity.z * ds.spec.shear.displacement / ds.spec.shear.velocity;
-  Simulation sim(std::move(sys), shear_skin(ds));
-  sim.watch_stop(opt.stop);
-  // Measured on the simulation's system: before it, every rank holds every grain.
-  summary.solid_fraction = solid_fraction(sim.system(), ds.box);
-  if (root)
-    std::fprintf(stderr, "[sable] shear from solid fraction %.4f; the lid still creeps at %.3g m/s (%.3g mm over the shear)\n",
-                 summary.solid_fraction, sim.system().walls[ds.box.lid].velocity.z, 1e3 * summary.creep_height_change);
-  sim.setup();
-  if (ds.spec.wetting.water) {
-    const auto n = wet_contacts(sim.system(), sim.neighbors(), *ds.spec.wetting.water,
-                                ds.scene.file + ": key 'direct_shear.wetting.water'");
-    sim.setup();  // forces with the bridges
-    if (root)
-      std::fprintf(stderr, "[sable] wet sample: %.4g m3 of water in %lld bridges (%.4g m3 each)\n",
-                 *ds.spec.wetting.water, static_cast<long long>(n), *ds.spec.wetting.water / static_cast<double>(n));
-  }
-  sim.start_stage();
+}
 
+std::int64_t shear_steps(const DirectShearScene& ds, double dt) {
+  return static_cast<std::int64_t>(std::ceil(ds.spec.shear.displacement / (ds.spec.shear.velocity * dt)));
+}
+
+// Shears from step `done` of the shear (0: its start) to its end through the run driver: series
+// rows, snapshots (each one a checkpoint), progress; then the final snapshot and summary.json.
+DirectShearSummary shear(const DirectShearScene& ds, Simulation& sim, ShearState st, std::int64_t done,
+                         DirectShearSummary summary, const DirectShearOptions& opt,
+                         std::chrono::steady_clock::time_point t0) {
   const System& s = sim.system();
-  double rho = s.materials[static_cast<std::size_t>(ds.spec.sample.material)].density;
+  const bool root = s.comm.root();
+  const double rho = s.materials[static_cast<std::size_t>(ds.spec.sample.material)].density;
   const double inertial = ds.spec.shear.velocity / ds.spec.shear.band_thickness * std::sqrt(rho / ds.spec.normal_stress);
-  const auto n_steps = static_cast<std::int64_t>(std::ceil(ds.spec.shear.displacement / (ds.spec.shear.velocity * s.dt)));
+  const std::int64_t n_steps = shear_steps(ds, s.dt);
+  const std::int64_t origin = s.step - done;  // the shear's first step
+  const std::int64_t every = ds.scene.output.series_every;
   std::unique_ptr<SeriesWriter> series;
   if (opt.write_outputs && root) series = std::make_unique<SeriesWriter>(summary.out_dir + "/series.csv", shear_columns());
-  const double h0 = start.height;
-  std::vector<ShearRow> rows;
-  auto record = [&]() {
-    ShearRow r = shear_row(ds, sim, h0, inertial);
-    if (series) series->row(r.values);
-    rows.push_back(std::move(r));
-  };
-  record();
-  // `sable check` accepts the pair's stable limit, not the loaded packing's: at 0.6 of the pair
-  // limit the study's linear packing shears at half its strength and dilates the wrong way
-  // (docs/performance.md, speed against error). Warn, and keep the figure in summary.json.
-  summary.packing_step = rows.front().packing_step;
-  if (root && s.dt > summary.packing_step)
-    std::fprintf(stderr,
-                 "[sable] warning: the shear's time step %.3g s is above the loaded packing's stable step %.3g s "
-                 "(2/sqrt(2 Z_max k/m), docs/physics.md): its results are not to be trusted; lower "
-                 "direct_shear.shear.time_step\n",
-                 s.dt, summary.packing_step);
+  RunDriver driver(sim, summary.out_dir, ds.scene.text);
+  driver.set_position([&] { return RunPosition{0, s.step - origin, sim.stage_start(), st.carried()}; });
   Progress progress(opt.progress_bar && root);
-  const std::int64_t every = ds.scene.output.series_every;
+  auto record = [&] {
+    const ShearRow r = shear_row(ds, sim, st.start_height, inertial);
+    if (!std::isfinite(r.tau)) throw RunError("non-finite shear force at step " + std::to_string(s.step));
+    if (series) series->row(r.values);
+    st.peak = std::max(st.peak, r.tau);
+    if (r.displacement >= 0.8 * ds.spec.shear.displacement) {
+      st.residual_sum += r.tau;
+      st.residual_rows += 1.0;
+    }
+    st.height_change = r.height_change;
+    char fig[160];
+    std::snprintf(fig, sizeof fig, "dl=%.3f mm tau=%.1f kPa dh=%+.3f mm", 1e3 * r.displacement, 1e-3 * r.tau,
+                  1e3 * r.height_change);
+    if (root) progress.update(static_cast<double>(s.step - origin) / static_cast<double>(n_steps), "shear", fig);
+    return r;
+  };
+  if (done == 0) {
+    st.packing_step = record().packing_step;
+    // `sable check` accepts the pair's stable limit, not the loaded packing's: at 0.6 of the pair
+    // limit the study's linear packing shears at half its strength and dilates the wrong way
+    // (docs/performance.md, speed against error). Warn, and keep the figure in summary.json.
+    if (root && s.dt > st.packing_step)
+      std::fprintf(stderr,
+                   "[sable] warning: the shear's time step %.3g s is above the loaded packing's stable step %.3g s "
+                   "(2/sqrt(2 Z_max k/m), docs/physics.md): its results are not to be trusted; lower "
+                   "direct_shear.shear.time_step\n",
+                   s.dt, st.packing_step);
+  }
+  driver.add({every, origin, [&] {
+                record();
+                return false;
+              }});
+  if (opt.write_outputs && ds.scene.output.snapshot_every > 0)
+    driver.add({ds.scene.output.snapshot_every, origin, [&] {
+                  driver.snapshot();
+                  return false;
+                }});
   const auto loop_start = std::chrono::steady_clock::now();
   const PhaseTimer phases_before = sim.timer();
-  for (std::int64_t k = 0; k < n_steps;) {  // k: the steps done
-    // The steps up to the next row or snapshot in one call (Simulation::advance).
-    std::int64_t run = std::min(n_steps - k, every - k % every);
-    if (opt.write_outputs && ds.scene.output.snapshot_every > 0)
-      run = std::min(run, ds.scene.output.snapshot_every - k % ds.scene.output.snapshot_every);
-    try {
-      k += sim.advance(run);
-    } catch (const StepFailure& e) {
-      fail_with_diagnostic(e, sim, ds, here);
-    }
-    if (sim.stop_requested()) {
-      if (series) series->row(shear_row(ds, sim, h0, inertial).values);
-      summary.stopped = true;
-      if (opt.write_outputs) {
-        sim.sync_ghosts();
-        summary.last_snapshot = snapshot_path(summary.out_dir, s.step);
-        write_snapshot(summary.last_snapshot, s, sim.neighbors(), ds.scene.text);
-      }
-      if (root) progress.finish();
-      return summary;
-    }
-    if (k % every == 0 || k == n_steps) {
-      record();
-      const ShearRow& r = rows.back();
-      if (!std::isfinite(r.tau)) throw RunError("non-finite shear force at step " + std::to_string(s.step));
-      char fig[160];
-      std::snprintf(fig, sizeof fig, "dl=%.3f mm tau=%.1f kPa dh=%+.3f mm", 1e3 * r.displacement, 1e-3 * r.tau,
-                    1e3 * r.height_change);
-      if (root) progress.update(static_cast<double>(k) / static_cast<double>(n_steps), "shear", fig);
-    }
-    if (opt.write_outputs && ds.scene.output.snapshot_every > 0 && k % ds.scene.output.snapshot_every == 0) {
-      sim.sync_ghosts();
-      write_snapshot(snapshot_path(summary.out_dir, s.step), s, sim.neighbors(), ds.scene.text);
-    }
+  const RunEnd end = driver.run(std::max<std::int64_t>(0, n_steps - done));
+  if (end == RunEnd::stopped) {
+    if (root) progress.finish();
+    summary.stopped = true;
+    summary.last_snapshot = driver.checkpoint();
+    return summary;
   }
+  if (n_steps % every != 0) record();  // the last row
   if (root) progress.finish();
   summary.shear_loop_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
   summary.shear_phases = sim.timer().since(phases_before);
   summary.shear_phase_spread = phase_spread(s.comm, summary.shear_phases);
-  if (opt.write_outputs) {
-    sim.sync_ghosts();
-    write_snapshot(snapshot_path(summary.out_dir, s.step), s, sim.neighbors(), ds.scene.text);
-  }
+  driver.snapshot();
 
-  double residual = 0.0;
-  int n_res = 0;
-  for (const auto& r : rows) {
-    summary.peak_shear_stress = std::max(summary.peak_shear_stress, r.tau);
-    if (r.displacement >= 0.8 * ds.spec.shear.displacement) {
-      residual += r.tau;
-      ++n_res;
-    }
-  }
-  summary.residual_shear_stress = n_res > 0 ? residual / n_res : 0.0;
-  summary.final_height_change = rows.back().height_change;
+  summary.solid_fraction = st.solid_fraction;
+  summary.creep_height_change = st.creep_height_change;
+  summary.preparation_friction = st.preparation_friction;
+  summary.packing_step = st.packing_step;
+  summary.peak_shear_stress = st.peak;
+  summary.residual_shear_stress = st.residual_rows > 0.0 ? st.residual_sum / st.residual_rows : 0.0;
+  summary.final_height_change = st.height_change;
   summary.steps = n_steps;
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (opt.write_outputs && root) {
@@ -574,6 +556,95 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
     write_file_atomically(summary.out_dir + "/summary.json", json.text());
   }
   return summary;
+}
+
+}  // namespace
+
+DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShearOptions& opt) {
+  check_direct_shear_steps(ds);  // before the preparation: a refused scene writes nothing
+  DirectShearSummary summary;
+  const auto t0 = std::chrono::steady_clock::now();
+  // Rank 0 writes the files; snapshots are written by all ranks together.
+  const Comm comm = ds.scene.system.comm;
+  const bool root = comm.root();
+  if (opt.write_outputs) summary.out_dir = open_run_folder(comm, opt.out_dir, ds.scene.name, ds.scene.text);
+  DirectShearOptions here = opt;
+  here.out_dir = summary.out_dir;  // the folder chosen, for diagnostic snapshots
+  PreparedSample prepared;
+  try {
+    prepared = prepare_sample(ds, here);
+  } catch (const StopRequested&) {
+    summary.stopped = true;
+    return summary;
+  }
+  if (opt.write_outputs && root) {
+    std::string csv = "trial [-],preparation_friction [-],solid_fraction [-]\n";
+    for (std::size_t k = 0; k < prepared.trials.size(); ++k) {
+      char b[96];
+      std::snprintf(b, sizeof b, "%zu,%.17g,%.17g\n", k + 1, prepared.trials[k].friction, prepared.trials[k].solid_fraction);
+      csv += b;
+    }
+    write_file_atomically(summary.out_dir + "/preparation.csv", csv);
+  }
+  ShearState st;
+  st.preparation_friction = prepared.trials.empty() ? 0.0 : prepared.trials.back().friction;
+  System sys = std::move(prepared.system);
+  st.start_height = read_box(sys, ds.box).height;
+  set_up_shear(sys, ds, st.start_height);
+  st.creep_height_change = sys.walls[ds.box.lid].velocity.z * ds.spec.shear.displacement / ds.spec.shear.velocity;
+  Simulation sim(std::move(sys), shear_skin(ds), Distribution::replicated, ds.scene.parallel);
+  sim.watch_stop(opt.stop);
+  // Measured on the simulation's system: before it, every rank holds every grain.
+  st.solid_fraction = solid_fraction(sim.system(), ds.box);
+  if (root)
+    std::fprintf(stderr, "[sable] shear from solid fraction %.4f; the lid still creeps at %.3g m/s (%.3g mm over the shear)\n",
+                 st.solid_fraction, sim.system().walls[ds.box.lid].velocity.z, 1e3 * st.creep_height_change);
+  sim.setup();
+  if (ds.spec.wetting.water) {
+    const auto n = wet_contacts(sim.system(), sim.neighbors(), *ds.spec.wetting.water,
+                                ds.scene.file + ": key 'direct_shear.wetting.water'");
+    sim.setup();  // forces with the bridges
+    if (root)
+      std::fprintf(stderr, "[sable] wet sample: %.4g m3 of water in %lld bridges (%.4g m3 each)\n",
+                   *ds.spec.wetting.water, static_cast<long long>(n), *ds.spec.wetting.water / static_cast<double>(n));
+  }
+  sim.start_stage();
+  return shear(ds, sim, st, 0, std::move(summary), opt, t0);
+}
+
+bool is_direct_shear_checkpoint(const Checkpoint& cp) { return scene_text_has_key(cp.scene_text, "direct_shear"); }
+
+DirectShearSummary resume_direct_shear(Checkpoint&& cp, const std::string& scene_file, const DirectShearOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string where = "--restart " + cp.path;
+  if (!cp.diagnosis.empty())
+    throw InputError(where + ": a diagnostic snapshot of a failed step (" + cp.diagnosis +
+                     "); restart from a snapshot in snapshots/");
+  const DirectShearScene ds = load_direct_shear_text(cp.scene_text, cp.path + ":scene");
+  if (!scene_file.empty() && read_scene_file(scene_file) != cp.scene_text)
+    throw InputError(where + ": the snapshot was run with another scene than " + scene_file +
+                     " (compare its 'scene' dataset); give no scene to continue with the snapshot's own");
+  const ShearState st = ShearState::from(cp.at, where);
+  const std::int64_t done = cp.at.stage_step;
+  System sys = ds.scene.system;
+  set_up_shear(sys, ds, st.start_height);
+  restore_checkpoint(cp, sys);
+  const std::int64_t n_steps = shear_steps(ds, sys.dt);
+  if (cp.at.stage != 0 || done > n_steps)
+    throw InputError(where + ": not a snapshot of the shear (step " + std::to_string(done) + " of " +
+                     std::to_string(n_steps) + ")");
+  DirectShearSummary summary;
+  const Comm comm = sys.comm;
+  if (opt.write_outputs) summary.out_dir = open_run_folder(comm, opt.out_dir, ds.scene.name, ds.scene.text);
+  Simulation sim(std::move(sys), shear_skin(ds), Distribution::partitioned, ds.scene.parallel);
+  sim.set_stage_start(cp.at.stage_start);
+  sim.resume(std::move(cp.history));
+  sim.watch_stop(opt.stop);
+  if (comm.root())
+    std::fprintf(stderr, "[sable] continuing the shear of %s from step %lld (%lld of %lld shear steps done)\n",
+                 cp.path.c_str(), static_cast<long long>(cp.step), static_cast<long long>(done),
+                 static_cast<long long>(n_steps));
+  return shear(ds, sim, st, done, std::move(summary), opt, t0);
 }
 
 }  // namespace sable

@@ -105,20 +105,11 @@ void read_spec(const YamlNode& n, const System& sys, DirectShearSpec& spec) {
 // The shear's and each equilibrium's step counts, from the durations and speeds: refused past
 // 1e12 steps (weeks at 1e6 steps a second), before anything runs, so that `sable check` says so.
 void refuse_endless_phases(const YamlNode& n, const DirectShearSpec& spec, double scene_dt) {
-  constexpr double kMostSteps = 1e12;
   const double dt = spec.shear.time_step ? *spec.shear.time_step : scene_dt;
-  auto say = [](double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3g", v);
-    return std::string(buf);
-  };
-  const double shear_steps = spec.shear.displacement / (spec.shear.velocity * dt);
-  if (!(shear_steps <= kMostSteps))
-    n.child("shear").fail("displacement / (velocity x time step) = " + say(shear_steps) +
-                          " steps; at most 1e12 (raise the velocity or the time step)");
-  const double settle_steps = spec.equilibrium.max_duration / scene_dt;
-  if (!(settle_steps <= kMostSteps))
-    n.child("equilibrium").child("max_duration").fail("needs " + say(settle_steps) + " steps; at most 1e12");
+  refuse_endless_phase(n.child("shear"), spec.shear.displacement / (spec.shear.velocity * dt),
+                       "displacement / (velocity x time step)", " (raise the velocity or the time step)");
+  refuse_endless_phase(n.child("equilibrium").child("max_duration"), spec.equilibrium.max_duration / scene_dt,
+                       "max_duration / time_step");
 }
 
 // The loose sample: grains placed at random, without overlap, in the box below the lid, at about

@@ -14,21 +14,11 @@ long=(--set stages.1.duration=0.03 --no-progress)  # 36 000 steps: seconds, with
 "$sable" run "$scene" "${long[@]}" --out "$dir/ref" > "$dir/ref.out" 2> "$dir/ref.err" || fail "reference run"
 final=$(basename "$(ls "$dir/ref/snapshots/"*.h5 | tail -1)")
 
-# Starts a run in the background and waits until it has written `n` snapshots.
-start_run() {
-  local name=$1 n=$2
-  "$sable" run "$scene" "${long[@]}" --out "$dir/$name" > "$dir/$name.out" 2> "$dir/$name.err" &
-  pid=$!
-  for _ in $(seq 1 1200); do
-    [ "$(ls "$dir/$name/snapshots/"*.h5 2>/dev/null | wc -l)" -ge "$n" ] && return 0
-    kill -0 "$pid" 2> /dev/null || fail "$name ended before it could be stopped"
-    sleep 0.05
-  done
-  fail "$name wrote no snapshot"
-}
+# shellcheck source=tests/support/start_run.sh
+source "$(dirname "$0")/../support/start_run.sh"
 
 for sig in TERM INT; do
-  start_run "$sig" 1
+  start_run "$sig" 1 "$scene" "${long[@]}"
   kill -s "$sig" "$pid"
   wait "$pid"
   rc=$?
@@ -45,7 +35,7 @@ for sig in TERM INT; do
   echo "SIG$sig: exit $rc, checkpoint $(basename "$checkpoint"), continued to the reference bits"
 done
 
-start_run KILL 3
+start_run KILL 3 "$scene" "${long[@]}"
 kill -s KILL "$pid"
 wait "$pid" 2> /dev/null
 for f in "$dir"/KILL/snapshots/*.h5; do

@@ -67,7 +67,7 @@ TEST(Restart, ContinuingFromAOneRankSnapshotOnAllRanksGivesTheUninterruptedBits)
   const auto dir = std::filesystem::temp_directory_path() / ("sable-restart-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string mine = (dir / ("half-" + std::to_string(world.rank()) + ".h5")).string();
-  write_snapshot(mine, ref.system(), ref.neighbors(), "scene text", {0, first, 0.0});
+  write_snapshot(mine, ref.system(), ref.neighbors(), "scene text", {0, first, 0.0, {}});
   for (int s = 0; s < second; ++s) ref.step();
   world.barrier();
 

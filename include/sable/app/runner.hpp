@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sable/io/checkpoint.hpp"
 #include "sable/io/phase_spread.hpp"
 #include "sable/scene/scene.hpp"
 #include "sable/sim/measure.hpp"
@@ -54,9 +55,9 @@ void apply_stage(const Scene& scene, std::size_t k, Simulation& sim);
 RunSummary run_scene(Scene&& scene, const RunOptions& opt);
 // The same on a simulation made from the scene by the caller, who keeps it afterwards.
 RunSummary run_stages(const Scene& scene, Simulation& sim, const RunOptions& opt);
-// Continues the run a snapshot was taken of, with the same bits as if it had never stopped (on
+// Continues the run a snapshot (read_checkpoint) was taken of, with the same bits as if it had never stopped (on
 // any number of ranks and threads). The scene is the snapshot's own unless one is given, which
 // must then be the same.
-RunSummary resume_run(const std::string& snapshot, const std::string& scene_file, const RunOptions& opt);
+RunSummary resume_run(Checkpoint&& cp, const std::string& scene_file, const RunOptions& opt);
 
 }  // namespace sable

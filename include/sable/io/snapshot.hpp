@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sable/sim/neighbor_search.hpp"
@@ -25,6 +26,11 @@ struct RunPosition {
   std::int64_t stage = 0;       // index of the stage being run
   std::int64_t stage_step = 0;  // steps of that stage done
   double stage_start = 0.0;     // s, the time the stage started
+  // What the run has gathered so far and its continuation needs (the direct shear test's starting
+  // height, peak stress, ...): written as attributes carried.<name>, listed in 'carried'.
+  std::vector<std::pair<std::string, double>> carried;
+  // The value carried under `name`; InputError naming `file` if the snapshot has none.
+  double value(const std::string& name, const std::string& file) const;
 };
 
 // The path of the snapshot of a step in a run folder: DIR/snapshots/step_NNNNNNNNNN.h5

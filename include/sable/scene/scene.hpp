@@ -81,5 +81,7 @@ void check_regular_file(const std::string& path, const std::string& what);
 std::uint64_t scene_size_limit();
 // Whether a scene file has a given top-level key (to pick its driver); false if unreadable.
 bool scene_has_key(const std::string& path, const std::string& key);
+// The same for a scene's text (a snapshot's scene).
+bool scene_text_has_key(const std::string& text, const std::string& key);
 
 }  // namespace sable

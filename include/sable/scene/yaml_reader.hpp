@@ -83,6 +83,13 @@ class YamlNode {
   std::shared_ptr<const std::string> file_;
 };
 
+// The most steps one phase of a run (a stage, the shear, an equilibrium) may take: 1e12 steps are
+// weeks at 1e6 steps a second, and a count past it would overflow the clocks that budget it.
+inline constexpr double kMostPhaseSteps = 1e12;
+// Fails at n unless 0 <= steps <= kMostPhaseSteps (NaN fails): "<how> = <steps> steps; at most
+// 1e12 steps<advice>".
+void refuse_endless_phase(const YamlNode& n, double steps, const std::string& how, const std::string& advice = "");
+
 // Parses YAML text; syntax errors become InputError with file and line.
 YAML::Node parse_yaml(const std::string& text, const std::string& file);
 

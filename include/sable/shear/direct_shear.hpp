@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "sable/io/checkpoint.hpp"
 #include "sable/io/phase_spread.hpp"
 #include "sable/scene/particle_generation.hpp"
 #include "sable/scene/scene.hpp"
@@ -120,8 +121,10 @@ struct DirectShearOptions {
 
 struct DirectShearSummary {
   std::string out_dir;
-  // Stopped on request (a signal) before the end; the shear's series so far and a snapshot of the
-  // state are written, summary.json is not. A rerun reads the prepared sample from the cache.
+  // Stopped on request (a signal) before the end: the series so far is written, summary.json is
+  // not. Stopped in the shear, last_snapshot is the checkpoint to continue from (sable run
+  // --restart); stopped in the preparation, none (a rerun prepares the same sample, or reads it
+  // from the cache).
   bool stopped = false;
   std::string last_snapshot;
   double peak_shear_stress = 0.0;      // Pa
@@ -154,6 +157,14 @@ PreparedSample prepare_sample(const DirectShearScene& ds, const DirectShearOptio
 
 // Prepares, then shears; writes series.csv, preparation.csv, snapshots and scene.yaml.
 DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShearOptions& opt);
+// Whether a snapshot is one of a direct shear run (its scene has a direct_shear section).
+bool is_direct_shear_checkpoint(const Checkpoint& cp);
+// Continues the shear a snapshot of it was taken of (every snapshot of the shear is a
+// checkpoint), on any number of ranks and threads, to the bits of the run never stopped: the
+// series from the restart on, the final snapshot and a summary.json over the whole shear, in a
+// new folder. The scene is the snapshot's own unless one is given, which must then be the same.
+DirectShearSummary resume_direct_shear(Checkpoint&& cp, const std::string& scene_file, const DirectShearOptions& opt);
+
 // The scene's time step and the shear's own against the packing's stable limit: what
 // run_direct_shear refuses first, and `sable check` with it.
 void check_direct_shear_steps(const DirectShearScene& ds);
