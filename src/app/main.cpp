@@ -34,6 +34,10 @@ int check_command(const sable::Scene& scene) {
               sys.materials.size());
   std::printf("laws             normal=%s tangential=%s cohesion=%s\n", sys.law_names.normal.c_str(),
               sys.law_names.tangential.c_str(), sys.law_names.cohesion.c_str());
+  const auto grains = static_cast<double>(sys.particles.size());
+  std::printf("memory           at least %.3g MiB a rank (%llu bytes a grain)\n",
+              grains * static_cast<double>(sable::least_bytes_per_grain(sys)) / (1 << 20),
+              static_cast<unsigned long long>(sable::least_bytes_per_grain(sys)));
   std::printf("time step        %.4g s\n", sys.dt);
   std::printf("Rayleigh step    %.4g s  (dt = %.3g of it)\n", r.rayleigh, sys.dt / r.rayleigh);
   std::printf("2 sqrt(m*/k)     %.4g s  (oscillation limit of the stiffest contact, damped)\n", r.oscillation);

@@ -39,6 +39,15 @@ int Comm::size() const {
   return n;
 }
 
+int Comm::ranks_on_node() const {
+  MPI_Comm node = MPI_COMM_NULL;
+  MPI_Comm_split_type(handle_->comm, MPI_COMM_TYPE_SHARED, rank(), MPI_INFO_NULL, &node);
+  int n = 1;
+  MPI_Comm_size(node, &n);
+  MPI_Comm_free(&node);
+  return n;
+}
+
 bool Comm::any(bool local) const {
   int v = local ? 1 : 0, out = 0;
   MPI_Allreduce(&v, &out, 1, MPI_INT, MPI_LOR, handle_->comm);

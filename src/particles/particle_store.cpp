@@ -1,6 +1,7 @@
 #include "sable/particles/particle_store.hpp"
 
 #include <numbers>
+#include <type_traits>
 
 namespace sable {
 
@@ -37,6 +38,13 @@ void ParticleStore::permute(std::span<const std::uint32_t> order) {
     field.resize(order.size());
     for (std::size_t k = 0; k < order.size(); ++k) field[k] = old[order[k]];
   });
+}
+
+std::size_t ParticleStore::bytes_per_grain() {
+  std::size_t bytes = 0;
+  ParticleStore().for_each_field(
+      [&](const FieldInfo&, const auto& field) { bytes += sizeof(typename std::decay_t<decltype(field)>::value_type); });
+  return bytes;
 }
 
 }  // namespace sable

@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 
+#include "sable/core/available_memory.hpp"
 #include "sable/scene/particle_generation.hpp"
 #include "sable/scene/scene.hpp"
 #include "sable/scene/yaml_reader.hpp"
@@ -180,6 +181,7 @@ void read_particles(const YamlNode& list, System& sys, const std::string& scene_
     if (auto g = e.find("generate")) {
       g->allow_keys({"count", "material", "diameter", "region", "seed", "attempts", "velocity"});
       const auto count = g->integer("count", 0, 1, 100'000'000);
+      check_grain_memory(g->child("count"), static_cast<std::int64_t>(sys.particles.size()) + count, sys);
       const int mat = read_material_key(*g, sys, "material");
       const SizeDistribution sizes = read_diameters(g->child("diameter"));
       const Region region = read_region(g->child("region"));
@@ -339,6 +341,34 @@ void check_regular_file(const std::string& path, const std::string& what) {
   if (st.type() == std::filesystem::file_type::directory) throw InputError(path + ": " + what + " is a folder, not a file");
   if (st.type() != std::filesystem::file_type::regular)
     throw InputError(path + ": " + what + " is not a regular file (a pipe, device or socket is not read)");
+}
+
+std::uint64_t least_bytes_per_grain(const System& sys) {
+  const std::uint64_t entry = sizeof(std::uint32_t) + sizeof(double) * static_cast<std::uint64_t>(sys.laws.pair_history_width());
+  return ParticleStore::bytes_per_grain() + 3 * entry;
+}
+
+void check_grain_memory(const YamlNode& n, std::int64_t grains, const System& sys) {
+  const int ranks = sys.comm.ranks_on_node();
+  const std::optional<std::uint64_t> room = available_memory();
+  if (!room) return;
+  const double need = static_cast<double>(grains) * static_cast<double>(least_bytes_per_grain(sys)) * ranks;
+  if (need <= static_cast<double>(*room)) return;
+  auto size = [](double bytes) {
+    char t[32];
+    if (bytes < double(1ULL << 30)) std::snprintf(t, sizeof t, "%.3g MiB", bytes / double(1ULL << 20));
+    else std::snprintf(t, sizeof t, "%.3g GiB", bytes / double(1ULL << 30));
+    return std::string(t);
+  };
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "%lld grains need at least %s on this node (%llu bytes a grain on each of its %d rank%s while the "
+                "scene loads), more than the %s available (SABLE_MEMORY_MIB overrides); fewer grains, or fewer ranks "
+                "a node",
+                static_cast<long long>(grains), size(need).c_str(),
+                static_cast<unsigned long long>(least_bytes_per_grain(sys)), ranks, ranks == 1 ? "" : "s",
+                size(static_cast<double>(*room)).c_str());
+  n.fail(b);
 }
 
 std::uint64_t scene_size_limit() {

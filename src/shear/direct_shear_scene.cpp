@@ -41,6 +41,7 @@ void read_spec(const YamlNode& n, const System& sys, DirectShearSpec& spec) {
   const YamlNode s = n.child("sample");
   s.allow_keys({"count", "material", "diameter", "seed"});
   spec.sample.count = s.integer("count", spec.sample.count, 1, 100'000'000);
+  check_grain_memory(s.has("count") ? s.child("count") : s, spec.sample.count, sys);
   spec.sample.material = read_material_key(s, sys, "material");
   if (auto d = s.find("diameter")) spec.sample.diameter = read_diameters(*d);
   spec.sample.seed = static_cast<std::uint64_t>(s.integer("seed", 1, 0, std::int64_t{1} << 53));

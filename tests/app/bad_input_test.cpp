@@ -127,6 +127,28 @@ TEST(BadInput, DirectShearTargetSolidFractionAboveRandomClosePackingIsRefused) {
   EXPECT_NE(o.output.find("0.64"), std::string::npos) << o.output;
 }
 
+TEST(BadInput, AGrainCountBeyondTheMemoryAvailableIsRefusedWithTheFiguresBeforeAllocating) {
+  // 1e8 grains in a region that holds them (1 m³ of 1 mm grains): only the memory stops them, at
+  // once; SABLE_MEMORY_MIB stands for a small machine.
+  const std::string scene = kSource + "/tests/data/two_stages.yaml";
+  const std::string big = " --set particles.0.generate.count=100000000 --set particles.0.generate.region.box.min=[0,0,0]"
+                          " --set particles.0.generate.region.box.max=[1,1,1] --set domain.max=[1,1,1]";
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto o = sable::test::run_sable_command("SABLE_MEMORY_MIB=1024 " + std::string(SABLE_BINARY) + " check " + scene + big);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
+  EXPECT_EQ(o.code, 2) << o.output;
+  for (const char* s : {"particles.0.generate.count", "100000000 grains need at least", "GiB", "bytes a grain",
+                        "1 GiB available", "SABLE_MEMORY_MIB"})
+    EXPECT_NE(o.output.find(s), std::string::npos) << "missing '" << s << "' in: " << o.output;
+  const auto shear = sable::test::run_sable_command("SABLE_MEMORY_MIB=1 " + std::string(SABLE_BINARY) + " check " +
+                                                    kSource + "/scenes/casagrande.yaml");
+  EXPECT_EQ(shear.code, 2) << shear.output;
+  EXPECT_NE(shear.output.find("direct_shear.sample.count"), std::string::npos) << shear.output;
+  const auto bad = sable::test::run_sable_command("SABLE_MEMORY_MIB=lots " + std::string(SABLE_BINARY) + " check " + scene);
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("SABLE_MEMORY_MIB=lots: expected a whole number of MiB"), std::string::npos) << bad.output;
+}
+
 TEST(BadInput, UnknownFlagIsRefusedWithExitTwoWithoutRunning) {
   const auto o = sable::test::run_sable("run " + kSource + "/tests/data/two_stages.yaml --steps 10");
   EXPECT_EQ(o.code, 2) << o.output;

@@ -65,6 +65,8 @@ class Comm {
   int rank() const;
   int size() const;
   bool root() const { return rank() == 0; }
+  // How many ranks of this communicator share this rank's node (shared memory). Collective.
+  int ranks_on_node() const;
   const CommHandle& handle() const { return *handle_; }
 
   bool any(bool local) const;

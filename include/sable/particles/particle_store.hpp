@@ -102,6 +102,8 @@ class ParticleStore {
   }
 
   std::size_t size() const { return id.size(); }  // owned + ghosts
+  // Bytes a grain takes in the store: one element of every field.
+  static std::size_t bytes_per_grain();
   std::size_t owned() const { return n_owned_; }
   std::size_t ghosts() const { return size() - n_owned_; }
 

@@ -79,6 +79,14 @@ std::string read_scene_file(const std::string& path);
 void check_regular_file(const std::string& path, const std::string& what);
 // The largest scene file read, in bytes: 64 MiB, or SABLE_SCENE_MAX_MIB MiB.
 std::uint64_t scene_size_limit();
+// The least memory a grain takes while a run holds it (bytes): its fields and three entries of the
+// pair list with their history (half the six contacts of a packing at rest). At load every rank
+// holds every grain, so a scene of N grains needs at least N times this on each rank.
+std::uint64_t least_bytes_per_grain(const System& sys);
+// Refuses (at n, naming the figures) a grain count whose least memory on the ranks of this node
+// exceeds available_memory(). Collective over sys.comm.
+void check_grain_memory(const YamlNode& n, std::int64_t grains, const System& sys);
+
 // Whether a scene file has a given top-level key (to pick its driver); false if unreadable.
 bool scene_has_key(const std::string& path, const std::string& key);
 // The same for a scene's text (a snapshot's scene).
