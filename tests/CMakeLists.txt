@@ -26,6 +26,7 @@ file(GLOB SHEAR_TESTS CONFIGURE_DEPENDS shear/*_test.cpp)
 sable_test(scene_tests ${SCENE_TESTS})
 sable_test(shear_tests ${SHEAR_TESTS})
 target_compile_definitions(shear_tests PRIVATE SABLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(laws_tests PRIVATE SABLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(scene_tests PRIVATE SABLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SABLE_BINARY="$<TARGET_FILE:sable>")
 add_dependencies(scene_tests sable)
 

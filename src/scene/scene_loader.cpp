@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "sable/core/available_memory.hpp"
+#include "sable/laws/law_registry.hpp"
 #include "sable/scene/particle_generation.hpp"
 #include "sable/scene/scene.hpp"
 #include "sable/scene/yaml_reader.hpp"
@@ -27,31 +28,32 @@ Material read_material(const YamlNode& n, const std::string& name) {
   return m;
 }
 
-// Applies the keys of one interactions entry to a pair record.
+// Applies the keys of one interactions entry to a pair record: every law's parameters, from their
+// schema (laws/law_parameter.hpp).
 void read_pair_keys(const YamlNode& n, PairProperties& p) {
-  p.friction = n.number("friction", p.friction, Range::non_negative());
-  p.restitution = n.number("restitution", p.restitution, Range{0.0, 1.0, true, false});
-  p.normal_stiffness = n.number("normal_stiffness", p.normal_stiffness, Range::positive());
-  p.tangential_viscosity = n.number("tangential_viscosity", p.tangential_viscosity, Range::non_negative());
-  p.tangential_stiffness_ratio = n.number("tangential_stiffness_ratio", p.tangential_stiffness_ratio, Range::positive());
-  p.limit_damping = n.boolean("limit_damping", p.limit_damping);
-  p.surface_tension = n.number("surface_tension", p.surface_tension, Range::positive());
-  p.contact_angle = n.number("contact_angle", p.contact_angle, Range{0.0, std::numbers::pi / 2, false, false});
-  p.bridge_volume = n.number("bridge_volume", p.bridge_volume, Range::non_negative());
-  if (auto w = n.find("bridge_water")) {
-    const std::string mode = w->as_string();
-    if (mode != "fixed" && mode != "grains") w->fail("unknown '" + mode + "' (allowed: fixed, grains)");
-    p.bridge_water_from_grains = mode == "grains";
+  for (const LawParameter& q : law_parameters()) {
+    const std::string key(q.key);
+    if (q.number) {
+      p.*q.number = n.number(key, p.*q.number, q.range);
+    } else if (q.word_true.empty()) {
+      p.*q.flag = n.boolean(key, p.*q.flag);
+    } else if (auto w = n.find(key)) {
+      const std::string word = w->as_string();
+      if (word != q.word_false && word != q.word_true)
+        w->fail("unknown '" + word + "' (allowed: " + std::string(q.word_false) + ", " + std::string(q.word_true) + ")");
+      p.*q.flag = word == q.word_true;
+    }
   }
-  p.cohesion_force = n.number("cohesion_force", p.cohesion_force, Range::non_negative());
-  p.cohesion_distance = n.number("cohesion_distance", p.cohesion_distance, Range::non_negative());
 }
 
 }  // namespace
 
 const std::vector<std::string>& cohesion_interaction_keys() {
-  static const std::vector<std::string> keys = {"surface_tension", "contact_angle",   "bridge_volume",
-                                                "bridge_water",    "cohesion_force", "cohesion_distance"};
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k;
+    for (const LawParameter& q : cohesion_law_parameters()) k.emplace_back(q.key);
+    return k;
+  }();
   return keys;
 }
 
@@ -63,11 +65,8 @@ void read_interactions(const YamlNode& list, const System& sys, std::vector<Pair
   const std::size_t nm = sys.materials.size();
   for (std::size_t k = 0; k < list.size(); ++k) {
     const YamlNode e = list.at(k);
-    std::vector<std::string> keys = {"materials",        "friction",
-                                     "restitution",      "normal_stiffness",
-                                     "tangential_viscosity", "tangential_stiffness_ratio",
-                                     "limit_damping"};
-    keys.insert(keys.end(), cohesion_interaction_keys().begin(), cohesion_interaction_keys().end());
+    std::vector<std::string> keys = {"materials"};
+    for (const LawParameter& q : law_parameters()) keys.emplace_back(q.key);
     e.allow_keys(keys);
     const YamlNode mats = e.child("materials");
     std::vector<std::pair<std::size_t, std::size_t>> pairs;

@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
+
+#include "sable/laws/law_registry.hpp"
 
 namespace sable {
 namespace {
@@ -61,6 +64,29 @@ TEST(SceneLoader, MinimalSceneBuildsMaterialsPairsLawsGrainsWallsAndStages) {
   EXPECT_DOUBLE_EQ((*s.stages[1].interactions)(0, 1).friction, 0.15);
   EXPECT_TRUE(s.stages[1].wall_motions.count("floor"));
   EXPECT_NEAR(s.skin, 0.1 * 2.9e-3, 0.02e-3);
+}
+
+TEST(SceneLoader, EveryLawParameterIsReadFromAnInteractionsEntryAndRefusedOutsideItsRange) {
+  const Scene base = load_scene_text(kMinimal, "t.yaml");
+  for (const LawParameter& q : law_parameters()) {
+    SCOPED_TRACE(std::string(q.key));
+    const std::string key = "interactions.1." + std::string(q.key);  // the glass–steel entry
+    if (q.number) {
+      const double inside = std::isfinite(q.range.hi) ? q.range.lo + 0.3 * (q.range.hi - q.range.lo) : q.range.lo + 0.25;
+      const Scene s = load_scene_text(kMinimal, "t.yaml", {key + "=" + std::to_string(inside)});
+      EXPECT_NEAR(s.base_interactions(0, 1).*q.number, inside, 1e-6 * std::abs(inside));
+      EXPECT_NE(s.base_interactions(0, 1).*q.number, base.base_interactions(0, 1).*q.number);
+      EXPECT_EQ(s.base_interactions(0, 0).*q.number, base.base_interactions(0, 0).*q.number);
+      EXPECT_NE(error_of(kMinimal, {key + "=" + std::to_string(q.range.lo - 1.0)}).find(std::string(q.key)),
+                std::string::npos);
+    } else {
+      const std::string on = q.word_true.empty() ? "true" : std::string(q.word_true);
+      const Scene s = load_scene_text(kMinimal, "t.yaml", {key + "=" + on});
+      EXPECT_TRUE(s.base_interactions(0, 1).*q.flag);
+      EXPECT_FALSE(s.base_interactions(0, 0).*q.flag);
+      EXPECT_NE(error_of(kMinimal, {key + "=maybe"}).find(std::string(q.key)), std::string::npos);
+    }
+  }
 }
 
 TEST(SceneLoader, SameSeedGivesSameGrainsAndAnotherSeedOthers) {

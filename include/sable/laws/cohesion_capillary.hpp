@@ -12,6 +12,7 @@
 // bridge gives its water back to them; the force loop moves that water (sim/pair_interaction.hpp).
 #pragma once
 
+#include <array>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -19,11 +20,27 @@
 #include "sable/core/step_fields.hpp"
 #include "sable/laws/contact_geometry.hpp"
 #include "sable/laws/pair_properties.hpp"
+#include "sable/laws/shared_parameters.hpp"
 
 namespace sable {
 
 struct CapillaryBridge {
   static constexpr const char* name = "capillary";
+  static constexpr std::array parameters{
+      LawParameter{"surface_tension", "γ of the liquid (COH1)", "N/m", "0.073", "(0, ∞)", "water at 20 °C",
+                   &PairProperties::surface_tension, Range::positive()},
+      LawParameter{"contact_angle", "θ (COH1)", "rad", "0", "[0, π/2]", "clean glass", &PairProperties::contact_angle,
+                   Range{0.0, std::numbers::pi / 2, false, false}},
+      LawParameter{"bridge_volume",
+                   "water volume V of a bridge formed at contact (COH1); with `bridge_water: grains` the largest bridge",
+                   "m³", "0", "[0, ∞)", "≈ 2.8e-10 for 3 ml over the study's sample (physics.md)",
+                   &PairProperties::bridge_volume, Range::non_negative()},
+      LawParameter{"bridge_water",
+                   "`fixed`: every new bridge holds `bridge_volume`, water not tracked; `grains`: a new bridge takes the "
+                   "water its grains hold (w_i/z_i from each), at most `bridge_volume`, and gives it back when it breaks "
+                   "(docs/physics.md, \"Water\")",
+                   "–", "`fixed`", "fixed, grains", "a choice: seed §2.2 gives no rule", nullptr, {},
+                   &PairProperties::bridge_water_from_grains, "fixed", "grains"}};
   static constexpr int state_size = 1;
   // A new bridge takes the water each grain offers: its free water shared among its contacts.
   static constexpr FieldSet partner_fields{StepField::water, StepField::contact_count};

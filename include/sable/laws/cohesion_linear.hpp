@@ -3,13 +3,16 @@
 // the formation and the rupture distance (seed §3.2), so the law needs no history.
 #pragma once
 
+#include <array>
 #include "sable/laws/contact_geometry.hpp"
 #include "sable/laws/pair_properties.hpp"
+#include "sable/laws/shared_parameters.hpp"
 
 namespace sable {
 
 struct LinearCohesion {
   static constexpr const char* name = "linear";
+  static constexpr std::array parameters{kCohesionForceParameter, kCohesionDistanceParameter};
   static constexpr int state_size = 0;
   struct Pair {
     double f0 = 0.0;  // N

@@ -13,6 +13,7 @@
 #include "sable/laws/cohesion_constant.hpp"
 #include "sable/laws/cohesion_linear.hpp"
 #include "sable/laws/cohesion_none.hpp"
+#include "sable/laws/law_parameter.hpp"
 #include "sable/laws/normal_hertz.hpp"
 #include "sable/laws/normal_linear.hpp"
 #include "sable/laws/tangential_none.hpp"
@@ -93,6 +94,12 @@ struct LawSet {
   void flip_pair_state(double* state) const;
   void flip_wall_state(double* state) const;
 };
+
+// Every parameter of the registry's laws, each key once (laws that read one share its record), in
+// registry order: what an interactions entry may hold beside `materials`.
+const std::vector<LawParameter>& law_parameters();
+// The parameters of the cohesion laws alone.
+const std::vector<LawParameter>& cohesion_law_parameters();
 
 LawSet make_law_set(const std::string& normal, const std::string& tangential, const std::string& cohesion,
                     const PairTable<PairProperties>& props, const std::string& where);

@@ -5,16 +5,19 @@
 // listed in docs/validation.md (tests/laws/normal_hertz_test.cpp measures it).
 #pragma once
 
+#include <array>
 #include <cmath>
 
 #include "sable/laws/contact_geometry.hpp"
 #include "sable/laws/pair_properties.hpp"
 #include "sable/laws/restitution.hpp"
+#include "sable/laws/shared_parameters.hpp"
 
 namespace sable {
 
 struct HertzSpring {
   static constexpr const char* name = "hertz";
+  static constexpr std::array parameters{kRestitutionParameter, kLimitDampingParameter};
 
   struct Pair {
     double e_star = 0.0;   // Pa

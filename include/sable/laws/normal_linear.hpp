@@ -2,17 +2,27 @@
 // c = 2ζ√(K_n m*) with ζ from the restitution coefficient, so that e is met exactly.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
 #include "sable/laws/contact_geometry.hpp"
 #include "sable/laws/pair_properties.hpp"
 #include "sable/laws/restitution.hpp"
+#include "sable/laws/shared_parameters.hpp"
 
 namespace sable {
 
 struct LinearSpring {
   static constexpr const char* name = "linear";
+  static constexpr std::array parameters{
+      kRestitutionParameter,
+      LawParameter{"normal_stiffness", "K_n of CTC2", "N/m", "1e6", "(0, ∞)", "seed Table 1",
+                   &PairProperties::normal_stiffness, Range::positive()},
+      LawParameter{"tangential_stiffness_ratio", "k_t / K_n of the tangential spring with CTC2", "–", "2/7", "(0, ∞)",
+                   "LAMMPS `gran/hooke/history` default", &PairProperties::tangential_stiffness_ratio,
+                   Range::positive()},
+      kLimitDampingParameter};
 
   struct Pair {
     double kn = 0.0;            // N/m

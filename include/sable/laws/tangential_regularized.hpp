@@ -12,16 +12,21 @@
 // μ(F_n − F_coh) is applied after, unchanged. See docs/physics.md, "Regularized Coulomb".
 #pragma once
 
+#include <array>
 #include <cmath>
 
 #include "sable/core/step_fields.hpp"
 #include "sable/laws/contact_geometry.hpp"
 #include "sable/laws/pair_properties.hpp"
+#include "sable/laws/shared_parameters.hpp"
 
 namespace sable {
 
 struct RegularizedCoulomb {
   static constexpr const char* name = "regularized";
+  static constexpr std::array parameters{
+      kFrictionParameter, LawParameter{"tangential_viscosity", "K_t of eq. 7", "N s/m", "0.6e6", "[0, ∞)", "seed Table 1",
+                                       &PairProperties::tangential_viscosity, Range::non_negative()}};
   static constexpr int state_size = 0;
   static constexpr bool needs_tangential_mass = true;  // the implicit viscous branch reads 1/m_t
   // 1/m_t weights each body's mobility by its contact count, the partner's included.

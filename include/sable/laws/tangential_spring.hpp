@@ -7,16 +7,19 @@
 // State: ξ (m), as seen from body i.
 #pragma once
 
+#include <array>
 #include <cmath>
 
 #include "sable/laws/contact_geometry.hpp"
 #include "sable/laws/pair_properties.hpp"
 #include "sable/laws/restitution.hpp"
+#include "sable/laws/shared_parameters.hpp"
 
 namespace sable {
 
 struct TangentialSpring {
   static constexpr const char* name = "spring";
+  static constexpr std::array parameters{kFrictionParameter, kRestitutionParameter};
   static constexpr int state_size = 3;
   struct Pair {
     double mu = 0.0;

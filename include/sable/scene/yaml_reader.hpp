@@ -12,22 +12,10 @@
 #include <vector>
 
 #include "sable/core/error.hpp"
+#include "sable/core/range.hpp"
 #include "sable/core/vec3.hpp"
 
 namespace sable {
-
-// An allowed interval for a number; open or closed at each end.
-struct Range {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-  bool lo_open = false;
-  bool hi_open = false;
-  static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
-  static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
-  static Range any() { return {}; }
-  bool contains(double v) const;
-  std::string describe() const;
-};
 
 // Edit distance, for "did you mean" suggestions.
 std::size_t edit_distance(const std::string& a, const std::string& b);
