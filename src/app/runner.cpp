@@ -221,7 +221,11 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
     if (opt.write_outputs) {
       // The end of a stage: the next one starts from here.
       driver.snapshot();
-      if (series && sys.step % scene.output.series_every != 0) series->row(series_row(sys, k, measured(), sim.halo().stats()));
+      // A last row (every rank measures: the measurement is collective).
+      if (sys.step % scene.output.series_every != 0) {
+        const auto row = series_row(sys, k, measured(), sim.halo().stats());
+        if (series) series->row(row);
+      }
     }
   }
   if (root) progress.finish();

@@ -23,6 +23,13 @@ grep -q "([1-9][0-9]* by the ranks' speeds)" "$dir/speed.log"
 cut -d, -f1-21 "$dir/one/series.csv" > "$dir/a" && cut -d, -f1-21 "$dir/many/series.csv" > "$dir/b"
 cmp "$dir/a" "$dir/b"
 test -f "$dir/many/snapshots.xdmf"
+# Stages whose lengths are no multiple of series_every end with a row of their last step (measured
+# on every rank: a collective), on any rank count.
+"$sable" run "$scene" --set output.series_every=700 --out "$dir/odd1" --no-progress > "$dir/odd1.log" 2>&1
+mpi "$sable" run "$scene" --set output.series_every=700 --out "$dir/oddN" --no-progress > "$dir/oddN.log" 2>&1
+cut -d, -f1-21 "$dir/odd1/series.csv" > "$dir/a" && cut -d, -f1-21 "$dir/oddN/series.csv" > "$dir/b"
+cmp "$dir/a" "$dir/b"
+grep -q "^12000," "$dir/b"
 # The run's report gives each phase's time over the ranks (least/mean/most); one rank's has no such line.
 grep -q "^stepping loop over $ranks ranks, least/mean/most s: integrate [0-9.e-]*/[0-9.e-]*/[0-9.e-]*, " "$dir/many.log"
 ! grep -q "least/mean/most" "$dir/one.log"
