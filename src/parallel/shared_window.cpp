@@ -1,11 +1,50 @@
 #include "sable/parallel/shared_window.hpp"
 #include "sable/parallel/mpi_comm.hpp"
 
+#include <omp.h>
+#include <sched.h>
+
+#include <atomic>
 #include <exception>
 #include <numeric>
 #include <utility>
 
 namespace sable {
+
+namespace {
+
+std::atomic<bool> waits_yield{true};
+
+// Whether every rank of the node has a core for each of its threads: each on CPUs no other rank of
+// it has (a launcher's binding, as mpirun --bind-to core) and as many as its threads, or, unbound,
+// the node's threads no more than the CPUs each rank may use.
+bool ranks_have_own_cores(MPI_Comm node) {
+  cpu_set_t mine;
+  CPU_ZERO(&mine);
+  if (sched_getaffinity(0, sizeof mine, &mine) != 0) return false;
+  int size = 1;
+  MPI_Comm_size(node, &size);
+  const int threads = omp_get_max_threads();
+  std::vector<cpu_set_t> all(static_cast<std::size_t>(size));
+  MPI_Allgather(&mine, sizeof mine, MPI_BYTE, all.data(), sizeof mine, MPI_BYTE, node);
+  bool disjoint = true;
+  for (std::size_t a = 0; a < all.size(); ++a) {
+    disjoint = disjoint && CPU_COUNT(&all[a]) >= threads;
+    for (std::size_t b = a + 1; b < all.size(); ++b) {
+      cpu_set_t both;
+      CPU_AND(&both, &all[a], &all[b]);
+      disjoint = disjoint && CPU_COUNT(&both) == 0;
+    }
+  }
+  int least = CPU_COUNT(&mine);
+  MPI_Allreduce(MPI_IN_PLACE, &least, 1, MPI_INT, MPI_MIN, node);
+  return disjoint || size * threads <= least;
+}
+
+}  // namespace
+
+bool rank_waits_yield() { return waits_yield.load(std::memory_order_relaxed); }
+void set_rank_waits_yield(bool yield) { waits_yield.store(yield, std::memory_order_relaxed); }
 
 NodeGroup::NodeGroup(const Comm& comm) {
   const int n = comm.size();
@@ -21,6 +60,7 @@ NodeGroup::NodeGroup(const Comm& comm) {
   MPI_Group_free(&here);
   for (int& r : node_rank_)
     if (r == MPI_UNDEFINED) r = -1;
+  set_rank_waits_yield(!ranks_have_own_cores(node_));
 }
 
 NodeGroup::NodeGroup(NodeGroup&& o) noexcept

@@ -29,14 +29,21 @@ inline std::atomic_ref<std::uint64_t> shared_word(std::byte* at) {
   return std::atomic_ref<std::uint64_t>(*reinterpret_cast<std::uint64_t*>(at));
 }
 
-// Polls until ready() is true. After kPollsBeforeYield polls in vain each poll yields the core:
-// with more ranks than cores (the oversubscribed tests) a spinning rank would otherwise burn the
-// time slice of the rank it waits for.
+// Polls until ready() is true. When the node's ranks share cores, after kPollsBeforeYield polls in
+// vain each poll yields the core: a spinning rank would otherwise burn the time slice of the rank
+// it waits for (the oversubscribed tests). When each rank has cores of its own (NodeGroup finds it
+// from their CPU sets) a rank never yields, as MPI's own polling does not: a yield would help none
+// of them, and on a core that also runs another program it would hand that program the rest of
+// its time slice (milliseconds) at every wait.
 inline constexpr std::size_t kPollsBeforeYield = 256;
+// Whether the waits yield (set by NodeGroup for this process; true until then).
+bool rank_waits_yield();
+void set_rank_waits_yield(bool yield);
 template <class Ready>
 void poll_until(Ready&& ready) {
+  const bool yield = rank_waits_yield();
   for (std::size_t polls = 0; !ready(); ++polls)
-    if (polls >= kPollsBeforeYield) std::this_thread::yield();
+    if (yield && polls >= kPollsBeforeYield) std::this_thread::yield();
 }
 
 class NodeGroup {
