@@ -45,7 +45,14 @@ int check_command(const sable::Scene& scene) {
   std::printf("contact duration %.4g s  (impact speed %.3g m/s), %.1f steps per contact\n", r.contact_duration,
               r.reference_speed, r.steps_per_contact);
   for (const auto& n : r.notes) std::printf("note             %s\n", n.c_str());
-  return sys.dt <= r.stable_limit ? 0 : 3;
+  if (sys.dt <= r.stable_limit) return 0;
+  // What `sable run` answers, word for word; it runs such a scene only with --allow-unstable-dt.
+  try {
+    sable::check_stable_step(sys, sys.dt, scene.file, "time_step", "--allow-unstable-dt");
+  } catch (const sable::InputError& e) {
+    std::fprintf(stderr, "sable: error: %s\n", e.what());
+  }
+  return 3;
 }
 
 // A failure during a run may be one rank's alone: report it with the rank, and on several ranks

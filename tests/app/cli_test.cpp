@@ -69,6 +69,19 @@ TEST(Cli, RunRefusesATimeStepAboveTheStableLimitUnlessTold) {
   fs::remove_all(d);
 }
 
+TEST(Cli, CheckGivesTheRefusalOfRunForATimeStepAboveTheStableLimitWithExitThree) {
+  const fs::path d = scratch("unstable-check");
+  const auto run = sable("run " + kDemo + " --set time_step=2e-5 --out " + d.string());
+  const auto check = sable("check " + kDemo + " --set time_step=2e-5");
+  EXPECT_EQ(check.code, 3) << check.output;
+  const auto at = run.output.find("sable: error: ");
+  ASSERT_NE(at, std::string::npos) << run.output;
+  const std::string refusal = run.output.substr(at, run.output.find('\n', at) - at);
+  EXPECT_NE(check.output.find(refusal), std::string::npos) << "check lacks run's refusal\n" << refusal << "\nin\n"
+                                                           << check.output;
+  fs::remove_all(d);
+}
+
 TEST(Cli, AFolderWithResultsIsNeverOverwritten) {
   const fs::path d = scratch("keep");
   fs::create_directories(d);
