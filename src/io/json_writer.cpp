@@ -59,4 +59,9 @@ JsonObject& JsonObject::add(const std::string& key, std::uint64_t value) {
   return *this;
 }
 
+JsonObject& JsonObject::add(const std::string& key, bool value) {
+  put(key, value ? "true" : "false");
+  return *this;
+}
+
 }  // namespace sable

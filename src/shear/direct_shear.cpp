@@ -43,6 +43,12 @@ double real_friction(const DirectShearScene& ds) {
   return ds.scene.base_interactions(m, m).friction;
 }
 
+// I = V/(band) √(ρ/σ) of the shear (GDR MiDi 2004), with the sample's density.
+double inertial_number(const DirectShearScene& ds) {
+  const double rho = ds.scene.system.materials[static_cast<std::size_t>(ds.spec.sample.material)].density;
+  return ds.spec.shear.velocity / ds.spec.shear.band_thickness * std::sqrt(rho / ds.spec.normal_stress);
+}
+
 // The shear stage's Verlet skin: its own if given, else the scene's (the preparation's).
 double shear_skin(const DirectShearScene& ds) { return ds.spec.shear.skin ? *ds.spec.shear.skin : ds.scene.skin; }
 
@@ -446,7 +452,12 @@ void set_up_shear(System& sys, const DirectShearScene& ds, double start_height) 
   sys.walls[ds.box.bottom].motion = VelocityProfile::constant(v);
   sys.walls[ds.box.lower_ring].motion = VelocityProfile::constant(v);
   sys.walls[ds.box.upper_ring].motion = VelocityProfile::constant({});
-  set_lid(sys, ds, ds.spec.lid_damping);
+  if (ds.spec.shear.constant_volume) {
+    sys.walls[ds.box.lid].motion = VelocityProfile::constant({});
+    sys.walls[ds.box.lid].velocity = {};
+  } else {
+    set_lid(sys, ds, ds.spec.lid_damping);
+  }
   if (ds.spec.shear.time_step) sys.dt = *ds.spec.shear.time_step;
 }
 
@@ -461,8 +472,7 @@ DirectShearSummary shear(const DirectShearScene& ds, Simulation& sim, ShearState
                          std::chrono::steady_clock::time_point t0) {
   const System& s = sim.system();
   const bool root = s.comm.root();
-  const double rho = s.materials[static_cast<std::size_t>(ds.spec.sample.material)].density;
-  const double inertial = ds.spec.shear.velocity / ds.spec.shear.band_thickness * std::sqrt(rho / ds.spec.normal_stress);
+  const double inertial = inertial_number(ds);
   const std::int64_t n_steps = shear_steps(ds, s.dt);
   const std::int64_t origin = s.step - done;  // the shear's first step
   const std::int64_t every = ds.scene.output.series_every;
@@ -547,6 +557,8 @@ DirectShearSummary shear(const DirectShearScene& ds, Simulation& sim, ShearState
         .add("final_height_change", summary.final_height_change)
         .add("creep_height_change", summary.creep_height_change)
         .add("shear_velocity", ds.spec.shear.velocity)
+        .add("inertial_number", inertial_number(ds))
+        .add("constant_volume", ds.spec.shear.constant_volume)
         .add("time_step", s.dt)
         .add("packing_step", summary.packing_step)
         .add("skin", shear_skin(ds))
@@ -597,8 +609,11 @@ DirectShearSummary run_direct_shear(const DirectShearScene& ds, const DirectShea
   // Measured on the simulation's system: before it, every rank holds every grain.
   st.solid_fraction = solid_fraction(sim.system(), ds.box);
   if (root)
-    std::fprintf(stderr, "[sable] shear from solid fraction %.4f; the lid still creeps at %.3g m/s (%.3g mm over the shear)\n",
-                 st.solid_fraction, sim.system().walls[ds.box.lid].velocity.z, 1e3 * st.creep_height_change);
+    std::fprintf(stderr,
+                 "[sable] shear at %.4g m/s (inertial number %.3g) from solid fraction %.4f; the lid still creeps at "
+                 "%.3g m/s (%.3g mm over the shear)\n",
+                 ds.spec.shear.velocity, inertial_number(ds), st.solid_fraction, sim.system().walls[ds.box.lid].velocity.z,
+                 1e3 * st.creep_height_change);
   sim.setup();
   if (ds.spec.wetting.water) {
     const auto n = wet_contacts(sim.system(), sim.neighbors(), *ds.spec.wetting.water,

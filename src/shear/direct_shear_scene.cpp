@@ -83,7 +83,8 @@ void read_spec(const YamlNode& n, const System& sys, DirectShearSpec& spec) {
     spec.wetting.water = w->number("water", Range::positive());
   }
   if (auto sh = n.find("shear")) {
-    sh->allow_keys({"velocity", "displacement", "corrected_area", "band_thickness", "time_step", "skin"});
+    sh->allow_keys({"velocity", "inertial_number", "displacement", "corrected_area", "band_thickness", "time_step", "skin",
+                    "constant_volume"});
     // At most the scene's (already checked against the stability limit): the same sample sheared finer.
     // Finer than the preparation's for convergence, or coarser for speed (up to the stable limit,
     // checked when the shear starts: the speed-against-error study of docs/performance.md).
@@ -95,7 +96,25 @@ void read_spec(const YamlNode& n, const System& sys, DirectShearSpec& spec) {
     spec.shear.velocity = sh->number("velocity", spec.shear.velocity, Range{0.0, 10.0, true, false});
     spec.shear.displacement = sh->number("displacement", spec.shear.displacement, Range::positive());
     spec.shear.corrected_area = sh->boolean("corrected_area", spec.shear.corrected_area);
+    spec.shear.constant_volume = sh->boolean("constant_volume", spec.shear.constant_volume);
     spec.shear.band_thickness = sh->number("band_thickness", spec.shear.band_thickness, Range::positive());
+    // The speed from the inertial number I = V/(band) √(ρ/σ) (GDR MiDi 2004), for a quasi-static
+    // shear at another grain size or normal stress: V = I band √(σ/ρ).
+    if (sh->has("inertial_number")) {
+      const YamlNode i = sh->child("inertial_number");
+      const double inertial = i.as_number(Range{0.0, 0.1, true, false});
+      if (sh->has("velocity")) i.fail("give velocity or inertial_number, not both");
+      const double rho = sys.materials[static_cast<std::size_t>(spec.sample.material)].density;
+      const double v = inertial * spec.shear.band_thickness * std::sqrt(spec.normal_stress / rho);
+      if (!(v > 0.0 && v <= 10.0)) {
+        char b[200];
+        std::snprintf(b, sizeof b, "gives a shear velocity of %.3g m/s (band_thickness x sqrt(normal_stress / density)); "
+                                   "allowed (0, 10] m/s", v);
+        i.fail(b);
+      }
+      spec.shear.velocity = v;
+      spec.shear.inertial_number = inertial;
+    }
   }
   if (spec.shear.displacement >= spec.box.ring_thickness)
     n.child("shear").child("displacement").fail("must be below box.ring_thickness (" +

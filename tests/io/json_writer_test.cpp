@@ -31,6 +31,7 @@ TEST(JsonWriter, AnObjectHasOneKeyALineSeparatedByCommas) {
   const std::string text = JsonObject().add("scene", "a\"b").add("steps", std::int64_t{300000}).add("seed", std::uint64_t{7}).text();
   EXPECT_EQ(text, "{\n  \"scene\": \"a\\\"b\",\n  \"steps\": 300000,\n  \"seed\": 7\n}\n");
   EXPECT_EQ(JsonObject().text(), "{}\n");
+  EXPECT_EQ(JsonObject().add("on", true).add("off", false).text(), "{\n  \"on\": true,\n  \"off\": false\n}\n");
 }
 
 }  // namespace

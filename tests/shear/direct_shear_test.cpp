@@ -1,6 +1,8 @@
 #include "sable/shear/direct_shear.hpp"
 
 #include <gtest/gtest.h>
+#include <algorithm>
+#include <iterator>
 #include <unistd.h>
 
 #include <cmath>
@@ -160,6 +162,41 @@ TEST(DirectShearScene, ShearTimeStepMayBeFinerOrCoarserButNotAboveTheStableLimit
   EXPECT_FALSE(std::filesystem::exists(dir)) << "nothing written for a refused scene";
 }
 
+TEST(DirectShearScene, InertialNumberGivesTheShearVelocityVEqualsIBandSqrtSigmaOverRho) {
+  // The shipped scene without its velocity, shrunk as small_scene does.
+  std::ifstream in(kScene);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string with = "shear: {velocity: 0.02, ";
+  ASSERT_NE(text.find(with), std::string::npos);
+  text.replace(text.find(with), with.size(), "shear: {");
+  auto load = [&](std::vector<std::string> sets) {
+    sets.insert(sets.end(), {"direct_shear.sample.count=250", "direct_shear.box.diameter=0.025",
+                             "direct_shear.box.height=0.06", "direct_shear.shear.displacement=0.6e-3"});
+    return load_direct_shear_text(text, "casagrande.yaml", sets);
+  };
+  auto refusal = [&](const std::vector<std::string>& sets) {
+    try {
+      load(sets);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // I = 3e-4, 10 grain diameters, 120 kPa on glass (2546 kg/m³): V = 3e-3 √(120e3 / 2546).
+  const auto ds = load({"direct_shear.shear.inertial_number=3e-4"});
+  EXPECT_NEAR(ds.spec.shear.velocity, 3e-4 * 10.0 * std::sqrt(120e3 / 2546.0), 1e-12);
+  EXPECT_DOUBLE_EQ(*ds.spec.shear.inertial_number, 3e-4);
+  // At 1 kPa the same I shears √120 times slower.
+  const auto low = load({"direct_shear.shear.inertial_number=3e-4", "direct_shear.normal_stress=1e3"});
+  EXPECT_NEAR(ds.spec.shear.velocity / low.spec.shear.velocity, std::sqrt(120.0), 1e-9);
+  EXPECT_NE(refusal({"direct_shear.shear.inertial_number=3e-4", "direct_shear.shear.velocity=0.05"})
+                .find("give velocity or inertial_number, not both"),
+            std::string::npos);
+  const std::string fast = refusal({"direct_shear.shear.inertial_number=0.09", "direct_shear.normal_stress=1e9"});
+  EXPECT_NE(fast.find("allowed (0, 10] m/s"), std::string::npos) << fast;
+  EXPECT_NE(refusal({"direct_shear.shear.inertial_number=0.5"}).find("inertial_number"), std::string::npos);
+}
+
 TEST(DirectShearScene, ShearSkinReusesThePreparedSampleAndStaysBelowTheLargestGrain) {
   const auto base = small_scene();
   const auto fine = small_scene({"direct_shear.shear.skin=0.1e-3"});
@@ -249,6 +286,28 @@ TEST(DirectShearSmoke, FewHundredGrainsShearPlausiblyAndACachedRerunGivesTheSame
   EXPECT_EQ(s2.peak_shear_stress, s.peak_shear_stress);
   EXPECT_EQ(s2.final_height_change, s.final_height_change);
   EXPECT_EQ(s2.solid_fraction, s.solid_fraction);
+  std::filesystem::remove_all(dir);
+}
+
+// Held at its height, the lid does not move through the shear (Δh = 0 to the bit) and the normal
+// stress the sample bears is measured instead of imposed: it moves away from σ as the sample
+// dilates against the lid or contracts.
+TEST(DirectShearSmoke, ConstantVolumeHoldsTheLidAndMeasuresTheNormalStress) {
+  const auto ds = small_scene({"direct_shear.shear.constant_volume=true"});
+  EXPECT_TRUE(ds.spec.shear.constant_volume);
+  const auto dir = std::filesystem::temp_directory_path() / ("sable_shear_cv_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  DirectShearOptions opt;
+  opt.out_dir = dir.string();
+  opt.use_cache = false;
+  const auto s = run_direct_shear(ds, opt);
+  EXPECT_EQ(s.final_height_change, 0.0);
+  auto c = read_series((dir / "series.csv").string());
+  ASSERT_GT(c["lid_stress"].size(), 10u);
+  for (const double dh : c["height_change"]) EXPECT_EQ(dh, 0.0);
+  const auto [lo, hi] = std::minmax_element(c["lid_stress"].begin() + 1, c["lid_stress"].end());
+  EXPECT_GT(*hi - *lo, 0.01 * ds.spec.normal_stress) << "the measured normal stress follows the shear";
+  EXPECT_GT(s.peak_shear_stress, 0.0);
   std::filesystem::remove_all(dir);
 }
 

@@ -15,6 +15,7 @@ class JsonObject {
   JsonObject& add(const std::string& key, double value);
   JsonObject& add(const std::string& key, std::int64_t value);
   JsonObject& add(const std::string& key, std::uint64_t value);
+  JsonObject& add(const std::string& key, bool value);
   // The object, one key a line, ending in a newline.
   std::string text() const { return body_.empty() ? "{}\n" : "{\n" + body_ + "\n}\n"; }
 

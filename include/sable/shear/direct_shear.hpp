@@ -63,6 +63,10 @@ struct ShearSpec {
   double displacement = 6.0e-3;    // m, δℓ at the end of the test (seed Figure 2)
   bool corrected_area = false;     // τ over the discs' overlap instead of the nominal section
   double band_thickness = 10.0;    // grain diameters, for the inertial number (GDR MiDi 2004)
+  std::optional<double> inertial_number;  // I the velocity was derived from (key shear.inertial_number)
+  // The lid held at its height through the shear (constant volume) instead of carrying σ: the
+  // series' lid_stress is then the normal stress the sample bears.
+  bool constant_volume = false;
   std::optional<double> time_step; // s, of the shear stage; none: the scene's (the preparation's)
   std::optional<double> skin;      // m, Verlet skin of the shear stage; none: the scene's
 };
