@@ -401,6 +401,25 @@ SizeDistribution read_diameters(const YamlNode& d) {
   SizeDistribution sizes;
   if (d.is_scalar()) {
     sizes.min_diameter = sizes.max_diameter = d.as_number(Range::positive());
+  } else if (const auto curve = d.find("passing")) {
+    d.allow_keys({"passing"});
+    curve->expect_sequence();
+    if (curve->size() < 2) curve->fail("a sieve curve needs at least 2 points [diameter, mass fraction passing]");
+    for (std::size_t k = 0; k < curve->size(); ++k) {
+      const YamlNode point = curve->at(k);
+      point.expect_sequence();
+      if (point.size() != 2) point.fail("expected [diameter, mass fraction passing]");
+      const double dk = point.at(0).as_number(Range::positive());
+      const double pk = point.at(1).as_number(Range{0.0, 1.0, false, false});
+      if (k > 0 && !(dk > sizes.passing.back().first)) point.at(0).fail("diameters must rise along the curve");
+      if (k > 0 && pk < sizes.passing.back().second) point.at(1).fail("the mass fraction passing may not fall");
+      if (k == 0 && pk != 0.0) point.at(1).fail("the curve starts at 0 passing (its smallest diameter)");
+      if (k + 1 == curve->size() && pk != 1.0) point.at(1).fail("the curve ends at 1 passing (its largest diameter)");
+      sizes.passing.emplace_back(dk, pk);
+    }
+    sizes.min_diameter = sizes.passing.front().first;
+    sizes.max_diameter = sizes.passing.back().first;
+    sizes.by = SizeDistribution::Weighting::mass;
   } else {
     d.allow_keys({"min", "max", "by"});
     sizes.min_diameter = d.number("min", Range::positive());

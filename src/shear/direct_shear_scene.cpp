@@ -138,8 +138,13 @@ SplitBox build_box_and_gas(const YamlNode& n, const DirectShearSpec& spec, Syste
   const double r_max = 0.5 * spec.sample.diameter.max_diameter;
   const double R = 0.5 * spec.box.diameter;
   if (R < 2.0 * r_max) n.child("box").fail("diameter must exceed two grain diameters");
-  const double d_mean = 0.5 * (spec.sample.diameter.min_diameter + spec.sample.diameter.max_diameter);
-  const double grain_volume = std::numbers::pi / 6.0 * d_mean * d_mean * d_mean;
+  // A grain's volume: from the mean diameter for a {min, max} range (what the prepared samples of
+  // the shipped scenes, cached under keys that do not hold this rule, were made with), from the
+  // mean d³ for a sieve curve, whose mean diameter says little of its volume.
+  const SizeDistribution& sizes = spec.sample.diameter;
+  const double d_mean = 0.5 * (sizes.min_diameter + sizes.max_diameter);
+  const double grain_volume =
+      std::numbers::pi / 6.0 * (sizes.passing.empty() ? d_mean * d_mean * d_mean : mean_cube_diameter(sizes));
   const double gas_height = spec.sample.count * grain_volume / (0.25 * std::numbers::pi * R * R) + 2.0 * r_max;
   if (gas_height > spec.box.height - r_max)
     n.child("box").fail("height " + std::to_string(spec.box.height) + " m is too low for the loose sample of " +

@@ -41,6 +41,31 @@ TEST(SizeDistribution, ByNumberTheMedianIsTheMidDiameter) {
   EXPECT_NEAR(diameter_at(m, 0.5), 1.0 / std::sqrt(1e6 - 0.5 * (1e6 - 1e4)), 1e-15);
 }
 
+TEST(SizeDistribution, ASieveCurveGivesItsMassFractionPassingAtEveryDiameter) {
+  // A size ratio of 5, half the mass below 2 mm, a gap-graded stretch (no mass from 3 to 4 mm).
+  SizeDistribution s;
+  s.passing = {{1e-3, 0.0}, {2e-3, 0.5}, {3e-3, 0.8}, {4e-3, 0.8}, {5e-3, 1.0}};
+  s.min_diameter = 1e-3;
+  s.max_diameter = 5e-3;
+  for (const auto& [d, p] : s.passing)
+    if (d > 1e-3 && d < 5e-3) {
+      EXPECT_NEAR(mass_fraction_below(s, d, 400000), p, 2e-3) << "d = " << d;
+    }
+  // Between knots the fraction is linear in d.
+  EXPECT_NEAR(mass_fraction_below(s, 1.5e-3, 400000), 0.25, 2e-3);
+  EXPECT_NEAR(mass_fraction_below(s, 4.5e-3, 400000), 0.9, 2e-3);
+  for (int k = 0; k < 1000; ++k) {
+    const double d = diameter_at(s, (k + 0.5) / 1000);
+    EXPECT_TRUE(d >= 1e-3 && d <= 5e-3) << d;
+    EXPECT_FALSE(d > 3e-3 + 1e-12 && d < 4e-3 - 1e-12) << "no grain in the gap: " << d;
+  }
+  // mean_cube_diameter is the mean of d³ over the number distribution.
+  double sum = 0.0;
+  const int n = 200000;
+  for (int k = 0; k < n; ++k) sum += std::pow(diameter_at(s, (k + 0.5) / n), 3);
+  EXPECT_NEAR(mean_cube_diameter(s) / (sum / n), 1.0, 1e-3);
+}
+
 TEST(GenerateSpheres, AOneToTenGradingFillsABoxWithoutOverlap) {
   const BoxRegion box{{0, 0, 0}, {0.02, 0.02, 0.02}};
   const SizeDistribution s{0.3e-3, 3e-3, SizeDistribution::Weighting::mass};

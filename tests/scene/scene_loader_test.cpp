@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -87,6 +88,30 @@ TEST(SceneLoader, EveryLawParameterIsReadFromAnInteractionsEntryAndRefusedOutsid
       EXPECT_NE(error_of(kMinimal, {key + "=maybe"}).find(std::string(q.key)), std::string::npos);
     }
   }
+}
+
+TEST(SceneLoader, ASieveCurveIsReadAsADiameterAndRefusedWhenItIsNoCurve) {
+  const std::string range = "diameter: {min: 2.9e-3, max: 3.1e-3}";
+  const std::string curve = "diameter: {passing: [[1.0e-3, 0], [2.0e-3, 0.5], [5.0e-3, 1]]}";
+  const Scene s = load_scene_text(replaced(kMinimal, range, curve), "t.yaml");
+  double lo = 1.0, hi = 0.0;
+  for (std::size_t i = 0; i + 1 < s.system.particles.size(); ++i) {
+    lo = std::min(lo, 2.0 * s.system.particles.radius[i]);
+    hi = std::max(hi, 2.0 * s.system.particles.radius[i]);
+  }
+  EXPECT_GE(lo, 1.0e-3);
+  EXPECT_LE(hi, 5.0e-3);
+  EXPECT_GT(hi / lo, 1.5);
+  auto refused = [&](const std::string& bad, const std::string& says) {
+    const std::string e = error_of(replaced(kMinimal, range, bad));
+    EXPECT_NE(e.find(says), std::string::npos) << bad << ": " << e;
+  };
+  refused("diameter: {passing: [[1.0e-3, 0], [1.0e-3, 1]]}", "diameters must rise");
+  refused("diameter: {passing: [[1.0e-3, 0], [2.0e-3, 0.7], [3.0e-3, 0.6], [4.0e-3, 1]]}", "may not fall");
+  refused("diameter: {passing: [[1.0e-3, 0.1], [2.0e-3, 1]]}", "starts at 0 passing");
+  refused("diameter: {passing: [[1.0e-3, 0], [2.0e-3, 0.9]]}", "ends at 1 passing");
+  refused("diameter: {passing: [[1.0e-3, 0]]}", "at least 2 points");
+  refused("diameter: {passing: [[1.0e-3, 0], [2.0e-3, 1]], min: 1.0e-3}", "min");
 }
 
 TEST(SceneLoader, SameSeedGivesSameGrainsAndAnotherSeedOthers) {

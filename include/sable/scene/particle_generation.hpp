@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 #include <variant>
+#include <utility>
 #include <vector>
 
 #include "sable/core/vec3.hpp"
@@ -30,10 +31,17 @@ struct SizeDistribution {
   double min_diameter = 0.0;  // m
   double max_diameter = 0.0;  // m
   Weighting by = Weighting::number;
+  // A sieve curve instead: (diameter in m, mass fraction passing) points, the diameters rising and
+  // the fractions from 0 at the first to 1 at the last, the mass fraction linear in d between
+  // them (each stretch uniform by mass, as `by: mass` over the whole range). min and max are its
+  // ends.
+  std::vector<std::pair<double, double>> passing = {};
 };
 
 // The diameter at the quantile u ∈ [0, 1) of the number distribution (inverse transform).
 double diameter_at(const SizeDistribution& sizes, double u);
+// The mean of d³ over the number distribution (m³): the mean grain volume is π/6 of it.
+double mean_cube_diameter(const SizeDistribution& sizes);
 
 struct PlacedSphere {
   Vec3 position;
