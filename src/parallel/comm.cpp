@@ -408,7 +408,7 @@ bool PendingExchange::arrived() {
 void PendingExchange::wait_arrived() {
   // The channels' messages are polled (with the MPI ones progressing meanwhile), then MPI's are
   // waited for.
-  poll_until([this] { return shared_.empty() || arrived(); });
+  poll_until([this] { return shared_.empty() || arrived(); }, channels_ == nullptr || channels_->waits_yield());
   if (!mpi_ || mpi_->receives.empty()) return;
   auto& receives = mpi_->receives;
   MPI_Waitall(static_cast<int>(receives.size()), receives.data(), MPI_STATUSES_IGNORE);

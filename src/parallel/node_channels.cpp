@@ -93,7 +93,8 @@ void NodeChannels::send(int r, std::span<const std::span<const std::byte>> segme
   Channel& c = out_[static_cast<std::size_t>(r)];
   const std::uint64_t k = c.count + 1;
   // The slot's last message, k - 2, read (see the header: with Halo's start/finish it always is).
-  poll_until([&c, k] { return counter(c.header, kRead).load(std::memory_order_acquire) + 2 >= k; });
+  poll_until([&c, k] { return counter(c.header, kRead).load(std::memory_order_acquire) + 2 >= k; },
+             group_.waits_yield());
   std::byte* slot = c.slots + (k & 1) * c.stride;
   for (const auto& s : segments) {
     if (!s.empty()) std::memcpy(slot, s.data(), s.size());

@@ -60,7 +60,7 @@ Comm::BitsAndMax NodeVerdict::any_bits_and_max(unsigned bits, double value, std:
   for (int r = 0; r < static_cast<int>(segments_.size()); ++r) {
     if (r == me) continue;
     std::byte* theirs = segments_[static_cast<std::size_t>(r)];
-    poll_until([theirs, k] { return round_of(theirs).load(std::memory_order_acquire) >= k; });
+    poll_until([theirs, k] { return round_of(theirs).load(std::memory_order_acquire) >= k; }, group_.waits_yield());
     VerdictRecord::merge(record(theirs, record_words_, k), merged_.data(), sums.size());
   }
   return VerdictRecord::read(merged_.data(), sums);

@@ -4,7 +4,6 @@
 #include <omp.h>
 #include <sched.h>
 
-#include <atomic>
 #include <exception>
 #include <numeric>
 #include <utility>
@@ -12,8 +11,6 @@
 namespace sable {
 
 namespace {
-
-std::atomic<bool> waits_yield{true};
 
 // Whether every rank of the node has a core for each of its threads: each on CPUs no other rank of
 // it has (a launcher's binding, as mpirun --bind-to core) and as many as its threads, or, unbound,
@@ -43,9 +40,6 @@ bool ranks_have_own_cores(MPI_Comm node) {
 
 }  // namespace
 
-bool rank_waits_yield() { return waits_yield.load(std::memory_order_relaxed); }
-void set_rank_waits_yield(bool yield) { waits_yield.store(yield, std::memory_order_relaxed); }
-
 NodeGroup::NodeGroup(const Comm& comm) {
   const int n = comm.size();
   MPI_Comm_split_type(mpi_comm(comm), MPI_COMM_TYPE_SHARED, comm.rank(), MPI_INFO_NULL, &node_);
@@ -60,17 +54,18 @@ NodeGroup::NodeGroup(const Comm& comm) {
   MPI_Group_free(&here);
   for (int& r : node_rank_)
     if (r == MPI_UNDEFINED) r = -1;
-  set_rank_waits_yield(!ranks_have_own_cores(node_));
+  waits_yield_ = !ranks_have_own_cores(node_);
 }
 
 NodeGroup::NodeGroup(NodeGroup&& o) noexcept
-    : node_(std::exchange(o.node_, MPI_COMM_NULL)), node_rank_(std::move(o.node_rank_)) {}
+    : node_(std::exchange(o.node_, MPI_COMM_NULL)), node_rank_(std::move(o.node_rank_)), waits_yield_(o.waits_yield_) {}
 
 NodeGroup& NodeGroup::operator=(NodeGroup&& o) noexcept {
   if (this != &o) {
     release();
     node_ = std::exchange(o.node_, MPI_COMM_NULL);
     node_rank_ = std::move(o.node_rank_);
+    waits_yield_ = o.waits_yield_;
   }
   return *this;
 }

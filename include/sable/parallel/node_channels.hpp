@@ -48,6 +48,8 @@ class NodeChannels {
   // Whether a message of `bytes` (> 0) to, or from, rank r goes through a channel: it does when it
   // fits the channel's capacity, which sender and receiver both know, so they answer alike.
   bool carries_to(int r, std::size_t bytes) const;
+  // Whether a wait for a channel yields the core (NodeGroup::waits_yield).
+  bool waits_yield() const { return group_.waits_yield(); }
   bool carries_from(int r, std::size_t bytes) const;
   // Whether every message of bytes[r] to rank r would go through a channel, or could not (rank r
   // on another node): if not, channels of more capacity are due. False before any channel is set

@@ -29,19 +29,15 @@ inline std::atomic_ref<std::uint64_t> shared_word(std::byte* at) {
   return std::atomic_ref<std::uint64_t>(*reinterpret_cast<std::uint64_t*>(at));
 }
 
-// Polls until ready() is true. When the node's ranks share cores, after kPollsBeforeYield polls in
-// vain each poll yields the core: a spinning rank would otherwise burn the time slice of the rank
-// it waits for (the oversubscribed tests). When each rank has cores of its own (NodeGroup finds it
-// from their CPU sets) a rank never yields, as MPI's own polling does not: a yield would help none
-// of them, and on a core that also runs another program it would hand that program the rest of
-// its time slice (milliseconds) at every wait.
+// Polls until ready() is true. With `yield` (the node's ranks share cores: NodeGroup::waits_yield),
+// after kPollsBeforeYield polls in vain each poll yields the core: a spinning rank would otherwise
+// burn the time slice of the rank it waits for (the oversubscribed tests). Without, it never
+// yields, as MPI's own polling does not: a yield would help none of the ranks, and on a core that
+// also runs another program it would hand that program the rest of its time slice (milliseconds)
+// at every wait.
 inline constexpr std::size_t kPollsBeforeYield = 256;
-// Whether the waits yield (set by NodeGroup for this process; true until then).
-bool rank_waits_yield();
-void set_rank_waits_yield(bool yield);
 template <class Ready>
-void poll_until(Ready&& ready) {
-  const bool yield = rank_waits_yield();
+void poll_until(Ready&& ready, bool yield) {
   for (std::size_t polls = 0; !ready(); ++polls)
     if (yield && polls >= kPollsBeforeYield) std::this_thread::yield();
 }
@@ -62,11 +58,15 @@ class NodeGroup {
   // Rank r of comm on this node: its rank here, or -1 if it is on another node.
   int rank_of(int r) const { return node_rank_[static_cast<std::size_t>(r)]; }
   bool holds(int r) const { return static_cast<std::size_t>(r) < node_rank_.size() && rank_of(r) >= 0; }
+  // Whether the group's waits yield (poll_until): unless every rank of the node has a core for
+  // each of its threads, as their CPU sets tell.
+  bool waits_yield() const { return waits_yield_; }
 
  private:
   void release() noexcept;
   MPI_Comm node_ = MPI_COMM_NULL;
   std::vector<int> node_rank_;
+  bool waits_yield_ = true;
 };
 
 class SharedWindow {
