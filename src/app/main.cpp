@@ -34,10 +34,10 @@ int check_command(const sable::Scene& scene) {
               sys.materials.size());
   std::printf("laws             normal=%s tangential=%s cohesion=%s\n", sys.law_names.normal.c_str(),
               sys.law_names.tangential.c_str(), sys.law_names.cohesion.c_str());
-  const auto grains = static_cast<double>(sys.particles.size());
+  const std::uint64_t grain_bytes = sable::least_bytes_per_grain(sys);
   std::printf("memory           at least %.3g MiB a rank (%llu bytes a grain)\n",
-              grains * static_cast<double>(sable::least_bytes_per_grain(sys)) / (1 << 20),
-              static_cast<unsigned long long>(sable::least_bytes_per_grain(sys)));
+              static_cast<double>(sys.particles.size()) * static_cast<double>(grain_bytes) / (1 << 20),
+              static_cast<unsigned long long>(grain_bytes));
   std::printf("time step        %.4g s\n", sys.dt);
   std::printf("Rayleigh step    %.4g s  (dt = %.3g of it)\n", r.rayleigh, sys.dt / r.rayleigh);
   std::printf("2 sqrt(m*/k)     %.4g s  (oscillation limit of the stiffest contact, damped)\n", r.oscillation);
@@ -178,6 +178,25 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   const sable::StopSignals signals;
+  // The options of a run from the flags (the caller arms the signals just before it runs).
+  auto run_options = [&] {
+    sable::RunOptions opt;
+    opt.out_dir = out_dir;
+    opt.allow_unstable_dt = allow_unstable;
+    opt.progress_bar = !no_progress && isatty(STDERR_FILENO);
+    opt.stop = signals.flag();
+    opt.step_times = step_times;
+    return opt;
+  };
+  auto shear_options = [&] {
+    if (allow_unstable) throw sable::InputError("--allow-unstable-dt is not available for direct_shear scenes");
+    if (step_times) throw sable::InputError("--step-times is not available for direct_shear scenes");
+    sable::DirectShearOptions opt;
+    opt.out_dir = out_dir;
+    opt.progress_bar = !no_progress && isatty(STDERR_FILENO);
+    opt.stop = signals.flag();
+    return opt;
+  };
   try {
     if (compare->parsed()) {
       const auto c = sable::compare_snapshots(compared[0], compared[1]);
@@ -195,24 +214,14 @@ int main(int argc, char** argv) {
       if (!sets.empty()) throw sable::InputError("--set cannot change a run being continued from a snapshot");
       sable::Checkpoint cp = sable::read_checkpoint(restart, sable::Comm::world());
       if (sable::is_direct_shear_checkpoint(cp)) {
-        if (allow_unstable) throw sable::InputError("--allow-unstable-dt is not available for direct_shear scenes");
-        if (step_times) throw sable::InputError("--step-times is not available for direct_shear scenes");
-        sable::DirectShearOptions opt;
-        opt.out_dir = out_dir;
-        opt.progress_bar = !no_progress && isatty(STDERR_FILENO);
-        opt.stop = signals.flag();
+        const sable::DirectShearOptions opt = shear_options();
         signals.arm();
         const auto s = sable::resume_direct_shear(std::move(cp), scene_file, opt);
         if (s.stopped) return stopped(signals, s.last_snapshot, 0);
         print_direct_shear(s, true);
         return 0;
       }
-      sable::RunOptions opt;
-      opt.out_dir = out_dir;
-      opt.allow_unstable_dt = allow_unstable;
-      opt.progress_bar = !no_progress && isatty(STDERR_FILENO);
-      opt.stop = signals.flag();
-      opt.step_times = step_times;
+      const sable::RunOptions opt = run_options();
       signals.arm();
       const auto s = sable::resume_run(std::move(cp), scene_file, opt);
       print_warnings(s.warnings);
@@ -230,12 +239,7 @@ int main(int argc, char** argv) {
         sable::check_direct_shear_steps(ds);  // what run refuses before the preparation
         return check_command(ds.scene);
       }
-      sable::DirectShearOptions opt;
-      opt.out_dir = out_dir;
-      opt.progress_bar = !no_progress && isatty(STDERR_FILENO);
-      if (allow_unstable) throw sable::InputError("--allow-unstable-dt is not available for direct_shear scenes");
-      if (step_times) throw sable::InputError("--step-times is not available for direct_shear scenes");
-      opt.stop = signals.flag();
+      const sable::DirectShearOptions opt = shear_options();
       signals.arm();
       const auto s = sable::run_direct_shear(ds, opt);
       if (s.stopped) {
@@ -249,12 +253,7 @@ int main(int argc, char** argv) {
     }
     sable::Scene scene = sable::load_scene(scene_file, sets);
     if (check->parsed()) return check_command(scene);
-    sable::RunOptions opt;
-    opt.out_dir = out_dir;
-    opt.allow_unstable_dt = allow_unstable;
-    opt.progress_bar = !no_progress && isatty(STDERR_FILENO);
-    opt.stop = signals.flag();
-    opt.step_times = step_times;
+    const sable::RunOptions opt = run_options();
     signals.arm();
     const auto s = sable::run_scene(std::move(scene), opt);
     print_warnings(s.warnings);

@@ -351,7 +351,8 @@ void check_grain_memory(const YamlNode& n, std::int64_t grains, const System& sy
   const int ranks = sys.comm.ranks_on_node();
   const std::optional<std::uint64_t> room = available_memory();
   if (!room) return;
-  const double need = static_cast<double>(grains) * static_cast<double>(least_bytes_per_grain(sys)) * ranks;
+  const std::uint64_t grain_bytes = least_bytes_per_grain(sys);
+  const double need = static_cast<double>(grains) * static_cast<double>(grain_bytes) * ranks;
   if (need <= static_cast<double>(*room)) return;
   auto size = [](double bytes) {
     char t[32];
@@ -365,7 +366,7 @@ void check_grain_memory(const YamlNode& n, std::int64_t grains, const System& sy
                 "scene loads), more than the %s available (SABLE_MEMORY_MIB overrides); fewer grains, or fewer ranks "
                 "a node",
                 static_cast<long long>(grains), size(need).c_str(),
-                static_cast<unsigned long long>(least_bytes_per_grain(sys)), ranks, ranks == 1 ? "" : "s",
+                static_cast<unsigned long long>(grain_bytes), ranks, ranks == 1 ? "" : "s",
                 size(static_cast<double>(*room)).c_str());
   n.fail(b);
 }
