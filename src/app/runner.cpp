@@ -155,6 +155,12 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
     }
     return m;
   };
+  // A row of series.csv: measured on every rank (the measurement is collective), written by rank 0.
+  auto write_row = [&](std::size_t stage) {
+    const auto row = series_row(sys, stage, measured(), sim.halo().stats());
+    auto t = sim.timer().time(Phase::output);
+    if (series) series->row(row);
+  };
   const auto t0 = std::chrono::steady_clock::now();
   const std::int64_t first_step_of_run = sys.step;
   const auto first_stage = static_cast<std::size_t>(start.stage);
@@ -177,9 +183,7 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
     driver.clear();
     if (opt.write_outputs)
       driver.add({scene.output.series_every, 0, [&] {
-                    auto row = series_row(sys, k, measured(), sim.halo().stats());
-                    auto t = sim.timer().time(Phase::output);
-                    if (series) series->row(row);
+                    write_row(k);
                     return false;
                   }});
     if (st.stop.kinetic_energy_below || st.stop.max_speed_below)
@@ -221,11 +225,7 @@ RunSummary run_from(const Scene& scene, Simulation& sim, const RunOptions& opt, 
     if (opt.write_outputs) {
       // The end of a stage: the next one starts from here.
       driver.snapshot();
-      // A last row (every rank measures: the measurement is collective).
-      if (sys.step % scene.output.series_every != 0) {
-        const auto row = series_row(sys, k, measured(), sim.halo().stats());
-        if (series) series->row(row);
-      }
+      if (sys.step % scene.output.series_every != 0) write_row(k);  // the stage's last row
     }
   }
   if (root) progress.finish();
@@ -259,9 +259,7 @@ RunSummary run_stages(const Scene& scene, Simulation& sim, const RunOptions& opt
 RunSummary resume_run(Checkpoint&& cp, const std::string& scene_file, const RunOptions& opt) {
   const Comm comm = Comm::world();
   const std::string snapshot_file = cp.path;
-  if (!cp.diagnosis.empty())
-    throw InputError("--restart " + snapshot_file + ": a diagnostic snapshot of a failed step (" + cp.diagnosis +
-                     "); restart from a snapshot in snapshots/");
+  refuse_diagnostic(cp);
   Scene scene = load_scene_text(cp.scene_text, snapshot_file + ":scene");
   if (!scene_file.empty() && read_scene_file(scene_file) != cp.scene_text &&
       load_scene(scene_file).text != cp.scene_text)

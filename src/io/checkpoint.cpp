@@ -128,6 +128,12 @@ Checkpoint read_checkpoint(const std::string& path, const Comm& comm, const std:
   return cp;
 }
 
+void refuse_diagnostic(const Checkpoint& cp) {
+  if (!cp.diagnosis.empty())
+    throw InputError("--restart " + cp.path + ": a diagnostic snapshot of a failed step (" + cp.diagnosis +
+                     "); restart from a snapshot in snapshots/");
+}
+
 void restore_checkpoint(Checkpoint& cp, System& sys) {
   const std::string laws = sys.law_names.normal + "/" + sys.law_names.tangential + "/" + sys.law_names.cohesion;
   if (laws != cp.laws)

@@ -423,23 +423,26 @@ struct ShearState {
   double residual_rows = 0.0;
   double height_change = 0.0;        // m, of the last row
 
+  // Every member under its name in a snapshot: what carried() writes, from() reads.
+  static constexpr std::pair<const char*, double ShearState::*> kCarried[] = {
+      {"start_height", &ShearState::start_height},
+      {"solid_fraction", &ShearState::solid_fraction},
+      {"creep_height_change", &ShearState::creep_height_change},
+      {"preparation_friction", &ShearState::preparation_friction},
+      {"packing_step", &ShearState::packing_step},
+      {"peak_shear_stress", &ShearState::peak},
+      {"residual_sum", &ShearState::residual_sum},
+      {"residual_rows", &ShearState::residual_rows},
+      {"height_change", &ShearState::height_change}};
+
   std::vector<std::pair<std::string, double>> carried() const {
-    return {{"start_height", start_height}, {"solid_fraction", solid_fraction},
-            {"creep_height_change", creep_height_change}, {"preparation_friction", preparation_friction},
-            {"packing_step", packing_step}, {"peak_shear_stress", peak}, {"residual_sum", residual_sum},
-            {"residual_rows", residual_rows}, {"height_change", height_change}};
+    std::vector<std::pair<std::string, double>> out;
+    for (const auto& [name, member] : kCarried) out.emplace_back(name, this->*member);
+    return out;
   }
   static ShearState from(const RunPosition& at, const std::string& file) {
     ShearState st;
-    st.start_height = at.value("start_height", file);
-    st.solid_fraction = at.value("solid_fraction", file);
-    st.creep_height_change = at.value("creep_height_change", file);
-    st.preparation_friction = at.value("preparation_friction", file);
-    st.packing_step = at.value("packing_step", file);
-    st.peak = at.value("peak_shear_stress", file);
-    st.residual_sum = at.value("residual_sum", file);
-    st.residual_rows = at.value("residual_rows", file);
-    st.height_change = at.value("height_change", file);
+    for (const auto& [name, member] : kCarried) st.*member = at.value(name, file);
     return st;
   }
 };
@@ -632,9 +635,7 @@ bool is_direct_shear_checkpoint(const Checkpoint& cp) { return scene_text_has_ke
 DirectShearSummary resume_direct_shear(Checkpoint&& cp, const std::string& scene_file, const DirectShearOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::string where = "--restart " + cp.path;
-  if (!cp.diagnosis.empty())
-    throw InputError(where + ": a diagnostic snapshot of a failed step (" + cp.diagnosis +
-                     "); restart from a snapshot in snapshots/");
+  refuse_diagnostic(cp);
   const DirectShearScene ds = load_direct_shear_text(cp.scene_text, cp.path + ":scene");
   if (!scene_file.empty() && read_scene_file(scene_file) != cp.scene_text)
     throw InputError(where + ": the snapshot was run with another scene than " + scene_file +

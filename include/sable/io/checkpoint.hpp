@@ -38,6 +38,10 @@ struct Checkpoint {
 // `command` begins each refusal's message: the flag or command that named the file.
 Checkpoint read_checkpoint(const std::string& path, const Comm& comm, const std::string& command = "--restart");
 
+// InputError unless the run may go on from the checkpoint: not from a diagnostic snapshot of a
+// failed step.
+void refuse_diagnostic(const Checkpoint& cp);
+
 // Puts the checkpoint's particles, walls, clock and time step into a system built from the same
 // scene (InputError if the scene's walls or laws differ from the snapshot's).
 void restore_checkpoint(Checkpoint& cp, System& sys);

@@ -56,7 +56,6 @@ class RunDriver {
   // The snapshot of the stop (RunEnd::stopped); empty if nothing is written.
   const std::string& checkpoint() const { return checkpoint_; }
   bool writes() const { return !dir_.empty(); }
-  const std::string& dir() const { return dir_; }
 
  private:
   Simulation& sim_;
